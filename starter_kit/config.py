@@ -1,0 +1,153 @@
+"""Environment configuration: frozen pydantic models that forbid unknown keys.
+
+Every number from shared/spec/competition.md lives here, once. Values the competition does not
+publish are marked *(ours)*. An env id is a name for one `EnvConfig`; variants (course
+sections, difficulty levels, training tweaks) are new configs, never new env classes.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from typing import Annotated, Literal, Union
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+
+class Frozen(BaseModel):
+    """Base for every config: immutable, unknown keys are errors."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class ControlConfig(Frozen):
+    """The official control law (spec §1): filter, scale, PD gains, torque clipping."""
+
+    action_filter_new: float = Field(0.3, gt=0, le=1, description="weight of the new action")
+    action_scale: float = Field(0.25, gt=0)
+    kp: float = Field(80.0, gt=0)
+    kv: float = Field(6.0, ge=0)
+    default_pose: tuple[float, float, float] = (0.0, 0.9, -1.8)  # hip, thigh, calf, every leg
+    torque_limits: tuple[float, float, float] = (17.0, 17.0, 34.0)  # hip, thigh, calf
+
+
+class SimConfig(Frozen):
+    """Physics stepping. Control runs at 1 / control_dt; physics at control_dt / substeps."""
+
+    control_dt: float = Field(0.01, gt=0)
+    # Measured with `python -m starter_kit.bench timestep` (docs/benchmarks.md): a single
+    # 0.01 s step keeps the standing robot at 0.27 m with the same settling as finer steps,
+    # but random-action stress puts feet through the ground at 10 ms, while 2 × 5 ms keeps
+    # penetration under 2 mm for half the price of 4 × 2.5 ms. Hence 2 substeps.
+    substeps: int = Field(2, ge=1, le=16)
+    # Recompute the PD torque at every physics substep (C-side hold otherwise). The official
+    # simulator computes it once per 0.01 s step, so the default holds it for the whole step.
+    pd_every_substep: bool = False
+    integrator: Literal["Euler", "implicitfast", "RK4"] = "implicitfast"
+    cone: Literal["elliptic", "pyramidal"] = "elliptic"
+    impratio: float = Field(100.0, ge=1)
+    nthread: int = Field(0, ge=0, description="Batch threads; 0 = all cores")
+
+
+class ObservationConfig(Frozen):
+    """The 54-number observation (spec §3) and its command generator."""
+
+    lin_vel_scale: float = 2.0
+    gyro_scale: float = 0.25
+    joint_vel_scale: float = 0.05
+    command_scale: tuple[float, float, float] = (2.0, 2.0, 0.25)
+    target_scale: float = 5.0  # target xy error is divided by this
+    distance_scale: float = 5.0
+    reached_radius: float = Field(0.3, gt=0)
+    stop_yaw_rate: float = Field(0.05, gt=0)
+    command_clip: float = Field(1.0, gt=0)
+    yaw_deadband_deg: float = Field(8.0, ge=0)
+    # Extra observation groups, each a separate TensorDict entry beside "policy".
+    privileged_critic: bool = Field(True, description="add a 'critic' group with true state")
+
+
+class DiscArena(Frozen):
+    """Stage 1 ground: a flat disc (spec §4)."""
+
+    kind: Literal["disc"] = "disc"
+    radius: float = Field(12.5, gt=0)
+    friction: float = Field(1.0, gt=0)  # *(ours)*: the spec gives 1.0 for boxes, 0.8 for height fields
+
+
+TerrainConfig = Annotated[Union[DiscArena], Field(discriminator="kind")]
+
+
+class CentreTask(Frozen):
+    """Stage 1 task: spawn in the outer ring, walk to the centre (spec §4)."""
+
+    kind: Literal["centre"] = "centre"
+    spawn_radius: tuple[float, float] = (10.0, 11.5)  # *(ours)*
+    target: tuple[float, float] = (0.0, 0.0)
+    inner_fence_radius: float = Field(1.0, gt=0)  # *(ours)*
+    centre_radius: float = Field(0.3, gt=0)  # *(ours)*
+    spawn_height: float = Field(0.30, gt=0, description="base height at spawn, drops onto the feet")
+    random_yaw: bool = True
+
+    @model_validator(mode="after")
+    def _ring_is_ordered(self) -> "CentreTask":
+        lo, hi = self.spawn_radius
+        if not 0 <= lo <= hi:
+            raise ValueError(f"spawn_radius must satisfy 0 <= min <= max, got {self.spawn_radius}")
+        return self
+
+
+TaskConfig = Annotated[Union[CentreTask], Field(discriminator="kind")]
+
+
+class TerminationConfig(Frozen):
+    """When an episode ends. Fall and out-of-bounds are terminal; the time limit is a time-out."""
+
+    episode_seconds: float = Field(40.0, gt=0)
+    body_contact_is_fall: bool = True
+    tilt_limit_deg: float = Field(60.0, gt=0, le=180)  # *(ours)*
+    min_base_height: float = Field(0.10, description="base below terrain + this = fall")  # *(ours)*
+    divergence_speed: float = Field(100.0, gt=0, description="|qvel| above this = diverged")
+
+
+class Range(Frozen):
+    """A closed interval to sample uniformly from."""
+
+    low: float
+    high: float
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "Range":
+        if self.low > self.high:
+            raise ValueError(f"low {self.low} > high {self.high}")
+        return self
+
+
+class RandomizationConfig(Frozen):
+    """Domain randomisation hooks; every one off (None) by default."""
+
+    friction: Range | None = None  # ground-contact friction of the robot's geoms, per world
+    added_base_mass: Range | None = None  # kg added to the base, per world
+    push_interval_s: float | None = Field(None, gt=0)
+    push_velocity: float = Field(0.5, ge=0, description="max horizontal velocity kick, m/s")
+
+
+class EnvConfig(Frozen):
+    """Everything that defines an environment. `make_env` builds one from this."""
+
+    env_id: str
+    control: ControlConfig = ControlConfig()
+    sim: SimConfig = SimConfig()
+    observation: ObservationConfig = ObservationConfig()
+    terrain: TerrainConfig = DiscArena()
+    task: TaskConfig = CentreTask()
+    termination: TerminationConfig = TerminationConfig()
+    randomization: RandomizationConfig = RandomizationConfig()
+
+    @property
+    def episode_steps(self) -> int:
+        return int(round(self.termination.episode_seconds / self.sim.control_dt))
+
+    def config_hash(self) -> str:
+        """Stable short hash of the resolved config, for checkpoints and run folders."""
+        blob = json.dumps(self.model_dump(mode="json"), sort_keys=True).encode()
+        return hashlib.sha256(blob).hexdigest()[:16]

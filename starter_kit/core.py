@@ -1,0 +1,402 @@
+"""The batched VBot navigation env: N independent MuJoCo worlds stepped by `mujoco.batch.Batch`.
+
+One class serves every env id; what differs (terrain, task, limits) comes from `EnvConfig`.
+The hot path is vectorised numpy over all worlds: PD control, observation, termination and
+reward. Python loops run only over the few worlds that reset in a step.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import mujoco.batch as mjb
+import numpy as np
+
+from starter_kit import observation as obs_mod
+from starter_kit.config import EnvConfig
+from starter_kit.rotations import quat_to_mat, world_to_body, yaw_of, yaw_quat
+from starter_kit.scene import (
+    BODY_GEOMS, FOOT_GEOMS, JOINT_NAMES, LEG_GEOMS, LEGS, build_model, default_joint_pose, torque_limits,
+)
+from starter_kit.state import RewardFn, StepState
+from starter_kit.tasks import make_task
+from starter_kit.terrain import make_arena
+
+NUM_ACTIONS = 12
+FOOT_CONTACT_NEWTONS = 1.0  # a foot with more net contact force than this is "in contact"
+
+
+@dataclass
+class EpisodeRecords:
+    """Finished episodes of one step, captured before their worlds were reset."""
+
+    env_ids: np.ndarray  # (K,)
+    length: np.ndarray  # (K,) control steps
+    returns: np.ndarray  # (K,) sum of rewards
+    term_sums: dict[str, np.ndarray]  # term → (K,) episode sum
+    event_steps: dict[str, np.ndarray]  # task event → (K,) step it first happened, -1 never
+    fell: np.ndarray
+    out_of_bounds: np.ndarray
+    timed_out: np.ndarray
+    diverged: np.ndarray
+    final_distance: np.ndarray
+    min_distance: np.ndarray
+    spawn: np.ndarray  # (K, 3) x, y, yaw
+
+    def __len__(self) -> int:
+        return len(self.env_ids)
+
+
+@dataclass
+class StepResult:
+    obs: dict[str, np.ndarray]  # group → (N, D) float32, after auto-reset
+    reward: np.ndarray  # (N,)
+    terminated: np.ndarray  # (N,) fall / out of bounds / diverged
+    truncated: np.ndarray  # (N,) time limit
+    state: StepState  # the state the reward saw (before resets)
+    reward_terms: dict[str, np.ndarray]
+    episodes: EpisodeRecords | None  # episodes that ended this step
+
+
+class VBotEnv:
+    """N worlds of one env config. `step` auto-resets finished worlds unless auto_reset=False."""
+
+    def __init__(
+        self,
+        cfg: EnvConfig,
+        num_envs: int,
+        seed: int = 0,
+        reward_fn: RewardFn | None = None,
+        auto_reset: bool = True,
+    ):
+        if num_envs < 1:
+            raise ValueError(f"num_envs must be >= 1, got {num_envs}")
+        self.cfg = cfg
+        self.num_envs = num_envs
+        self.auto_reset = auto_reset
+        if reward_fn is None:
+            from starter_kit.rewards import DefaultNavigationReward
+
+            reward_fn = DefaultNavigationReward()
+        self.reward_fn = reward_fn
+        self.progress = 0.0
+        self.dt = cfg.sim.control_dt
+        self.max_episode_steps = cfg.episode_steps
+
+        self.arena = make_arena(cfg)
+        self.model = build_model(cfg, self.arena)
+        self.task = make_task(cfg.task, num_envs)
+        self.batch = mjb.Batch(self.model, num_envs, cfg.sim.nthread)
+        self._bind()
+        self._init_constants()
+        self._init_buffers()
+        self.seed(seed)
+        self.reset()
+
+    # ---------------------------------------------------------------- set-up
+
+    def _bind(self) -> None:
+        b = self.batch
+        self.qpos, self.qvel, self.ctrl = b.bind("qpos"), b.bind("qvel"), b.bind("ctrl")
+        self.sensordata = b.bind("sensordata")
+        self.geom_xpos = b.bind("geom_xpos")
+
+    def _init_constants(self) -> None:
+        m, cfg = self.model, self.cfg
+        self.default_q = default_joint_pose(cfg)
+        self.torque_limit = torque_limits(cfg)
+        self.joint_limits = np.array([m.joint(j).range for j in JOINT_NAMES])
+        self.foot_geom_ids = np.array([m.geom(g).id for g in FOOT_GEOMS])
+
+        def adr(name: str) -> slice:
+            s = m.sensor(name)
+            return slice(int(s.adr[0]), int(s.adr[0] + s.dim[0]))
+
+        self._foot_force_adr = np.r_[tuple(adr(f"{leg}_foot_contact") for leg in LEGS)]
+        self._body_contact_adr = adr("body_contact").start
+        self._leg_contact_adr = np.array([adr(f"{g}_contact").start for g in LEG_GEOMS])
+        self.home_key = m.keyframe("home").id
+        self.base_body = m.body("base").id
+        self.base_mass0 = float(m.body_mass[self.base_body])
+        self._robot_geoms = np.array([i for i in range(m.ngeom) if m.geom_bodyid[i] != 0 and m.geom_contype[i]])
+        assert set(BODY_GEOMS) <= {m.geom(i).name for i in self._robot_geoms}
+        self.cos_tilt_limit = float(np.cos(np.deg2rad(cfg.termination.tilt_limit_deg)))
+        rz = cfg.randomization
+        self._push_every = None if rz.push_interval_s is None else max(1, round(rz.push_interval_s / self.dt))
+
+    def _init_buffers(self) -> None:
+        n = self.num_envs
+        z = lambda *s: np.zeros((n, *s))  # noqa: E731
+        self.filtered = z(NUM_ACTIONS)
+        self.prev_joint_vel = z(NUM_ACTIONS)
+        self.prev_foot_pos = z(4, 3)
+        self.feet_air_time = z(4)
+        self.prev_distance = z()
+        self.min_distance = z()
+        self.steps_since_reached = np.zeros(n, np.int64)
+        self.episode_step = np.zeros(n, np.int64)
+        self.episode_return = z()
+        self.term_sums: dict[str, np.ndarray] = {}
+        self.event_steps = {name: np.full(n, -1, np.int64) for name in self.task.event_names}
+        self.spawn_pose = z(3)
+        self.warnings_seen = np.zeros(n, np.int64)
+        self.diverged_total = 0
+        self.obs = {name: np.zeros((n, dim), np.float32) for name, dim in self.observation_dims().items()}
+
+    def seed(self, seed: int, env_ids: np.ndarray | None = None) -> None:
+        """Give each world its own generator: world i's episodes depend only on (seed, i)."""
+        ids = np.arange(self.num_envs) if env_ids is None else np.asarray(env_ids)
+        if env_ids is None:
+            self._base_seed = int(seed)
+            self.rngs = [None] * self.num_envs
+            self.batch_rng = np.random.default_rng([int(seed), 0xB47C])
+        for i in ids:
+            self.rngs[i] = np.random.default_rng([int(seed), int(i)])
+
+    def observation_dims(self) -> dict[str, int]:
+        dims = {"policy": obs_mod.POLICY_DIM}
+        if self.cfg.observation.privileged_critic:
+            dims["critic"] = obs_mod.POLICY_DIM + obs_mod.PRIVILEGED_EXTRA_DIM
+        return dims
+
+    # ---------------------------------------------------------------- reset
+
+    def reset(self) -> dict[str, np.ndarray]:
+        """Reset every world; return the observation groups."""
+        self.reset_worlds(np.arange(self.num_envs))
+        return self.obs
+
+    def reset_worlds(self, ids: np.ndarray) -> None:
+        """New episodes in worlds ids: spawn pose from each world's generator, zero memory."""
+        ids = np.asarray(ids, dtype=np.int64)
+        if ids.size == 0:
+            return
+        b = self.batch
+        b.reset(ids, keyframe=self.home_key, stage=mujoco.mjtStage.mjSTAGE_NONE)
+        spawn = np.array([self.task.spawn(self.rngs[i]) for i in ids])
+        self._randomize(ids)
+        self.qpos[ids, 0:2] = spawn[:, :2]
+        self.qpos[ids, 2] = self.arena.surface_height(spawn[:, :2]) + self.cfg.task.spawn_height
+        self.qpos[ids, 3:7] = yaw_quat(spawn[:, 2])
+        self.qpos[ids, 7:] = self.default_q
+        self.qvel[ids] = 0.0
+        self.ctrl[ids] = 0.0
+        b.forward(ids)
+        self.spawn_pose[ids] = spawn
+        self.task.reset(ids)
+        for arr in (self.filtered, self.prev_joint_vel, self.feet_air_time, self.episode_return):
+            arr[ids] = 0.0
+        self.episode_step[ids] = 0
+        self.steps_since_reached[ids] = 0
+        for sums in self.term_sums.values():
+            sums[ids] = 0.0
+        for steps in self.event_steps.values():
+            steps[ids] = -1
+        self.prev_foot_pos[ids] = self.geom_xpos[ids][:, self.foot_geom_ids]
+        self.warnings_seen[ids] = b.warning[ids, :, 1].sum(axis=1)
+        kin = self._kinematics(ids)
+        self.prev_distance[ids] = kin["distance"]
+        self.min_distance[ids] = kin["distance"]
+        self._write_obs(ids, kin, np.zeros(len(ids), bool))
+
+    def _randomize(self, ids: np.ndarray) -> None:
+        """Domain randomisation at reset (each hook off unless configured)."""
+        rz, b = self.cfg.randomization, self.batch
+        if rz.friction is not None:
+            fr = b.expand("geom_friction")
+            mu = np.array([self.rngs[i].uniform(rz.friction.low, rz.friction.high) for i in ids])
+            fr[np.ix_(ids, self._robot_geoms, [0])] = mu[:, None, None]
+        if rz.added_base_mass is not None:
+            mass = b.expand("body_mass")
+            dm = np.array([self.rngs[i].uniform(rz.added_base_mass.low, rz.added_base_mass.high) for i in ids])
+            mass[ids, self.base_body] = self.base_mass0 + dm
+            b.set_const(ids)
+
+    # ---------------------------------------------------------------- step
+
+    def step(self, actions: np.ndarray) -> StepResult:
+        actions = self._check_actions(actions)
+        c = self.cfg.control
+        prev_filtered = self.filtered.copy()
+        self.filtered = c.action_filter_new * actions + (1.0 - c.action_filter_new) * self.filtered
+        target_q = self.default_q + c.action_scale * self.filtered
+        torques = self._physics(target_q)
+        self.episode_step += 1
+        diverged = self._diverged()
+        state = self._state(actions, prev_filtered, torques, diverged)
+        reward, terms = self.reward_fn(state)
+        if diverged.any():  # a blown-up world's numbers must not reach the learner
+            reward = np.where(diverged, 0.0, reward)
+            terms = {k: np.where(diverged, 0.0, v) for k, v in terms.items()}
+        self._accumulate(state, reward, terms)
+        done = state.terminated | state.timed_out
+        episodes = self._capture_episodes(np.flatnonzero(done), state) if done.any() else None
+        self._write_obs(slice(None), self._last_kin, state.stop_ready)
+        if self.auto_reset and done.any():
+            self.reset_worlds(np.flatnonzero(done))
+        self._maybe_push()
+        return StepResult(
+            obs=self.obs, reward=reward, terminated=state.terminated, truncated=state.timed_out & ~state.terminated,
+            state=state, reward_terms=terms, episodes=episodes,
+        )
+
+    def _check_actions(self, actions: np.ndarray) -> np.ndarray:
+        a = np.asarray(actions, dtype=float)
+        if a.shape != (self.num_envs, NUM_ACTIONS):
+            raise ValueError(f"actions must have shape ({self.num_envs}, {NUM_ACTIONS}), got {a.shape}")
+        finite = np.isfinite(a)
+        if not finite.all():
+            bad = np.flatnonzero(~finite.all(axis=1))
+            raise ValueError(f"actions contain NaN/inf in worlds {bad[:10].tolist()} (of {len(bad)})")
+        return np.clip(a, -1.0, 1.0)
+
+    def _pd(self, target_q: np.ndarray) -> np.ndarray:
+        c = self.cfg.control
+        tau = c.kp * (target_q - self.qpos[:, 7:]) - c.kv * self.qvel[:, 6:]
+        np.clip(tau, -self.torque_limit, self.torque_limit, out=tau)
+        self.ctrl[:] = tau
+        return tau
+
+    def _physics(self, target_q: np.ndarray) -> np.ndarray:
+        """Apply the control law and advance one control period; failed worlds are flagged."""
+        sim = self.cfg.sim
+        self._sim_failed = np.zeros(self.num_envs, bool)
+        calls = (1, sim.substeps) if not sim.pd_every_substep else (sim.substeps, 1)
+        for _ in range(calls[0]):
+            tau = self._pd(target_q)
+            try:
+                self.batch.step(nstep=calls[1])
+            except mjb.SimulationError as err:  # those worlds kept their old state: reset them
+                self._sim_failed[err.ids] = True
+        return tau
+
+    def _diverged(self) -> np.ndarray:
+        """Worlds whose physics blew up: MuJoCo errors or warnings, non-finite or absurd state."""
+        limit = self.cfg.termination.divergence_speed
+        bad = ~(np.abs(self.qvel).max(axis=1) <= limit) | ~np.isfinite(self.qpos[:, :3]).all(axis=1)
+        warnings = self.batch.warning[:, :, 1].sum(axis=1)
+        bad |= warnings > self.warnings_seen  # e.g. bad qacc: MuJoCo silently reset that world
+        self.warnings_seen = warnings
+        bad |= self._sim_failed
+        if bad.any():
+            self.diverged_total += int(bad.sum())
+            self.qpos[bad] = np.nan_to_num(self.qpos[bad])  # keep the batch's numbers finite
+            self.qvel[bad] = 0.0
+        return bad
+
+    def _kinematics(self, ids) -> dict[str, np.ndarray]:
+        """Base kinematics and navigation quantities for the worlds ids (slice or index array)."""
+        qpos, qvel = np.array(self.qpos[ids]), np.array(self.qvel[ids])  # copies: resets rewrite the rows
+        rot = quat_to_mat(qpos[:, 3:7])
+        lin_w = qvel[:, 0:3]
+        ang_b = qvel[:, 3:6]  # free-joint angular velocity is in the body frame
+        nav = obs_mod.navigation(qpos[:, :2], yaw_of(rot), self.task.target()[ids], self.cfg.observation)
+        kin = dict(
+            rot=rot, qpos=qpos, qvel=qvel, lin_vel_body=world_to_body(rot, lin_w), ang_vel_body=ang_b,
+            gravity=-rot[:, 2, :], yaw_rate=(rot @ ang_b[:, :, None])[:, 2, 0], **nav,
+        )
+        return kin
+
+    def _state(self, actions, prev_filtered, torques, diverged) -> StepState:
+        kin = self._kinematics(slice(None))
+        self._last_kin = kin
+        cfg, sd, qpos, qvel = self.cfg, self.sensordata, kin["qpos"], kin["qvel"]
+        joint_vel = qvel[:, 6:]
+        foot_pos = self.geom_xpos[:, self.foot_geom_ids]
+        foot_force = -sd[:, self._foot_force_adr].reshape(-1, 4, 3)  # sensor gives the foot's push
+        contact = np.einsum("nfi,nfi->nf", foot_force, foot_force) > FOOT_CONTACT_NEWTONS**2
+        first_contact = contact & (self.feet_air_time > 0)
+        self.feet_air_time += self.dt
+        air_time = self.feet_air_time.copy()  # at a touchdown: the swing that just ended
+        self.feet_air_time[contact] = 0.0
+        foot_vel = (foot_pos - self.prev_foot_pos) / self.dt
+        self.prev_foot_pos = foot_pos
+        ground = self.arena.surface_height(qpos[:, :2])
+        foot_ground = self.arena.surface_height(foot_pos[:, :, :2].reshape(-1, 2)).reshape(-1, 4)
+        body_contact = sd[:, self._body_contact_adr] > 0
+        base_height = qpos[:, 2] - ground
+        term = cfg.termination
+        upright = -kin["gravity"][:, 2]
+        fell = (upright < self.cos_tilt_limit) | (base_height < term.min_base_height)
+        if term.body_contact_is_fall:
+            fell |= body_contact
+        fell &= ~diverged
+        oob = self.arena.out_of_bounds(qpos[:, :3]) & ~diverged & ~fell
+        timed_out = self.episode_step >= self.max_episode_steps
+        reached = kin["reached"]
+        self.steps_since_reached = np.where(reached, self.steps_since_reached + 1, 0)
+        stop_ready = reached & (np.abs(kin["yaw_rate"]) < cfg.observation.stop_yaw_rate)
+        events = self.task.update(qpos[:, :2])
+        for name, first in events.items():
+            self.event_steps[name][first] = self.episode_step[first]
+        joint_acc = (joint_vel - self.prev_joint_vel) / self.dt
+        self.prev_joint_vel = joint_vel.copy()
+        state = StepState(
+            dt=self.dt, episode_step=self.episode_step.copy(), progress=self.progress,
+            base_pos=qpos[:, :3], base_quat=qpos[:, 3:7], base_height=base_height, yaw=kin["yaw"],
+            lin_vel_world=qvel[:, :3], lin_vel_body=kin["lin_vel_body"], ang_vel_body=kin["ang_vel_body"],
+            yaw_rate=kin["yaw_rate"], projected_gravity=kin["gravity"],
+            joint_pos=qpos[:, 7:], joint_vel=joint_vel, joint_acc=joint_acc, default_joint_pos=self.default_q,
+            joint_limits=self.joint_limits, torques=torques, torque_limits=self.torque_limit,
+            action=actions, filtered_action=self.filtered.copy(), prev_filtered_action=prev_filtered,
+            foot_pos=foot_pos, foot_vel=foot_vel, foot_height=foot_pos[:, :, 2] - foot_ground,
+            foot_force=foot_force, foot_contact=contact, feet_air_time=air_time, feet_first_contact=first_contact,
+            body_contact=body_contact, leg_contact=sd[:, self._leg_contact_adr] > 0,
+            command=kin["command"], target=self.task.target().copy(), target_error=kin["target_error"],
+            distance=kin["distance"], prev_distance=self.prev_distance.copy(), min_distance=self.min_distance.copy(),
+            heading_error=kin["heading_error"], reached=reached, stop_ready=stop_ready,
+            steps_since_reached=self.steps_since_reached.copy(), task_events=events,
+            fell=fell, out_of_bounds=oob, diverged=diverged, timed_out=timed_out,
+        )
+        self.prev_distance = kin["distance"].copy()
+        np.minimum(self.min_distance, kin["distance"], out=self.min_distance)
+        return state
+
+    def _accumulate(self, state: StepState, reward: np.ndarray, terms: dict[str, np.ndarray]) -> None:
+        self.episode_return += reward
+        for name, value in terms.items():
+            sums = self.term_sums.get(name)
+            if sums is None:
+                sums = self.term_sums[name] = np.zeros(self.num_envs)
+            sums += value
+
+    def _capture_episodes(self, ids: np.ndarray, state: StepState) -> EpisodeRecords:
+        return EpisodeRecords(
+            env_ids=ids, length=self.episode_step[ids].copy(), returns=self.episode_return[ids].copy(),
+            term_sums={k: v[ids].copy() for k, v in self.term_sums.items()},
+            event_steps={k: v[ids].copy() for k, v in self.event_steps.items()},
+            fell=state.fell[ids], out_of_bounds=state.out_of_bounds[ids],
+            timed_out=state.timed_out[ids] & ~state.terminated[ids], diverged=state.diverged[ids],
+            final_distance=state.distance[ids], min_distance=self.min_distance[ids].copy(),
+            spawn=self.spawn_pose[ids].copy(),
+        )
+
+    def _write_obs(self, ids, kin: dict[str, np.ndarray], stop_ready: np.ndarray) -> None:
+        policy = obs_mod.policy_obs(kin, self.default_q, self.filtered[ids], stop_ready, self.cfg.observation)
+        self.obs["policy"][ids] = policy
+        if "critic" in self.obs:
+            extra = obs_mod.privileged_extra(kin, self.arena)
+            self.obs["critic"][ids] = np.concatenate([policy, extra], axis=1)
+
+    def _maybe_push(self) -> None:
+        """Random horizontal velocity kicks every push interval (off by default)."""
+        if self._push_every is None:
+            return
+        due = np.flatnonzero(self.episode_step % self._push_every == self._push_every - 1)
+        if due.size:
+            v = self.cfg.randomization.push_velocity
+            self.qvel[due, 0:2] += self.batch_rng.uniform(-v, v, (due.size, 2))
+
+    # ---------------------------------------------------------------- helpers
+
+    def set_progress(self, fraction: float) -> None:
+        """Training progress in [0, 1], passed to rewards through StepState (phased weights)."""
+        self.progress = float(np.clip(fraction, 0.0, 1.0))
+
+    def world(self, i: int) -> tuple[mujoco.MjModel, mujoco.MjData]:
+        """A forwarded copy of world i, to render or inspect."""
+        model = self.batch.get_model(i)
+        data = self.batch.get_data(i)
+        mujoco.mj_forward(model, data)
+        return model, data

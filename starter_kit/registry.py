@@ -1,0 +1,85 @@
+"""Env ids → configs. An env id names an `EnvConfig`; `make_env` builds the batched env.
+
+Course sections (a later issue) register here as new configs and terrains over the same
+`VBotEnv` core; nothing is copied per env.
+"""
+
+from __future__ import annotations
+
+from typing import Any, Callable
+
+from pydantic import ValidationError
+
+from starter_kit.config import EnvConfig
+from starter_kit.core import VBotEnv
+from starter_kit.state import RewardFn
+
+_REGISTRY: dict[str, Callable[[], EnvConfig]] = {}
+
+
+def register(env_id: str, factory: Callable[[], EnvConfig]) -> None:
+    if env_id in _REGISTRY:
+        raise ValueError(f"env id {env_id!r} is already registered")
+    _REGISTRY[env_id] = factory
+
+
+def known_env_ids() -> list[str]:
+    return sorted(_REGISTRY)
+
+
+class UnknownEnvError(KeyError):
+    def __str__(self) -> str:  # KeyError would quote the whole message
+        return str(self.args[0])
+
+
+class EnvConfigError(ValueError):
+    """A config override that does not fit the schema; the message names the key."""
+
+
+def _merge(base: dict, overrides: dict, path: str = "") -> dict:
+    out = dict(base)
+    for key, value in overrides.items():
+        if isinstance(value, dict) and isinstance(base.get(key), dict):
+            out[key] = _merge(base[key], value, f"{path}{key}.")
+        else:
+            out[key] = value
+    return out
+
+
+def _key_path(data: dict, loc: tuple) -> list[str]:
+    """The user's key path of a pydantic error location, without union-tag steps."""
+    path, node = [], data
+    for step in loc:
+        if isinstance(node, dict) and step not in node and isinstance(step, str) and step != loc[-1]:
+            continue  # a discriminated-union tag (e.g. 'centre'), not a key the user wrote
+        path.append(str(step))
+        node = node.get(step) if isinstance(node, dict) else None
+    return path
+
+
+def env_config(env_id: str, **overrides: Any) -> EnvConfig:
+    """The registered config of env_id with nested overrides applied (e.g. task={"spawn_radius": ...})."""
+    if env_id not in _REGISTRY:
+        raise UnknownEnvError(f"unknown env id {env_id!r}; known: {', '.join(known_env_ids())}")
+    base = _REGISTRY[env_id]().model_dump()
+    merged = _merge(base, overrides)
+    try:
+        return EnvConfig.model_validate(merged)
+    except ValidationError as err:
+        first = err.errors()[0]
+        where = ".".join(_key_path(merged, first["loc"]))
+        raise EnvConfigError(
+            f"{env_id}: bad config key {where!r}: {first['msg']} (got {first.get('input')!r})"
+        ) from None
+
+
+def make_env(
+    env_id: str, num_envs: int = 1, seed: int = 0, reward_fn: RewardFn | None = None,
+    auto_reset: bool = True, config: EnvConfig | None = None, **overrides: Any,
+) -> VBotEnv:
+    """Build the batched env for env_id (or for an explicit, already resolved config)."""
+    cfg = config if config is not None else env_config(env_id, **overrides)
+    return VBotEnv(cfg, num_envs=num_envs, seed=seed, reward_fn=reward_fn, auto_reset=auto_reset)
+
+
+register("vbot_navigation_section001", lambda: EnvConfig(env_id="vbot_navigation_section001"))

@@ -1,0 +1,120 @@
+"""Stage 1 (flat ground, `vbot_navigation_section001`), max 20 points (spec §4).
+
+Ten dogs. Each earns +1 on first reaching the inner fence and +1 on first reaching the centre.
+A fall, going out of bounds or a non-random start voids that dog's points only.
+"""
+
+from __future__ import annotations
+
+from typing import Literal, Sequence
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+EventKind = Literal["inner_fence", "centre", "fell", "out_of_bounds"]
+VOIDING: frozenset[str] = frozenset({"fell", "out_of_bounds"})
+
+
+class _Data(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class Stage1Rules(_Data):
+    dogs: int = 10
+    inner_fence_radius: float = 1.0  # *(ours)*
+    centre_radius: float = 0.3  # *(ours)*
+    inner_fence_points: int = 1
+    centre_points: int = 1
+
+    @property
+    def max_points(self) -> int:
+        return self.dogs * (self.inner_fence_points + self.centre_points)
+
+
+class Event(_Data):
+    t: float = Field(ge=0, description="seconds since the dog's start")
+    kind: EventKind
+
+
+class DogRun(_Data):
+    """One dog's log: its events (any order, repeats allowed) and whether its start was random."""
+
+    events: tuple[Event, ...] = ()
+    random_start: bool = True
+
+
+class DogScore(_Data):
+    points: int
+    inner_fence: bool
+    centre: bool
+    voided: bool
+    void_reason: str | None
+    time_to_centre: float | None  # first centre entry, s; kept even when voided (diagnostic)
+
+
+class RoundScore(_Data):
+    dogs: tuple[DogScore, ...]
+    total: int
+    max_points: int
+
+
+def score_dog(run: DogRun, rules: Stage1Rules = Stage1Rules()) -> DogScore:
+    first: dict[str, float] = {}
+    for e in sorted(run.events, key=lambda e: e.t):
+        first.setdefault(e.kind, e.t)  # entering twice scores once
+    fence, centre = "inner_fence" in first, "centre" in first
+    reasons = [k for k in ("fell", "out_of_bounds") if k in first]
+    if not run.random_start:
+        reasons.insert(0, "non_random_start")
+    voided = bool(reasons)
+    points = 0 if voided else rules.inner_fence_points * fence + rules.centre_points * centre
+    return DogScore(points=points, inner_fence=fence, centre=centre, voided=voided,
+                    void_reason=reasons[0] if reasons else None, time_to_centre=first.get("centre"))
+
+
+def score_round(runs: Sequence[DogRun], rules: Stage1Rules = Stage1Rules()) -> RoundScore:
+    """One official round: exactly `rules.dogs` dogs."""
+    if len(runs) != rules.dogs:
+        raise ValueError(f"a stage-1 round has {rules.dogs} dogs, got {len(runs)}")
+    dogs = tuple(score_dog(r, rules) for r in runs)
+    return RoundScore(dogs=dogs, total=sum(d.points for d in dogs), max_points=rules.max_points)
+
+
+def score_rounds(runs: Sequence[DogRun], rules: Stage1Rules = Stage1Rules()) -> list[RoundScore]:
+    """Consecutive rounds of `rules.dogs` dogs; a trailing partial round is dropped."""
+    n = len(runs) // rules.dogs
+    return [score_round(runs[i * rules.dogs:(i + 1) * rules.dogs], rules) for i in range(n)]
+
+
+def events_from_trajectory(
+    t: np.ndarray, xy: np.ndarray, fell: np.ndarray | None = None, out_of_bounds: np.ndarray | None = None,
+    target: tuple[float, float] = (0.0, 0.0), rules: Stage1Rules = Stage1Rules(),
+) -> tuple[Event, ...]:
+    """Events of a base trajectory (times (T,), positions (T, 2), optional per-sample flags)."""
+    dist = np.hypot(xy[:, 0] - target[0], xy[:, 1] - target[1])
+    events = []
+    for kind, mask in (("inner_fence", dist < rules.inner_fence_radius), ("centre", dist < rules.centre_radius),
+                       ("fell", fell), ("out_of_bounds", out_of_bounds)):
+        if mask is not None and np.any(mask):
+            events.append(Event(t=float(t[np.argmax(mask)]), kind=kind))
+    return tuple(events)
+
+
+def runs_from_episodes(episodes, dt: float) -> list[DogRun]:
+    """DogRuns from an env's EpisodeRecords (all env spawns are random starts).
+
+    Episodes whose physics diverged are not a dog's doing and are left out, not scored as 0.
+    """
+    runs = []
+    for k in range(len(episodes)):
+        if episodes.diverged[k]:
+            continue
+        events = [Event(t=float(episodes.event_steps[name][k]) * dt, kind=name)
+                  for name in ("inner_fence", "centre") if episodes.event_steps[name][k] >= 0]
+        end = float(episodes.length[k]) * dt
+        if episodes.fell[k]:
+            events.append(Event(t=end, kind="fell"))
+        if episodes.out_of_bounds[k]:
+            events.append(Event(t=end, kind="out_of_bounds"))
+        runs.append(DogRun(events=tuple(events)))
+    return runs

@@ -1,0 +1,213 @@
+"""The batched flat-ground env: observation, spawn, terminations, resets, seeds, bad input."""
+
+import numpy as np
+import pytest
+
+from starter_kit import env_config, make_env
+from starter_kit.config import ObservationConfig
+from starter_kit.observation import SLICES, navigation
+from starter_kit.registry import EnvConfigError, UnknownEnvError
+from starter_kit.rotations import yaw_quat
+
+from conftest import FLAT, zeros
+
+
+def teleport(env, i, xy=None, z=None, quat=None, qvel=None):
+    if xy is not None:
+        env.qpos[i, 0:2] = xy
+    if z is not None:
+        env.qpos[i, 2] = z
+    if quat is not None:
+        env.qpos[i, 3:7] = quat
+    if qvel is not None:
+        env.qvel[i] = qvel
+
+
+def test_navigation_command_by_hand():
+    cfg = ObservationConfig()
+    xy = np.array([[3.0, 0.0], [0.1, 0.1], [0.0, -0.5], [-2.0, 0.0]])
+    yaw = np.array([np.pi, 0.0, np.pi / 2 + 0.05, 0.0])
+    nav = navigation(xy, yaw, np.zeros((4, 2)), cfg)
+    # world 0: target straight ahead (bearing π, yaw π): error -3,0 → vx clipped to -1, no turn
+    np.testing.assert_allclose(nav["command"][0], [-1.0, 0.0, 0.0])
+    # world 1: within 0.3 m → reached, command all zero
+    assert nav["reached"][1] and not nav["command"][1].any()
+    # world 2: bearing +π/2, yaw π/2+0.05 → error −0.05 rad, inside the 8° dead band
+    assert nav["command"][2, 2] == 0.0 and nav["command"][2, 1] == pytest.approx(0.5)
+    # world 3: target behind (bearing 0, yaw 0... error 0) vs a left turn case
+    assert nav["heading_error"][3] == pytest.approx(0.0)
+    turn = navigation(np.array([[0.0, -3.0]]), np.array([0.0]), np.zeros((1, 2)), cfg)
+    assert turn["command"][0, 2] == pytest.approx(1.0)  # bearing +π/2, clipped to 1
+
+
+def test_observation_layout_at_spawn(flat_env):
+    obs = flat_env.obs["policy"]
+    assert obs.shape == (8, 54) and obs.dtype == np.float32
+    xy, yaw = flat_env.qpos[:, :2], flat_env.spawn_pose[:, 2]
+    np.testing.assert_allclose(obs[:, SLICES["gravity"]], np.tile([0, 0, -1], (8, 1)), atol=1e-6)
+    np.testing.assert_allclose(obs[:, SLICES["target_error"]], -xy / 5, atol=1e-6)
+    dist = np.hypot(xy[:, 0], xy[:, 1])
+    np.testing.assert_allclose(obs[:, 51], np.clip(dist / 5, 0, 1), atol=1e-6)
+    bearing = np.arctan2(-xy[:, 1], -xy[:, 0])
+    expected = (bearing - yaw + np.pi) % (2 * np.pi) - np.pi
+    np.testing.assert_allclose(obs[:, 50], expected / np.pi, atol=1e-6)
+    np.testing.assert_allclose(obs[:, SLICES["command"]][:, :2], 2 * np.clip(-xy, -1, 1), atol=1e-6)
+    assert not obs[:, 52:54].any()
+    assert not obs[:, SLICES["joint_pos"]].any() and not obs[:, SLICES["last_action"]].any()
+
+
+def test_observation_tracks_motion_and_actions(flat_env):
+    env = flat_env
+    yaw = env.spawn_pose[0, 2]
+    teleport(env, 0, qvel=np.r_[np.cos(yaw), np.sin(yaw), 0.0, 0, 0, 0.8, np.zeros(12)])
+    a = np.zeros((8, 12))
+    a[0, 0] = 1.0
+    r = env.step(a)
+    obs = r.obs["policy"][0]
+    np.testing.assert_allclose(obs[SLICES["last_action"]][0], 0.3)  # filter: 0.3 × new + 0.7 × 0
+    assert obs[0] > 1.0  # forward body velocity × 2, after one step of drag
+    assert obs[5] > 0.05  # yaw gyro × 0.25
+    r = env.step(a)
+    np.testing.assert_allclose(r.obs["policy"][0, 33], 0.3 + 0.7 * 0.3)
+
+
+def test_reached_and_stop_ready_flags(flat_env):
+    env = flat_env
+    teleport(env, 3, xy=[0.1, 0.0])
+    r = env.step(zeros(env))
+    assert r.obs["policy"][3, 52] == 1.0 and r.obs["policy"][3, 53] == 1.0
+    assert not r.obs["policy"][3, 45:48].any()
+    assert r.state.task_events["centre"][3] and r.state.task_events["inner_fence"][3]
+    r = env.step(zeros(env))
+    assert not r.state.task_events["centre"][3]  # first time only
+
+
+def test_spawn_ring_bearing_and_yaw():
+    env = make_env(FLAT, num_envs=256, seed=5)
+    r = np.hypot(env.qpos[:, 0], env.qpos[:, 1])
+    assert r.min() >= 10.0 and r.max() <= 11.5
+    bearing = np.arctan2(env.qpos[:, 1], env.qpos[:, 0])
+    assert np.histogram(bearing, bins=4, range=(-np.pi, np.pi))[0].min() > 40
+    assert np.histogram(env.spawn_pose[:, 2], bins=4, range=(-np.pi, np.pi))[0].min() > 40
+
+
+def test_per_world_seeds_are_independent_of_batch_size():
+    a = make_env(FLAT, num_envs=1, seed=11)
+    b = make_env(FLAT, num_envs=5, seed=11)
+    c = make_env(FLAT, num_envs=5, seed=12)
+    np.testing.assert_array_equal(a.spawn_pose[0], b.spawn_pose[0])
+    assert not np.allclose(b.spawn_pose, c.spawn_pose)
+    for _ in range(20):
+        ra, rb = a.step(np.full((1, 12), 0.2)), b.step(np.full((5, 12), 0.2))
+    np.testing.assert_allclose(ra.obs["policy"][0], rb.obs["policy"][0], atol=1e-5)
+
+
+def test_fall_by_tilt_and_body_contact(flat_env):
+    env = flat_env
+    roll = np.array([np.cos(np.pi / 4), np.sin(np.pi / 4), 0, 0])  # 90° roll
+    teleport(env, 1, quat=roll)
+    teleport(env, 2, z=0.05)  # body box in the ground
+    r = env.step(zeros(env))
+    assert r.terminated[1] and r.state.fell[1]
+    assert r.terminated[2] and r.state.fell[2] and r.state.body_contact[2]
+    assert not r.truncated[1:3].any()
+    assert r.episodes is not None and set(r.episodes.env_ids) == {1, 2}
+    assert r.episodes.fell.all()
+    # auto-reset: the worlds are back in the ring, upright, with a fresh episode
+    assert env.episode_step[1] == 0 and env.episode_step[2] == 0
+    assert 10.0 <= np.hypot(*env.qpos[1, :2]) <= 11.5
+    np.testing.assert_allclose(r.obs["policy"][1, 6:9], [0, 0, -1], atol=1e-6)
+
+
+def test_out_of_bounds(flat_env):
+    env = flat_env
+    teleport(env, 4, xy=[12.6, 0.0])
+    r = env.step(zeros(env))
+    assert r.terminated[4] and r.state.out_of_bounds[4] and not r.state.fell[4]
+    assert r.episodes.out_of_bounds.tolist() == [True]
+
+
+def test_time_limit_is_a_time_out_not_a_terminal():
+    env = make_env(FLAT, num_envs=3, seed=0, termination={"episode_seconds": 0.05})
+    for k in range(5):
+        r = env.step(zeros(env))
+    assert r.truncated.all() and not r.terminated.any()
+    assert r.episodes.timed_out.all() and (r.episodes.length == 5).all()
+    assert (env.episode_step == 0).all()
+
+
+def test_episode_records_sum_reward_terms(flat_env):
+    env = flat_env
+    total = np.zeros(8)
+    for _ in range(30):
+        r = env.step(zeros(env))
+        total += r.reward
+        for name, v in r.reward_terms.items():
+            assert v.shape == (8,)
+    np.testing.assert_allclose(env.episode_return, total)
+    np.testing.assert_allclose(sum(env.term_sums.values()), total)
+
+
+def test_injected_reward_function_sees_the_state():
+    seen = {}
+
+    def reward(state):
+        seen["n"] = state.num_envs
+        seen["dist"] = state.distance.copy()
+        return state.distance * 0 + 1.5, {"constant": np.full(state.num_envs, 1.5)}
+
+    env = make_env(FLAT, num_envs=2, seed=0, reward_fn=reward)
+    r = env.step(zeros(env))
+    assert seen["n"] == 2 and np.all(seen["dist"] > 9)
+    np.testing.assert_allclose(r.reward, 1.5)
+    assert list(r.reward_terms) == ["constant"]
+
+
+def test_diverged_world_is_reset_and_counted(flat_env):
+    env = flat_env
+    before = env.qpos[[0, 2]].copy()
+    env.qvel[5, 0] = np.nan
+    r = env.step(zeros(env))
+    assert r.state.diverged[5] and r.terminated[5] and env.diverged_total == 1
+    assert r.reward[5] == 0.0 and np.isfinite(r.obs["policy"]).all()
+    assert r.episodes.diverged.tolist() == [True]
+    assert np.isfinite(env.qpos).all() and np.abs(env.qpos[[0, 2]] - before).max() < 0.05  # others unharmed
+
+
+def test_bad_input_messages():
+    with pytest.raises(UnknownEnvError, match="known: .*vbot_navigation_section001"):
+        make_env("vbot_navigation_sectoin001")
+    with pytest.raises(EnvConfigError, match="task.spawn_radiuss"):
+        env_config(FLAT, task={"spawn_radiuss": (1, 2)})
+    with pytest.raises(EnvConfigError, match="termination.episode_seconds"):
+        env_config(FLAT, termination={"episode_seconds": -1})
+    env = make_env(FLAT, num_envs=2)
+    with pytest.raises(ValueError, match=r"shape \(2, 12\), got \(12,\)"):
+        env.step(np.zeros(12))
+    bad = np.zeros((2, 12))
+    bad[1, 3] = np.nan
+    with pytest.raises(ValueError, match=r"NaN/inf in worlds \[1\]"):
+        env.step(bad)
+
+
+def test_config_is_frozen_and_hashable():
+    cfg = env_config(FLAT)
+    with pytest.raises(Exception):
+        cfg.sim.substeps = 4
+    assert cfg.config_hash() == env_config(FLAT).config_hash()
+    assert cfg.config_hash() != env_config(FLAT, sim={"substeps": 4}).config_hash()
+
+
+def test_domain_randomisation_hooks():
+    env = make_env(FLAT, num_envs=4, seed=0, randomization={
+        "friction": {"low": 0.5, "high": 0.6}, "added_base_mass": {"low": 1.0, "high": 2.0},
+        "push_interval_s": 0.02, "push_velocity": 1.0})
+    mass = env.batch.expanded("body_mass")[:, env.base_body]
+    assert ((mass >= env.base_mass0 + 1.0) & (mass <= env.base_mass0 + 2.0)).all() and np.ptp(mass) > 0
+    fr = env.batch.expanded("geom_friction")[:, env._robot_geoms, 0]
+    assert ((fr >= 0.5) & (fr <= 0.6)).all()
+    assert not env.qvel[:, :2].any()
+    env.step(zeros(env))  # step 1 of every 2: the push lands at its end (robot still airborne)
+    assert np.abs(env.qvel[:, :2]).max() > 0.1
+    default = make_env(FLAT, num_envs=2)
+    assert default.batch.expanded("body_mass") is None and default._push_every is None
