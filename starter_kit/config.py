@@ -35,10 +35,10 @@ class SimConfig(Frozen):
     """Physics stepping. Control runs at 1 / control_dt; physics at control_dt / substeps."""
 
     control_dt: float = Field(0.01, gt=0)
-    # Measured with `python -m starter_kit.bench timestep` (docs/benchmarks.md): a single
-    # 0.01 s step keeps the standing robot at 0.27 m with the same settling as finer steps,
-    # but random-action stress puts feet through the ground at 10 ms, while 2 × 5 ms keeps
-    # penetration under 2 mm for half the price of 4 × 2.5 ms. Hence 2 substeps.
+    # Chosen by measurement (`automl bench timestep`, docs/benchmarks.md): every step size
+    # stands the robot at the same 0.260 m, but under full-range random actions one 10 ms
+    # step lets feet sink 9 mm (p99, 18 mm max) into the ground; 2 × 5 ms halves that
+    # (4 mm / 7.5 mm) for 1.5× the cost, and 4 × 2.5 ms buys only 1 mm more for 2.4×.
     substeps: int = Field(2, ge=1, le=16)
     # Recompute the PD torque at every physics substep (C-side hold otherwise). The official
     # simulator computes it once per 0.01 s step, so the default holds it for the whole step.

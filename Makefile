@@ -1,0 +1,24 @@
+# Set-up and the two jobs. Each target creates the virtual environment on first use.
+# torch comes first, pinned to the local CPU wheel: an unpinned torch would pull a multi-GB CUDA build.
+PY ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+
+.PHONY: install test main slow
+
+$(BIN)/automl: pyproject.toml
+	$(PY) -m venv $(VENV)
+	$(BIN)/pip install -q torch==2.13.0
+	$(BIN)/pip install -q -e ".[test]"
+	touch $(BIN)/automl
+
+install: $(BIN)/automl
+
+test: install
+	MUJOCO_GL=egl $(BIN)/pytest -q
+
+slow: install
+	MUJOCO_GL=egl $(BIN)/pytest -q -m slow
+
+main: install
+	MUJOCO_GL=egl $(BIN)/automl bench env

@@ -1,0 +1,137 @@
+"""The `automl` command line (the one module that imports typer)."""
+
+from __future__ import annotations
+
+import functools
+import sys
+from pathlib import Path
+from typing import Callable, Optional
+
+import typer
+from rich.console import Console
+from rich.table import Table
+
+import starter_kit  # noqa: F401  (sets MUJOCO_GL before mujoco loads, registers env ids)
+
+app = typer.Typer(help="MotrixArena S1: simulate, train, evaluate and run AutoML campaigns.", no_args_is_help=True)
+env_app = typer.Typer(help="Inspect and render the simulated competition.", no_args_is_help=True)
+bench_app = typer.Typer(help="Benchmarks, measured side by side in one run.", no_args_is_help=True)
+app.add_typer(env_app, name="env")
+app.add_typer(bench_app, name="bench")
+console = Console(width=None if sys.stdout.isatty() else 140)
+
+
+class UserError(Exception):
+    """Bad input from the user: printed as one line, exit code 2."""
+
+
+def user_errors(fn: Callable) -> Callable:
+    """Turn known bad-input errors into a one-line message and exit code 2."""
+    from starter_kit.registry import EnvConfigError, UnknownEnvError
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except (UserError, UnknownEnvError, EnvConfigError, FileNotFoundError) as err:
+            typer.echo(f"error: {err}", err=True)
+            raise typer.Exit(2)
+
+    return wrapper
+
+
+def _policy(name: str, num_envs: int, seed: int):
+    import numpy as np
+
+    if name == "zero":
+        return lambda obs: np.zeros((num_envs, 12))
+    if name == "random":
+        rng = np.random.default_rng(seed)
+        return lambda obs: rng.uniform(-1, 1, (num_envs, 12))
+    raise UserError(f"unknown policy {name!r}; known: zero, random")
+
+
+@env_app.command("list")
+def env_list() -> None:
+    """The registered env ids."""
+    for env_id in starter_kit.known_env_ids():
+        typer.echo(env_id)
+
+
+@env_app.command("render")
+@user_errors
+def env_render(
+    env: str = typer.Option("vbot_navigation_section001", help="env id"),
+    policy: str = typer.Option("zero", help="zero | random"),
+    seconds: float = typer.Option(10.0, min=0.1),
+    seed: int = 0,
+    out: Path = typer.Option(Path("runs/videos/episode.mp4"), help="MP4 to write"),
+) -> None:
+    """Render one episode to an MP4 with a camera following the robot."""
+    from starter_kit.render import record_episode
+
+    sim = starter_kit.make_env(env, num_envs=1, seed=seed)
+    summary = record_episode(sim, _policy(policy, 1, seed), out, seconds=seconds)
+    typer.echo(f"wrote {summary['path']} ({summary['frames']} frames); events: {summary['events']}")
+
+
+@env_app.command("topdown")
+@user_errors
+def env_topdown(
+    env: str = typer.Option("vbot_navigation_section001", help="env id"),
+    out: Path = typer.Option(Path("runs/arena.png")),
+    size: int = typer.Option(900, min=64, max=1080),
+) -> None:
+    """A top-down PNG of the arena with a robot at its spawn."""
+    from starter_kit.render import top_down_png
+
+    sim = starter_kit.make_env(env, num_envs=1, seed=0)
+    typer.echo(f"wrote {top_down_png(sim, out, width=size, height=size)}")
+
+
+@bench_app.command("env")
+@user_errors
+def bench_env(
+    env: str = typer.Option("vbot_navigation_section001", help="env id"),
+    sizes: str = typer.Option("64,256,1024", help="comma-separated numbers of worlds"),
+    steps: int = typer.Option(200, min=10),
+) -> None:
+    """Full env step vs raw Batch.step physics on the same states, per number of worlds."""
+    from starter_kit.bench import env_throughput
+
+    try:
+        ns = [int(s) for s in sizes.split(",")]
+    except ValueError:
+        raise UserError(f"--sizes must be comma-separated integers, got {sizes!r}") from None
+    table = Table(title=f"{env}: control steps/s (random actions ±0.3), {steps} steps")
+    for col in ("worlds", "full env step", "raw physics", "ratio"):
+        table.add_column(col, justify="right")
+    for n in ns:
+        row = env_throughput(env, n, steps=steps)
+        table.add_row(str(n), f"{row.env_steps_per_s:,.0f}", f"{row.physics_steps_per_s:,.0f}", f"{row.ratio:.0%}")
+        console.print(f"N={n}: env {row.env_steps_per_s:,.0f}/s, physics {row.physics_steps_per_s:,.0f}/s")
+    console.print(table)
+
+
+@bench_app.command("timestep")
+def bench_timestep(steps: int = typer.Option(600, min=50)) -> None:
+    """What each physics step size costs and buys (the SimConfig.substeps choice)."""
+    from starter_kit.bench import timestep_study
+
+    table = Table(title="physics step study (control at 100 Hz)")
+    for col in ("substeps", "physics dt", "PD every substep", "stand height m", "foot pen. p99 mm",
+                "foot pen. max mm", "max |q̇| rad/s", "control steps/s"):
+        table.add_column(col, justify="right")
+    for r in timestep_study(steps=steps):
+        table.add_row(str(r.substeps), f"{r.physics_dt:.4f}", str(r.pd_every_substep), f"{r.stand_height:.4f}",
+                      f"{r.penetration_p99_mm:.1f}", f"{r.penetration_max_mm:.1f}", f"{r.max_joint_speed:.1f}",
+                      f"{r.steps_per_s:,.0f}")
+    console.print(table)
+
+
+def main() -> None:  # pragma: no cover - console entry
+    app()
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(app())
