@@ -132,6 +132,7 @@ class VBotEnv:
         self.prev_joint_vel = z(NUM_ACTIONS)
         self.prev_foot_pos = z(4, 3)
         self.feet_air_time = z(4)
+        self.prev_contact = np.ones((n, 4), bool)
         self.prev_distance = z()
         self.min_distance = z()
         self.steps_since_reached = np.zeros(n, np.int64)
@@ -187,6 +188,7 @@ class VBotEnv:
         self.task.reset(ids)
         for arr in (self.filtered, self.prev_joint_vel, self.feet_air_time, self.episode_return):
             arr[ids] = 0.0
+        self.prev_contact[ids] = True
         self.episode_step[ids] = 0
         self.steps_since_reached[ids] = 0
         for sums in self.term_sums.values():
@@ -306,10 +308,13 @@ class VBotEnv:
         foot_pos = self.geom_xpos[:, self.foot_geom_ids]
         foot_force = -sd[:, self._foot_force_adr].reshape(-1, 4, 3)  # sensor gives the foot's push
         contact = np.einsum("nfi,nfi->nf", foot_force, foot_force) > FOOT_CONTACT_NEWTONS**2
-        first_contact = contact & (self.feet_air_time > 0)
+        # a one-step loss of contact is chatter, not a swing: filter over two steps (as legged_gym)
+        contact_filt = contact | self.prev_contact
+        self.prev_contact = contact
+        first_contact = contact_filt & (self.feet_air_time > 0)
         self.feet_air_time += self.dt
         air_time = self.feet_air_time.copy()  # at a touchdown: the swing that just ended
-        self.feet_air_time[contact] = 0.0
+        self.feet_air_time[contact_filt] = 0.0
         foot_vel = (foot_pos - self.prev_foot_pos) / self.dt
         self.prev_foot_pos = foot_pos
         ground = self.arena.surface_height(qpos[:, :2])

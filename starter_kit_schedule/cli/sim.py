@@ -1,43 +1,19 @@
-"""The `automl` command line (the one module that imports typer)."""
+"""`automl env ...` and `automl bench ...`: inspect, render and benchmark the simulation."""
 
 from __future__ import annotations
 
-import functools
-import sys
 from pathlib import Path
-from typing import Callable, Optional
 
 import typer
-from rich.console import Console
 from rich.table import Table
 
-import starter_kit  # noqa: F401  (sets MUJOCO_GL before mujoco loads, registers env ids)
+import starter_kit
+from starter_kit_schedule.cli.common import UserError, app, console, user_errors
 
-app = typer.Typer(help="MotrixArena S1: simulate, train, evaluate and run AutoML campaigns.", no_args_is_help=True)
 env_app = typer.Typer(help="Inspect and render the simulated competition.", no_args_is_help=True)
 bench_app = typer.Typer(help="Benchmarks, measured side by side in one run.", no_args_is_help=True)
 app.add_typer(env_app, name="env")
 app.add_typer(bench_app, name="bench")
-console = Console(width=None if sys.stdout.isatty() else 140)
-
-
-class UserError(Exception):
-    """Bad input from the user: printed as one line, exit code 2."""
-
-
-def user_errors(fn: Callable) -> Callable:
-    """Turn known bad-input errors into a one-line message and exit code 2."""
-    from starter_kit.registry import EnvConfigError, UnknownEnvError
-
-    @functools.wraps(fn)
-    def wrapper(*args, **kwargs):
-        try:
-            return fn(*args, **kwargs)
-        except (UserError, UnknownEnvError, EnvConfigError, FileNotFoundError) as err:
-            typer.echo(f"error: {err}", err=True)
-            raise typer.Exit(2)
-
-    return wrapper
 
 
 def _policy(name: str, num_envs: int, seed: int):
@@ -127,11 +103,3 @@ def bench_timestep(steps: int = typer.Option(600, min=50)) -> None:
                       f"{r.penetration_p99_mm:.1f}", f"{r.penetration_max_mm:.1f}", f"{r.max_joint_speed:.1f}",
                       f"{r.steps_per_s:,.0f}")
     console.print(table)
-
-
-def main() -> None:  # pragma: no cover - console entry
-    app()
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(app())

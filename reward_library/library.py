@@ -1,0 +1,74 @@
+"""The archive of reward variants: YAML files under reward_library/variants/<family>/<name>.yaml.
+
+A released variant is write-once: its file records the hash of its reward-defining content,
+and loading refuses a file whose content no longer matches (make a new variant instead).
+Status (candidate / champion / rejected) and notes may change; they are outside the hash.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import yaml
+
+from reward_library.config import RewardConfig, RewardConfigError, parse_reward_config
+
+VARIANTS_DIR = Path(__file__).parent / "variants"
+
+
+class VariantNotFound(RewardConfigError):
+    pass
+
+
+def variant_files(root: Path = VARIANTS_DIR) -> dict[str, Path]:
+    files: dict[str, Path] = {}
+    for path in sorted(root.rglob("*.yaml")):
+        if path.stem in files:
+            raise RewardConfigError(f"{path}: duplicate variant name {path.stem!r} (also {files[path.stem]})")
+        files[path.stem] = path
+    return files
+
+
+def read_variant_file(path: Path) -> RewardConfig:
+    """Parse and check one variant file: YAML, schema, name = file stem, recorded hash."""
+    try:
+        data = yaml.safe_load(path.read_text())
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f" line {mark.line + 1}" if mark else ""
+        raise RewardConfigError(f"{path}:{where}: malformed YAML ({getattr(err, 'problem', err)})") from None
+    if not isinstance(data, dict):
+        raise RewardConfigError(f"{path}: expected a mapping of reward config keys, got {type(data).__name__}")
+    cfg = parse_reward_config(data, source=str(path))
+    if cfg.name != path.stem:
+        raise RewardConfigError(f"{path}: key 'name' is {cfg.name!r} but the file is named {path.stem!r}")
+    if cfg.content_hash is not None and cfg.content_hash != cfg.compute_hash():
+        raise RewardConfigError(
+            f"{path}: content changed since release (recorded hash {cfg.content_hash}, now {cfg.compute_hash()}); "
+            "released variants are write-once: make a new variant with `automl reward new`")
+    return cfg
+
+
+def load_variant(name: str, root: Path = VARIANTS_DIR) -> RewardConfig:
+    files = variant_files(root)
+    if name not in files:
+        raise VariantNotFound(f"unknown reward variant {name!r}; known: {', '.join(sorted(files)) or '(none)'}")
+    return read_variant_file(files[name])
+
+
+def load_all(root: Path = VARIANTS_DIR) -> dict[str, RewardConfig]:
+    return {name: read_variant_file(path) for name, path in variant_files(root).items()}
+
+
+def lineage(name: str, root: Path = VARIANTS_DIR) -> list[RewardConfig]:
+    """The variant and its ancestors, newest first."""
+    chain, seen = [], set()
+    current: str | None = name
+    while current is not None:
+        if current in seen:
+            raise RewardConfigError(f"reward variant {name!r}: lineage loops at {current!r}")
+        seen.add(current)
+        cfg = load_variant(current, root)
+        chain.append(cfg)
+        current = cfg.based_on
+    return chain

@@ -1,0 +1,261 @@
+"""Reward terms: small named pure functions over the env's StepState, in one table.
+
+Each term returns a per-world value, (N,). Penalties return non-negative values and get
+negative weights in a RewardConfig. A term is either a *rate* (paid per second: its
+contribution is weight × value × dt when the config scales by dt) or an *event* (paid once
+when it happens: weight × value, never scaled by dt).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Callable, Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field
+
+from starter_kit.state import StepState
+
+
+class Params(BaseModel):
+    """Base for a term's typed parameters (frozen, unknown keys rejected)."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class NoParams(Params):
+    pass
+
+
+@dataclass(frozen=True)
+class Term:
+    name: str
+    fn: Callable[..., np.ndarray]
+    params: type[Params]
+    kind: Literal["rate", "event"]
+    group: str
+    doc: str
+
+
+TERMS: dict[str, Term] = {}
+
+
+def term(group: str, kind: Literal["rate", "event"] = "rate", params: type[Params] = NoParams):
+    """Register fn as a term named after itself."""
+
+    def register(fn):
+        TERMS[fn.__name__] = Term(fn.__name__, fn, params, kind, group, (fn.__doc__ or "").strip())
+        return fn
+
+    return register
+
+
+def _sq(v: np.ndarray) -> np.ndarray:
+    return np.einsum("n...i,n...i->n...", v, v)
+
+
+# ------------------------------------------------------------------ tracking
+
+@term("tracking")
+def progress(s: StepState) -> np.ndarray:
+    """Speed toward the target (m/s from the distance gained this step); bounded per episode."""
+    return (s.prev_distance - s.distance) / s.dt
+
+
+class ApproachParams(Params):
+    max_speed: float = Field(1.5, gt=0, description="desired speed far from the target, m/s")
+    gain: float = Field(1.0, gt=0, description="desired speed per metre of distance near the target")
+    sigma: float = Field(0.5, gt=0, description="kernel width, (m/s)²")
+
+
+@term("tracking", params=ApproachParams)
+def approach_velocity(s: StepState, max_speed: float, gain: float, sigma: float) -> np.ndarray:
+    """exp(−|v_xy − v_desired|²/σ) with v_desired toward the target; not paid once reached."""
+    direction = s.target_error / np.maximum(s.distance, 1e-6)[:, None]
+    desired = direction * np.minimum(max_speed, gain * s.distance)[:, None]
+    return np.exp(-_sq(s.lin_vel_world[:, :2] - desired) / sigma) * ~s.reached
+
+
+class KernelParams(Params):
+    sigma: float = Field(0.25, gt=0)
+
+
+@term("tracking", params=KernelParams)
+def fine_position(s: StepState, sigma: float) -> np.ndarray:
+    """exp(−d²/σ), gated behind "reached": hovering just outside the target earns nothing."""
+    return np.exp(-s.distance**2 / sigma) * s.reached
+
+
+class HeadingParams(Params):
+    sigma: float = Field(0.5, gt=0, description="rad²")
+    min_distance: float = Field(0.5, ge=0, description="not paid closer than this (heading is ill-defined)")
+
+
+@term("tracking", params=HeadingParams)
+def heading(s: StepState, sigma: float, min_distance: float) -> np.ndarray:
+    """exp(−heading_error²/σ) while farther than min_distance from the target."""
+    return np.exp(-s.heading_error**2 / sigma) * (s.distance > min_distance)
+
+
+# ------------------------------------------------------------------ stability
+
+@term("stability")
+def orientation(s: StepState) -> np.ndarray:
+    """|gravity_xy in the body frame|²: zero when level."""
+    return _sq(s.projected_gravity[:, :2])
+
+
+@term("stability")
+def lin_vel_z(s: StepState) -> np.ndarray:
+    """Vertical base velocity squared."""
+    return s.lin_vel_world[:, 2] ** 2
+
+
+@term("stability")
+def ang_vel_xy(s: StepState) -> np.ndarray:
+    """Roll and pitch rates squared."""
+    return _sq(s.ang_vel_body[:, :2])
+
+
+class HeightParams(Params):
+    target: float = Field(0.26, gt=0, description="m above the terrain")
+
+
+@term("stability", params=HeightParams)
+def base_height(s: StepState, target: float) -> np.ndarray:
+    """(base height − target)²."""
+    return (s.base_height - target) ** 2
+
+
+# ------------------------------------------------------------------ effort
+
+@term("effort")
+def torques(s: StepState) -> np.ndarray:
+    """Σ τ²."""
+    return _sq(s.torques)
+
+
+@term("effort")
+def joint_vel(s: StepState) -> np.ndarray:
+    """Σ q̇²."""
+    return _sq(s.joint_vel)
+
+
+@term("effort")
+def joint_acc(s: StepState) -> np.ndarray:
+    """Σ q̈²."""
+    return _sq(s.joint_acc)
+
+
+@term("effort")
+def action_rate(s: StepState) -> np.ndarray:
+    """Σ (filtered action − previous filtered action)²."""
+    return _sq(s.filtered_action - s.prev_filtered_action)
+
+
+# ------------------------------------------------------------------ gait
+
+class AirTimeParams(Params):
+    target: float = Field(0.25, gt=0, description="swing duration that breaks even, s")
+    max_time: float = Field(0.5, gt=0, description="longer swings earn no more")
+
+
+@term("gait", kind="event", params=AirTimeParams)
+def feet_air_time(s: StepState, target: float, max_time: float) -> np.ndarray:
+    """At each touchdown, Σ (swing time − target); only while walking (not reached)."""
+    swing = np.minimum(s.feet_air_time, max_time) - target
+    return (swing * s.feet_first_contact).sum(axis=1) * ~s.reached
+
+
+@term("gait")
+def foot_slip(s: StepState) -> np.ndarray:
+    """Σ over feet in contact of their horizontal speed squared."""
+    return (_sq(s.foot_vel[:, :, :2]) * s.foot_contact).sum(axis=1)
+
+
+class ClearanceParams(Params):
+    target: float = Field(0.06, gt=0, description="swing-foot height above the terrain, m")
+
+
+@term("gait", params=ClearanceParams)
+def foot_clearance(s: StepState, target: float) -> np.ndarray:
+    """Σ over swinging feet of (height − target)² weighted by their horizontal speed."""
+    speed = np.sqrt(_sq(s.foot_vel[:, :, :2]))
+    return ((s.foot_height - target) ** 2 * speed * ~s.foot_contact).sum(axis=1)
+
+
+# ------------------------------------------------------------------ safety
+
+@term("safety", kind="event")
+def termination(s: StepState) -> np.ndarray:
+    """1 on a fall or leaving the arena (not on a time-out)."""
+    return (s.fell | s.out_of_bounds).astype(float)
+
+
+@term("safety")
+def alive(s: StepState) -> np.ndarray:
+    """1 per second alive. Keeps living worth more than dying while penalties dominate early on."""
+    return (~s.terminated).astype(float)
+
+
+@term("safety")
+def leg_collision(s: StepState) -> np.ndarray:
+    """Number of thigh/calf boxes touching the terrain (knees and shins are not feet)."""
+    return s.leg_contact.sum(axis=1).astype(float)
+
+
+class LimitParams(Params):
+    soft_fraction: float = Field(0.9, gt=0, le=1, description="share of the range that is free")
+
+
+@term("safety", params=LimitParams)
+def joint_limits(s: StepState, soft_fraction: float) -> np.ndarray:
+    """Σ rad beyond the soft joint range (the middle soft_fraction of each range)."""
+    lo, hi = s.joint_limits[:, 0], s.joint_limits[:, 1]
+    mid, half = (lo + hi) / 2, (hi - lo) / 2 * soft_fraction
+    return (np.clip(mid - half - s.joint_pos, 0, None) + np.clip(s.joint_pos - mid - half, 0, None)).sum(axis=1)
+
+
+# ------------------------------------------------------------------ task
+
+class EventParams(Params):
+    event: str = Field("centre", description="task event name, e.g. centre, inner_fence")
+
+
+@term("task", kind="event", params=EventParams)
+def task_event(s: StepState, event: str) -> np.ndarray:
+    """1 the first time the named task event happens in an episode."""
+    hit = s.task_events.get(event)
+    return np.zeros(s.num_envs) if hit is None else hit.astype(float)
+
+
+class StillParams(Params):
+    sigma: float = Field(0.1, gt=0, description="(m/s)² + (rad/s)²")
+
+
+@term("task", params=StillParams)
+def stand_still(s: StepState, sigma: float) -> np.ndarray:
+    """At the target: exp(−(|v_xy|² + yaw rate²)/σ); zero elsewhere."""
+    return np.exp(-(_sq(s.lin_vel_world[:, :2]) + s.yaw_rate**2) / sigma) * s.reached
+
+
+@term("task")
+def pose_at_target(s: StepState) -> np.ndarray:
+    """At the target: Σ |q − default| (stand square when done)."""
+    return np.abs(s.joint_pos - s.default_joint_pos).sum(axis=1) * s.reached
+
+
+# ------------------------------------------------------------------ anti-stagnation
+
+class StagnationParams(Params):
+    min_speed: float = Field(0.2, ge=0, description="m/s toward the target below which the dog dawdles")
+
+
+@term("anti_stagnation", params=StagnationParams)
+def stagnation(s: StepState, min_speed: float) -> np.ndarray:
+    """1 while not at the target and approaching slower than min_speed."""
+    return ((s.prev_distance - s.distance) / s.dt < min_speed) * ~s.reached
+
+
+def known_terms() -> list[str]:
+    return sorted(TERMS)

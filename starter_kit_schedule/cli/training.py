@@ -1,0 +1,174 @@
+"""`automl train`, `automl eval`, `automl play`: one training run, held-out evaluation, a video."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Optional
+
+import typer
+import yaml
+from pydantic import ValidationError
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
+from rich.table import Table
+
+from starter_kit_schedule.cli.common import UserError, app, console, user_errors
+
+
+def _load_train_config(path: Path | None, overrides: dict):
+    """TrainConfig from an optional YAML file plus command-line overrides; errors name file and key."""
+    from starter_kit_schedule.trainer.config import TrainConfig
+
+    data: dict = {}
+    if path is not None:
+        if not path.is_file():
+            raise UserError(f"config file {path} does not exist")
+        try:
+            data = yaml.safe_load(path.read_text()) or {}
+        except yaml.YAMLError as err:
+            raise UserError(f"{path}: malformed YAML ({getattr(err, 'problem', err)})") from None
+        if not isinstance(data, dict):
+            raise UserError(f"{path}: expected a mapping of train config keys")
+    data.update({k: v for k, v in overrides.items() if v is not None})
+    try:
+        return TrainConfig.model_validate(data)
+    except ValidationError as err:
+        e = err.errors()[0]
+        key = ".".join(str(p) for p in e["loc"])
+        raise UserError(f"{path or 'train config'}: key {key!r}: {e['msg']} (got {e.get('input')!r})") from None
+
+
+def _progress() -> Progress:
+    return Progress(
+        TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
+        TextColumn("{task.fields[rate]}"), TextColumn("{task.fields[extra]}"), TimeElapsedColumn(),
+        TextColumn("ETA"), TimeRemainingColumn(), console=console, transient=False,
+    )
+
+
+@app.command()
+@user_errors
+def train(
+    env: Optional[str] = typer.Option(None, help="env id (default: the config's, else stage 1)"),
+    steps: Optional[int] = typer.Option(None, help="env steps to train for, all worlds together"),
+    seed: Optional[int] = typer.Option(None, help="training seed (evaluation seeds never overlap it)"),
+    num_envs: Optional[int] = typer.Option(None, help="parallel worlds"),
+    reward: Optional[str] = typer.Option(None, help="reward-library variant"),
+    config: Optional[Path] = typer.Option(None, help="YAML TrainConfig; flags override its keys"),
+    run_dir: Optional[Path] = typer.Option(None, help="default: runs/train/<env>-<reward>-s<seed>-<time>"),
+    deadline_minutes: Optional[float] = typer.Option(None, help="wall-clock budget; stops cleanly and saves"),
+    warm_start: Optional[Path] = typer.Option(None, help="checkpoint to warm-start from (actor, critic, normaliser)"),
+    lr: Optional[float] = typer.Option(None, help="learning rate of the warm start (required with --warm-start)"),
+    freeze_normalizer: bool = typer.Option(False, help="warm start: keep the observation normaliser fixed"),
+    resume: Optional[Path] = typer.Option(None, help="resume an interrupted run folder (no other flags needed)"),
+) -> None:
+    """Train a PPO policy; writes checkpoints, TensorBoard logs and the resolved config to a run folder."""
+    from starter_kit_schedule.trainer.trainer import Trainer
+
+    if resume is not None:
+        resolved = resume / "resolved_config.json"
+        if not resolved.is_file():
+            raise UserError(f"--resume {resume}: no resolved_config.json there (not a run folder)")
+        from starter_kit_schedule.trainer.config import TrainConfig
+
+        cfg = TrainConfig.model_validate(json.loads(resolved.read_text())["train"])
+        trainer = Trainer(cfg, resume=True)
+    else:
+        ws = None
+        if warm_start is not None:
+            if lr is None:
+                raise UserError("--warm-start needs --lr (the new learning rate, e.g. previous × 0.5)")
+            ws = {"checkpoint": warm_start, "learning_rate": lr, "freeze_normalizer": freeze_normalizer}
+        overrides = {"env_id": env, "total_steps": steps, "seed": seed, "num_envs": num_envs, "reward": reward,
+                     "deadline_s": None if deadline_minutes is None else deadline_minutes * 60, "warm_start": ws}
+        cfg = _load_train_config(config, overrides)
+        if run_dir is None:
+            run_dir = Path("runs/train") / f"{cfg.env_id}-{cfg.reward}-s{cfg.seed}-{time.strftime('%Y%m%d-%H%M%S')}"
+        cfg = cfg.model_copy(update={"run_dir": run_dir})
+        if (run_dir / "checkpoints" / "latest.pt").exists():
+            raise UserError(f"run folder {run_dir} already holds a run; use --resume {run_dir} or another --run-dir")
+        trainer = Trainer(cfg)
+    console.print(f"run folder: {cfg.run_dir}  (tensorboard --logdir {cfg.run_dir})")
+    with _progress() as bar:
+        task = bar.add_task("train", total=cfg.iterations, completed=trainer.iteration, rate="", extra="")
+
+        def on_progress(p):
+            extra = f"R {p.mean_reward:.1f}" if p.mean_reward is not None else ""
+            if p.success_rate is not None:
+                extra += f"  centre {p.success_rate:.0%}"
+            bar.update(task, completed=p.iteration, rate=f"{p.steps_per_s:,.0f} steps/s", extra=extra)
+
+        result = trainer.learn(on_progress)
+    console.print(f"{result.stopped}: {result.iterations} iterations, {result.env_steps:,} env steps in "
+                  f"{result.wall_s / 60:.1f} min; checkpoint {result.checkpoint}")
+    if result.stopped == "diverged":
+        console.print("[red]training diverged (NaN loss or weights); the last good checkpoint is kept[/red]")
+        raise typer.Exit(1)
+
+
+def _eval_table(r) -> Table:
+    t = Table(title=f"{r.env_id}: {r.episodes} held-out episodes (seed {r.seed}) of {r.checkpoint}")
+    t.add_column("metric")
+    t.add_column("value", justify="right")
+    pct = lambda v: f"{v:.1%}"  # noqa: E731
+    sec = lambda v: "—" if v is None else f"{v:.2f} s"  # noqa: E731
+    rows = [("reached inner fence", pct(r.reach_inner_fence_rate)), ("reached centre", pct(r.reach_centre_rate)),
+            ("fell", pct(r.fall_rate)), ("out of bounds", pct(r.out_of_bounds_rate)),
+            ("time to centre: mean", sec(r.time_to_centre_mean)), ("  median", sec(r.time_to_centre_p50)),
+            ("  90th percentile", sec(r.time_to_centre_p90)), ("  max", sec(r.time_to_centre_max)),
+            ("diverged (not scored)", str(r.diverged_episodes)), ("mean return", f"{r.mean_return:.1f}")]
+    if r.official is not None:
+        o = r.official
+        rows += [(f"official score ({o.rounds} rounds of {o.dogs_per_round} dogs)", f"mean {o.mean:.2f} / {o.max_points}"),
+                 ("  worst round", f"{o.worst} / {o.max_points}")]
+    for k, v in rows:
+        t.add_row(k, v)
+    return t
+
+
+@app.command("eval")
+@user_errors
+def eval_cmd(
+    checkpoint: Path = typer.Option(..., help="checkpoint file (.pt)"),
+    env: Optional[str] = typer.Option(None, help="env id (default: the one it was trained on)"),
+    episodes: int = typer.Option(1000, min=1),
+    seed: int = typer.Option(0, min=0, help="held-out evaluation seed"),
+    as_json: bool = typer.Option(False, "--json", help="print the evaluation as one JSON object"),
+) -> None:
+    """Evaluate a checkpoint on held-out seeds with deterministic actions."""
+    from starter_kit_schedule.trainer.evaluate import evaluate
+
+    if as_json:
+        result = evaluate(checkpoint, env, episodes=episodes, seed=seed)
+        typer.echo(result.model_dump_json())
+        return
+    with _progress() as bar:
+        task = bar.add_task("eval", total=episodes, rate="episodes", extra="")
+        result = evaluate(checkpoint, env, episodes=episodes, seed=seed,
+                          progress=lambda n: bar.update(task, completed=n))
+    console.print(_eval_table(result))
+
+
+@app.command()
+@user_errors
+def play(
+    checkpoint: Path = typer.Option(..., help="checkpoint file (.pt)"),
+    video: Path = typer.Option(Path("runs/videos/play.mp4"), help="MP4 to write"),
+    env: Optional[str] = typer.Option(None, help="env id (default: the one it was trained on)"),
+    seconds: float = typer.Option(10.0, min=0.1),
+    seed: int = typer.Option(0, min=0, help="held-out evaluation seed of the episode"),
+) -> None:
+    """Render a checkpoint's policy to an MP4 (deterministic actions, robot-following camera)."""
+    from starter_kit import make_env
+    from starter_kit.render import record_episode
+    from starter_kit_schedule.trainer.checkpoint import check_compatible
+    from starter_kit_schedule.trainer.evaluate import eval_env_seed
+    from starter_kit_schedule.trainer.trainer import load_policy
+
+    meta, policy = load_policy(checkpoint)
+    sim = make_env(env or meta.env_id, num_envs=1, seed=eval_env_seed(seed))
+    check_compatible(meta, sim.observation_dims(), 12, sim.cfg.env_id, checkpoint)
+    summary = record_episode(sim, policy, video, seconds=seconds)
+    console.print(f"wrote {summary['path']} ({summary['frames']} frames); events: {summary['events']}; "
+                  f"final distance {summary['final_distance']:.2f} m")

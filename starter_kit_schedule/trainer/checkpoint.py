@@ -1,0 +1,113 @@
+"""Checkpoints: atomic writes, metadata, safe loading, compatibility checks."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import tempfile
+import time
+from pathlib import Path
+from typing import Any
+
+import torch
+from pydantic import BaseModel, ConfigDict
+
+OBS_LAYOUT = "motrix-s1-official-54"  # the first 54 numbers follow spec §3
+
+
+class CheckpointError(Exception):
+    """A checkpoint that is missing, unreadable, or made for another env."""
+
+
+class CheckpointMeta(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    env_id: str
+    obs_layout: str
+    obs_dims: dict[str, int]
+    num_actions: int
+    config_hash: str
+    env_config_hash: str
+    reward_id: str
+    iteration: int
+    env_steps: int
+    seed: int
+    git_revision: str
+    created: float
+    actor_hidden_dims: tuple[int, ...]
+    critic_hidden_dims: tuple[int, ...]
+    activation: str
+    obs_normalization: bool
+    obs_groups: dict[str, list[str]]
+    learning_rate: float
+    train_config_json: str
+
+
+def git_revision(cwd: Path | None = None) -> str:
+    try:
+        out = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=cwd or Path(__file__).parent,
+                             capture_output=True, text=True, timeout=5)
+        rev = out.stdout.strip()
+        if rev:
+            dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"],
+                                   cwd=cwd or Path(__file__).parent, capture_output=True, text=True, timeout=5)
+            return rev + ("-dirty" if dirty.stdout.strip() else "")
+    except (OSError, subprocess.SubprocessError):
+        pass
+    return "unknown"
+
+
+def save_checkpoint(path: Path, meta: CheckpointMeta, state: dict[str, Any]) -> Path:
+    """Write state + meta to path atomically (temp file in the same folder, fsync, rename)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    payload = {"meta": meta.model_dump(mode="json"), **state}
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as f:
+            torch.save(payload, f)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def load_checkpoint(path: Path) -> tuple[CheckpointMeta, dict[str, Any]]:
+    """Read a checkpoint with torch's weights-only loader; errors name the file."""
+    path = Path(path)
+    if not path.is_file():
+        raise CheckpointError(f"checkpoint {path} does not exist")
+    try:
+        payload = torch.load(path, map_location="cpu", weights_only=True)
+    except Exception as err:  # corrupt, truncated, or not a torch file
+        raise CheckpointError(f"checkpoint {path} is unreadable ({type(err).__name__}: {str(err)[:120]})") from None
+    if not isinstance(payload, dict) or "meta" not in payload:
+        raise CheckpointError(f"checkpoint {path} has no metadata: not written by this project")
+    try:
+        meta = CheckpointMeta.model_validate(payload.pop("meta"))
+    except Exception as err:
+        raise CheckpointError(f"checkpoint {path} has invalid metadata ({str(err).splitlines()[0]})") from None
+    return meta, payload
+
+
+def check_compatible(meta: CheckpointMeta, obs_dims: dict[str, int], num_actions: int, env_id: str,
+                     source: Path | str = "checkpoint") -> None:
+    """Refuse a checkpoint whose observation layout or sizes differ from the env's."""
+    needed = {g: obs_dims.get(g) for g in {g for groups in meta.obs_groups.values() for g in groups}}
+    problems = []
+    if meta.obs_layout != OBS_LAYOUT:
+        problems.append(f"observation layout {meta.obs_layout!r} (this project uses {OBS_LAYOUT!r})")
+    for group, dim in needed.items():
+        if dim != meta.obs_dims.get(group):
+            problems.append(f"observation group {group!r} of size {meta.obs_dims.get(group)} (env {env_id} gives {dim})")
+    if meta.num_actions != num_actions:
+        problems.append(f"{meta.num_actions} actions (env {env_id} takes {num_actions})")
+    if problems:
+        raise CheckpointError(f"{source} (trained on {meta.env_id}) does not fit env {env_id}: " + "; ".join(problems))
+
+
+def now() -> float:
+    return time.time()

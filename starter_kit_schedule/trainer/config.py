@@ -1,0 +1,89 @@
+"""Training configuration: frozen pydantic models that forbid unknown keys.
+
+PPO defaults are the competition kit's (actor/critic 256-128-64, 24 steps per env, 8 epochs,
+4 mini-batches, γ 0.99, λ 0.95, LR 3e-4 with KL target 0.008, clip 0.2, value-loss coefficient 2.0,
+grad-norm clip 1.0, no entropy bonus); change one only on a measured gain.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+from pathlib import Path
+from typing import Any, Literal
+
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+MAX_TRAIN_SEED = 2**31 - 1  # evaluation seeds live above this, so they are never trained on
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class PPOConfig(_Frozen):
+    num_steps_per_env: int = Field(24, ge=1)
+    num_learning_epochs: int = Field(8, ge=1)
+    num_mini_batches: int = Field(4, ge=1)
+    gamma: float = Field(0.99, gt=0, le=1)
+    lam: float = Field(0.95, gt=0, le=1)
+    learning_rate: float = Field(3e-4, gt=0)
+    schedule: Literal["adaptive", "fixed"] = "adaptive"
+    desired_kl: float = Field(0.008, gt=0)
+    clip_param: float = Field(0.2, gt=0)
+    value_loss_coef: float = Field(2.0, ge=0)
+    entropy_coef: float = Field(0.0, ge=0)
+    max_grad_norm: float = Field(1.0, gt=0)
+    actor_hidden_dims: tuple[int, ...] = (256, 128, 64)
+    critic_hidden_dims: tuple[int, ...] = (256, 128, 64)
+    activation: str = "elu"
+    init_noise_std: float = Field(1.0, gt=0)
+    obs_normalization: bool = True
+
+
+class WarmStart(_Frozen):
+    """Start a new stage or trial from a checkpoint: actor, critic and normaliser only.
+
+    The optimizer is fresh and the learning rate is the one given. The schedule defaults to
+    "fixed": under rsl-rl's adaptive schedule a lowered LR is undone within a few updates.
+    """
+
+    checkpoint: Path
+    learning_rate: float = Field(gt=0)
+    schedule: Literal["adaptive", "fixed"] = "fixed"
+    freeze_normalizer: bool = False
+
+
+class TrainConfig(_Frozen):
+    env_id: str = "vbot_navigation_section001"
+    env_overrides: dict[str, Any] = Field(default_factory=dict, description="nested EnvConfig overrides")
+    reward: str = Field("flat_nav_v1", description="reward-library variant name")
+    num_envs: int = Field(512, ge=1)
+    total_steps: int = Field(10_000_000, ge=1, description="env steps (all worlds) to train for")
+    seed: int = Field(0, ge=0, le=MAX_TRAIN_SEED)
+    ppo: PPOConfig = PPOConfig()
+    callback_every: int = Field(10, ge=1, description="iterations between callbacks")
+    save_every: int = Field(50, ge=1, description="iterations between checkpoints")
+    deadline_s: float | None = Field(None, gt=0, description="wall-clock budget; stops cleanly and saves")
+    run_dir: Path = Path("runs/train")
+    warm_start: WarmStart | None = None
+    torch_threads: int = Field(2, ge=1)
+
+    @model_validator(mode="after")
+    def _batch_divides(self) -> "TrainConfig":
+        batch = self.num_envs * self.ppo.num_steps_per_env
+        if batch < self.ppo.num_mini_batches:
+            raise ValueError(f"num_envs × num_steps_per_env = {batch} is smaller than num_mini_batches")
+        return self
+
+    @property
+    def steps_per_iteration(self) -> int:
+        return self.num_envs * self.ppo.num_steps_per_env
+
+    @property
+    def iterations(self) -> int:
+        return max(1, -(-self.total_steps // self.steps_per_iteration))
+
+    def config_hash(self) -> str:
+        blob = json.dumps(self.model_dump(mode="json", exclude={"run_dir", "deadline_s"}), sort_keys=True)
+        return hashlib.sha256(blob.encode()).hexdigest()[:16]

@@ -1,0 +1,168 @@
+"""Held-out evaluation of a checkpoint: deterministic actions, every episode counted, metrics
+captured before auto-reset, and the official score."""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Callable
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict
+
+from reward_library.config import CompositeReward
+from reward_library.library import load_variant
+from starter_kit import make_env
+from starter_kit.core import EpisodeRecords
+from starter_kit.scoring import runs_from_episodes, score_rounds
+from starter_kit_schedule.trainer.checkpoint import check_compatible
+from starter_kit_schedule.trainer.config import MAX_TRAIN_SEED
+from starter_kit_schedule.trainer.trainer import load_policy
+
+EVAL_SEED_BASE = MAX_TRAIN_SEED + 1  # evaluation env seeds: never used by a training run
+
+
+def eval_env_seed(seed: int) -> int:
+    return EVAL_SEED_BASE + int(seed)
+
+
+class OfficialScore(BaseModel):
+    model_config = ConfigDict(frozen=True)
+
+    rounds: int
+    dogs_per_round: int
+    max_points: int
+    mean: float
+    worst: int
+    best: int
+    totals: list[int]
+
+
+class EvalResult(BaseModel):
+    """Plain data, so that the orchestrator can store it."""
+
+    model_config = ConfigDict(frozen=True)
+
+    checkpoint: str
+    env_id: str
+    trained_on: str
+    reward_id: str
+    seed: int
+    episodes: int
+    diverged_episodes: int
+    reach_inner_fence_rate: float
+    reach_centre_rate: float
+    fall_rate: float
+    out_of_bounds_rate: float
+    time_out_rate: float
+    time_to_centre_mean: float | None
+    time_to_centre_p50: float | None
+    time_to_centre_p90: float | None
+    time_to_centre_max: float | None
+    mean_return: float
+    term_sums: dict[str, float]
+    official: OfficialScore | None
+    env_steps: int
+    wall_s: float
+
+
+def _merge(records: list[EpisodeRecords]) -> EpisodeRecords:
+    cat = lambda f: np.concatenate([getattr(r, f) for r in records])  # noqa: E731
+    keys_t = records[0].term_sums.keys()
+    keys_e = records[0].event_steps.keys()
+    return EpisodeRecords(
+        env_ids=cat("env_ids"), length=cat("length"), returns=cat("returns"),
+        term_sums={k: np.concatenate([r.term_sums[k] for r in records]) for k in keys_t},
+        event_steps={k: np.concatenate([r.event_steps[k] for r in records]) for k in keys_e},
+        fell=cat("fell"), out_of_bounds=cat("out_of_bounds"), timed_out=cat("timed_out"), diverged=cat("diverged"),
+        final_distance=cat("final_distance"), min_distance=cat("min_distance"), spawn=cat("spawn"),
+    )
+
+
+def collect_episodes(env, policy: Callable, episodes: int, progress: Callable[[int], None] | None = None) -> EpisodeRecords:
+    """Run until every world has finished its share; keep each world's first episodes only
+    (so fast-failing worlds cannot crowd out the others)."""
+    n = env.num_envs
+    per_world = -(-episodes // n)
+    done_count = np.zeros(n, int)
+    kept: list[EpisodeRecords] = []
+    obs = env.reset()
+    total = 0
+    while done_count.min() < per_world:
+        result = env.step(policy(obs))
+        obs = result.obs
+        ep = result.episodes
+        if ep is None:
+            continue
+        take = done_count[ep.env_ids] < per_world
+        done_count[ep.env_ids] += 1
+        if take.any():
+            idx = np.flatnonzero(take)
+            kept.append(_select(ep, idx))
+            total += len(idx)
+            if progress:
+                progress(min(total, episodes))
+    merged = _merge(kept)
+    order = np.lexsort((np.arange(len(merged)), merged.env_ids))  # world-major, in time order
+    return _select(merged, order[:episodes] if len(order) >= episodes else order)
+
+
+def _select(ep: EpisodeRecords, idx: np.ndarray) -> EpisodeRecords:
+    pick = lambda a: a[idx]  # noqa: E731
+    return EpisodeRecords(
+        env_ids=pick(ep.env_ids), length=pick(ep.length), returns=pick(ep.returns),
+        term_sums={k: pick(v) for k, v in ep.term_sums.items()},
+        event_steps={k: pick(v) for k, v in ep.event_steps.items()},
+        fell=pick(ep.fell), out_of_bounds=pick(ep.out_of_bounds), timed_out=pick(ep.timed_out),
+        diverged=pick(ep.diverged), final_distance=pick(ep.final_distance), min_distance=pick(ep.min_distance),
+        spawn=pick(ep.spawn),
+    )
+
+
+def summarize(ep: EpisodeRecords, dt: float) -> dict:
+    """Rates and times over scored (non-diverged) episodes, plus the official stage-1 score."""
+    ok = ~ep.diverged
+    n = int(ok.sum())
+    rate = lambda mask: float((mask & ok).sum() / max(n, 1))  # noqa: E731
+    centre = ep.event_steps.get("centre", np.full(len(ep), -1))
+    fence = ep.event_steps.get("inner_fence", np.full(len(ep), -1))
+    t_centre = centre[(centre >= 0) & ok] * dt
+    times = {}
+    for name, fn in (("mean", np.mean), ("p50", np.median), ("p90", lambda x: np.percentile(x, 90)), ("max", np.max)):
+        times[f"time_to_centre_{name}"] = float(fn(t_centre)) if len(t_centre) else None
+    official = None
+    if "centre" in ep.event_steps:
+        rounds = score_rounds(runs_from_episodes(ep, dt))
+        if rounds:
+            totals = [r.total for r in rounds]
+            official = OfficialScore(rounds=len(rounds), dogs_per_round=len(rounds[0].dogs),
+                                     max_points=rounds[0].max_points, mean=float(np.mean(totals)), worst=min(totals),
+                                     best=max(totals), totals=totals)
+    return dict(
+        episodes=len(ep), diverged_episodes=int((~ok).sum()),
+        reach_inner_fence_rate=rate(fence >= 0), reach_centre_rate=rate(centre >= 0),
+        fall_rate=rate(ep.fell), out_of_bounds_rate=rate(ep.out_of_bounds), time_out_rate=rate(ep.timed_out),
+        mean_return=float(ep.returns[ok].mean()) if n else 0.0,
+        term_sums={k: float(v[ok].mean()) if n else 0.0 for k, v in ep.term_sums.items()},
+        official=official, **times,
+    )
+
+
+def evaluate(checkpoint: Path, env_id: str | None = None, episodes: int = 1000, seed: int = 0,
+             num_envs: int = 250, env_overrides: dict | None = None,
+             progress: Callable[[int], None] | None = None) -> EvalResult:
+    """Evaluate a checkpoint on held-out seeds (env seed = EVAL_SEED_BASE + seed)."""
+    if episodes < 1:
+        raise ValueError(f"episodes must be >= 1, got {episodes}")
+    meta, policy = load_policy(Path(checkpoint))
+    env_id = env_id or meta.env_id
+    reward_name = meta.reward_id.split("@")[0]
+    env = make_env(env_id, num_envs=min(num_envs, episodes), seed=eval_env_seed(seed),
+                   reward_fn=CompositeReward(load_variant(reward_name)), **(env_overrides or {}))
+    check_compatible(meta, env.observation_dims(), 12, env_id, checkpoint)
+    start = time.monotonic()
+    ep = collect_episodes(env, policy, episodes, progress)
+    return EvalResult(
+        checkpoint=str(checkpoint), env_id=env_id, trained_on=meta.env_id, reward_id=meta.reward_id, seed=seed,
+        env_steps=int(ep.length.sum()), wall_s=time.monotonic() - start, **summarize(ep, env.dt),
+    )

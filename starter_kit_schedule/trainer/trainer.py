@@ -1,0 +1,385 @@
+"""PPO training on the batched env — the one module that imports rsl-rl-lib.
+
+`train(config)` runs the project's own iteration loop over rsl-rl's PPO (act, step, returns,
+update), so that the iteration counter, the callbacks, the deadline and NaN handling are ours.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import io
+import json
+import random
+import time
+from collections import deque
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Callable, Literal
+
+import numpy as np
+import torch
+from rsl_rl.algorithms import PPO
+from rsl_rl.models import MLPModel
+from tensordict import TensorDict
+from torch.utils.tensorboard import SummaryWriter
+
+from reward_library.config import CompositeReward
+from reward_library.library import load_variant
+from starter_kit import make_env
+from starter_kit.vecenv import RslVecEnv
+from starter_kit_schedule.trainer import metrics
+from starter_kit_schedule.trainer.checkpoint import (
+    OBS_LAYOUT, CheckpointError, CheckpointMeta, check_compatible, git_revision, load_checkpoint, save_checkpoint,
+)
+from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig
+
+OBS_GROUPS = {"actor": ["policy"], "critic": ["critic"]}
+Stop = Literal["completed", "deadline", "diverged", "callback"]
+
+
+def rsl_train_cfg(ppo: PPOConfig, obs_groups: dict[str, list[str]]) -> dict:
+    """A fresh rsl-rl 5 train_cfg dict (the runner and algorithm pop keys from it)."""
+    return {
+        "num_steps_per_env": ppo.num_steps_per_env,
+        "obs_groups": {k: list(v) for k, v in obs_groups.items()},
+        "multi_gpu": None,
+        "algorithm": {
+            "class_name": "PPO", "num_learning_epochs": ppo.num_learning_epochs,
+            "num_mini_batches": ppo.num_mini_batches, "clip_param": ppo.clip_param, "gamma": ppo.gamma,
+            "lam": ppo.lam, "value_loss_coef": ppo.value_loss_coef, "entropy_coef": ppo.entropy_coef,
+            "learning_rate": ppo.learning_rate, "max_grad_norm": ppo.max_grad_norm, "schedule": ppo.schedule,
+            "desired_kl": ppo.desired_kl, "use_clipped_value_loss": True,
+        },
+        "actor": {
+            "class_name": "MLPModel", "hidden_dims": list(ppo.actor_hidden_dims), "activation": ppo.activation,
+            "obs_normalization": ppo.obs_normalization,
+            "distribution_cfg": {"class_name": "GaussianDistribution", "init_std": ppo.init_noise_std},
+        },
+        "critic": {
+            "class_name": "MLPModel", "hidden_dims": list(ppo.critic_hidden_dims), "activation": ppo.activation,
+            "obs_normalization": ppo.obs_normalization,
+        },
+    }
+
+
+@dataclass
+class TrainProgress:
+    """What a callback sees every `callback_every` iterations."""
+
+    iteration: int
+    total_iterations: int
+    env_steps: int
+    wall_s: float
+    steps_per_s: float
+    learning_rate: float
+    mean_reward: float | None
+    success_rate: float | None
+    trainer: "Trainer"
+
+
+@dataclass
+class TrainResult:
+    run_dir: Path
+    checkpoint: Path | None  # the last good checkpoint
+    iterations: int
+    env_steps: int
+    wall_s: float
+    stopped: Stop
+    learning_rate: float
+    mean_reward: float | None
+    success_rate: float | None
+    checkpoints: list[Path] = field(default_factory=list)
+
+
+Callback = Callable[[TrainProgress], "bool | None"]  # return True to stop training
+
+
+def seed_everything(seed: int) -> None:
+    random.seed(seed)
+    np.random.seed(seed % 2**32)
+    torch.manual_seed(seed)
+
+
+class Trainer:
+    """One training run in one run folder. Use `train()` unless you need the pieces."""
+
+    def __init__(self, cfg: TrainConfig, resume: bool = False):
+        self.cfg = cfg
+        self.run_dir = Path(cfg.run_dir)
+        torch.set_num_threads(cfg.torch_threads)
+        seed_everything(cfg.seed)  # before anything random is built
+        self.reward_cfg = load_variant(cfg.reward)
+        self.reward_fn = CompositeReward(self.reward_cfg)
+        self.env = make_env(cfg.env_id, num_envs=cfg.num_envs, seed=cfg.seed, reward_fn=self.reward_fn,
+                            **cfg.env_overrides)
+        self.venv = RslVecEnv(self.env)
+        with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints the models
+            self.alg: PPO = PPO.construct_algorithm(self.venv.get_observations(), self.venv,
+                                                   rsl_train_cfg(cfg.ppo, OBS_GROUPS), "cpu")
+        self.iteration = 0
+        self.env_steps = 0
+        self.checkpoints: list[Path] = []
+        self.warm_start_lr: float | None = None
+        if resume:
+            self._resume()
+        elif cfg.warm_start is not None:
+            self._warm_start()
+        self._write_resolved_config()
+
+    # ------------------------------------------------------------ set-up
+
+    @property
+    def learning_rate(self) -> float:
+        """The effective LR: what the optimizer will use, read from it."""
+        return float(self.alg.optimizer.param_groups[0]["lr"])
+
+    def _set_learning_rate(self, lr: float) -> None:
+        self.alg.learning_rate = lr
+        for group in self.alg.optimizer.param_groups:
+            group["lr"] = lr
+        if abs(self.learning_rate - lr) > 1e-15:
+            raise RuntimeError(f"learning rate did not take effect: asked {lr}, optimizer has {self.learning_rate}")
+
+    def _load_checked(self, path: Path) -> tuple[CheckpointMeta, dict]:
+        meta, state = load_checkpoint(path)
+        check_compatible(meta, self.env.observation_dims(), self.venv.num_actions, self.cfg.env_id, path)
+        return meta, state
+
+    def _warm_start(self) -> None:
+        ws = self.cfg.warm_start
+        meta, state = self._load_checked(ws.checkpoint)
+        try:
+            self.alg.actor.load_state_dict(state["actor_state_dict"])
+            self.alg.critic.load_state_dict(state["critic_state_dict"])
+        except RuntimeError as err:
+            raise CheckpointError(f"{ws.checkpoint}: network shapes differ from this run's "
+                                  f"({str(err).splitlines()[0]})") from None
+        # a fresh optimizer (construct_algorithm made one) at the asked LR and schedule
+        self.alg.schedule = ws.schedule
+        self._set_learning_rate(ws.learning_rate)
+        if ws.freeze_normalizer:
+            for model in (self.alg.actor, self.alg.critic):
+                if isinstance(model.obs_normalizer, torch.nn.Module) and hasattr(model.obs_normalizer, "until"):
+                    model.obs_normalizer.until = 0  # count ≥ 0: never updates again
+        self.warm_start_lr = self.learning_rate
+        self.warm_start_from = meta
+
+    def _resume(self) -> None:
+        latest = self.run_dir / "checkpoints" / "latest.pt"
+        meta, state = self._load_checked(latest)
+        if meta.config_hash != self.cfg.config_hash():
+            raise CheckpointError(f"{latest} belongs to another config (hash {meta.config_hash}, "
+                                  f"this run {self.cfg.config_hash()})")
+        self.alg.actor.load_state_dict(state["actor_state_dict"])
+        self.alg.critic.load_state_dict(state["critic_state_dict"])
+        self.alg.optimizer.load_state_dict(state["optimizer_state_dict"])
+        self.alg.learning_rate = self.learning_rate
+        self.iteration, self.env_steps = meta.iteration, meta.env_steps
+        rng = json.loads(state["rng_json"])
+        torch.set_rng_state(state["torch_rng"])
+        np.random.set_state(tuple(rng["numpy_global"]))
+        self.env.batch_rng.bit_generator.state = rng["env_batch"]
+        for gen, st in zip(self.env.rngs, rng["env_worlds"]):
+            gen.bit_generator.state = st
+        self.env.reset()  # episodes restart; the generators continue where they were
+        self.checkpoints = sorted((self.run_dir / "checkpoints").glob("model_*.pt"))
+
+    def _write_resolved_config(self) -> None:
+        self.run_dir.mkdir(parents=True, exist_ok=True)
+        resolved = {
+            "train": self.cfg.model_dump(mode="json"),
+            "train_config_hash": self.cfg.config_hash(),
+            "seed": self.cfg.seed,
+            "env": self.env.cfg.model_dump(mode="json"),
+            "env_config_hash": self.env.cfg.config_hash(),
+            "reward": self.reward_cfg.model_dump(mode="json"),
+            "reward_id": self.reward_fn.reward_id,
+            "git_revision": git_revision(),
+            "warm_start_effective_lr": self.warm_start_lr,
+        }
+        (self.run_dir / "resolved_config.json").write_text(json.dumps(resolved, indent=2))
+
+    # ------------------------------------------------------------ checkpoints
+
+    def meta(self) -> CheckpointMeta:
+        ppo = self.cfg.ppo
+        return CheckpointMeta(
+            env_id=self.cfg.env_id, obs_layout=OBS_LAYOUT, obs_dims=self.env.observation_dims(),
+            num_actions=self.venv.num_actions, config_hash=self.cfg.config_hash(),
+            env_config_hash=self.env.cfg.config_hash(), reward_id=self.reward_fn.reward_id,
+            iteration=self.iteration, env_steps=self.env_steps, seed=self.cfg.seed, git_revision=git_revision(),
+            created=time.time(), actor_hidden_dims=ppo.actor_hidden_dims, critic_hidden_dims=ppo.critic_hidden_dims,
+            activation=ppo.activation, obs_normalization=ppo.obs_normalization, obs_groups=OBS_GROUPS,
+            learning_rate=self.learning_rate, train_config_json=self.cfg.model_dump_json(),
+        )
+
+    def save(self, name: str | None = None) -> Path:
+        """Write model_<iteration>.pt (or name) and latest.pt, atomically."""
+        folder = self.run_dir / "checkpoints"
+        rng = {
+            "numpy_global": list(np.random.get_state()),
+            "env_batch": self.env.batch_rng.bit_generator.state,
+            "env_worlds": [g.bit_generator.state for g in self.env.rngs],
+        }
+        rng["numpy_global"][1] = rng["numpy_global"][1].tolist()
+        state = {**self.alg.save(), "torch_rng": torch.get_rng_state(), "rng_json": json.dumps(rng)}
+        path = save_checkpoint(folder / (name or f"model_{self.iteration:06d}.pt"), self.meta(), state)
+        save_checkpoint(folder / "latest.pt", self.meta(), state)
+        if path not in self.checkpoints:
+            self.checkpoints.append(path)
+        return path
+
+    # ------------------------------------------------------------ inference
+
+    def policy(self) -> Callable[[dict[str, np.ndarray]], np.ndarray]:
+        """Deterministic actions of the current actor, for evaluation."""
+        return _numpy_policy(self.alg.get_policy())
+
+    # ------------------------------------------------------------ the loop
+
+    def learn(self, callback: Callback | None = None) -> TrainResult:
+        cfg, alg, venv = self.cfg, self.alg, self.venv
+        total_iterations = cfg.iterations
+        writer = SummaryWriter(log_dir=str(self.run_dir), flush_secs=10)
+        start = time.monotonic()
+        deadline = None if cfg.deadline_s is None else start + cfg.deadline_s
+        stats = _EpisodeStats(cfg.num_envs)
+        stopped: Stop = "completed"
+        last_good = self.checkpoints[-1] if self.checkpoints else None
+        if self.iteration == 0:  # spread the first time-outs over an episode, so resets never synchronise
+            gen = torch.Generator().manual_seed(cfg.seed)
+            venv.episode_length_buf = torch.randint(0, int(venv.max_episode_length), (cfg.num_envs,), generator=gen)
+        obs = venv.get_observations()
+        alg.train_mode()
+        try:
+            while self.iteration < total_iterations:
+                if deadline is not None and time.monotonic() >= deadline:
+                    stopped = "deadline"
+                    break
+                self.env.set_progress(self.env_steps / cfg.total_steps)
+                t0 = time.monotonic()
+                with torch.inference_mode():
+                    for _ in range(cfg.ppo.num_steps_per_env):
+                        actions = alg.act(obs)
+                        obs, rewards, dones, extras = venv.step(actions)
+                        alg.process_env_step(obs, rewards, dones, extras)
+                        stats.add(rewards, dones, extras["log"])
+                    alg.compute_returns(obs)
+                t1 = time.monotonic()
+                losses = alg.update()
+                t2 = time.monotonic()
+                self.iteration += 1
+                self.env_steps += cfg.steps_per_iteration
+                if not _finite(losses, alg):
+                    stopped = "diverged"
+                    break
+                self._log(writer, stats, losses, t1 - t0, t2 - t1)
+                if self.iteration % cfg.save_every == 0:
+                    last_good = self.save()
+                if callback is not None and (self.iteration % cfg.callback_every == 0
+                                             or self.iteration == total_iterations):
+                    elapsed = time.monotonic() - start
+                    progress = TrainProgress(
+                        self.iteration, total_iterations, self.env_steps, elapsed,
+                        cfg.steps_per_iteration / max(t2 - t0, 1e-9), self.learning_rate, stats.mean_reward,
+                        stats.last_success, self)
+                    if callback(progress):
+                        stopped = "callback"
+                        break
+            if stopped != "diverged":
+                last_good = self.save()
+        finally:
+            writer.close()
+        return TrainResult(
+            run_dir=self.run_dir, checkpoint=last_good, iterations=self.iteration, env_steps=self.env_steps,
+            wall_s=time.monotonic() - start, stopped=stopped, learning_rate=self.learning_rate,
+            mean_reward=stats.mean_reward, success_rate=stats.last_success, checkpoints=list(self.checkpoints),
+        )
+
+    def _log(self, writer: SummaryWriter, stats: "_EpisodeStats", losses: dict, collect: float, learn: float) -> None:
+        it = self.iteration
+        for key, value in losses.items():
+            writer.add_scalar(metrics.LOSS_PREFIX + key, value, it)
+        writer.add_scalar(metrics.LEARNING_RATE, self.learning_rate, it)
+        writer.add_scalar(metrics.ACTION_STD, float(self.alg.get_policy().output_std.detach().mean()), it)
+        writer.add_scalar(metrics.FPS, self.cfg.steps_per_iteration / max(collect + learn, 1e-9), it)
+        writer.add_scalar(metrics.COLLECTION_TIME, collect, it)
+        writer.add_scalar(metrics.LEARNING_TIME, learn, it)
+        writer.add_scalar(metrics.ENV_STEPS, self.env_steps, it)
+        for tag, value in stats.flush().items():
+            writer.add_scalar(tag, value, it)
+
+
+class _EpisodeStats:
+    """Episode metrics of one iteration (extras["log"]) and rsl-rl-style reward/length buffers."""
+
+    def __init__(self, num_envs: int):
+        self.logs: dict[str, list[torch.Tensor]] = {}
+        self.returns = deque(maxlen=100)
+        self.lengths = deque(maxlen=100)
+        self.cur_return = torch.zeros(num_envs)
+        self.cur_length = torch.zeros(num_envs)
+        self.last_success: float | None = None
+
+    def add(self, rewards: torch.Tensor, dones: torch.Tensor, log: dict[str, torch.Tensor]) -> None:
+        for key, value in log.items():
+            self.logs.setdefault(key, []).append(value)
+        self.cur_return += rewards
+        self.cur_length += 1
+        done = dones.nonzero().flatten()
+        if len(done):
+            self.returns.extend(self.cur_return[done].tolist())
+            self.lengths.extend(self.cur_length[done].tolist())
+            self.cur_return[done] = 0
+            self.cur_length[done] = 0
+
+    @property
+    def mean_reward(self) -> float | None:
+        return float(np.mean(self.returns)) if self.returns else None
+
+    def flush(self) -> dict[str, float]:
+        out = {tag: float(torch.cat(values).mean()) for tag, values in self.logs.items()}
+        if metrics.SUCCESS_RATE in out:
+            self.last_success = out[metrics.SUCCESS_RATE]
+        if self.returns:
+            out[metrics.MEAN_REWARD] = float(np.mean(self.returns))
+            out[metrics.MEAN_EPISODE_LENGTH] = float(np.mean(self.lengths))
+        self.logs = {}
+        return out
+
+
+def _finite(losses: dict, alg: PPO) -> bool:
+    if not all(np.isfinite(v) for v in losses.values() if v is not None):
+        return False
+    return all(torch.isfinite(p).all() for p in alg.actor.parameters())
+
+
+def _numpy_policy(actor: torch.nn.Module) -> Callable[[dict[str, np.ndarray]], np.ndarray]:
+    actor.eval()
+
+    def act(obs: dict[str, np.ndarray]) -> np.ndarray:
+        with torch.inference_mode():
+            td = TensorDict({k: torch.from_numpy(np.asarray(v, dtype=np.float32)) for k, v in obs.items()},
+                            batch_size=[len(next(iter(obs.values())))])
+            return actor(td).numpy().astype(np.float64)
+
+    return act
+
+
+def load_policy(path: Path) -> tuple[CheckpointMeta, Callable[[dict[str, np.ndarray]], np.ndarray]]:
+    """The deterministic actor of a checkpoint, rebuilt from its metadata alone."""
+    meta, state = load_checkpoint(path)
+    dummy = TensorDict({g: torch.zeros(1, d) for g, d in meta.obs_dims.items()}, batch_size=[1])
+    actor = MLPModel(dummy, meta.obs_groups, "actor", meta.num_actions, hidden_dims=list(meta.actor_hidden_dims),
+                     activation=meta.activation, obs_normalization=meta.obs_normalization,
+                     distribution_cfg={"class_name": "GaussianDistribution", "init_std": 1.0})
+    try:
+        actor.load_state_dict(state["actor_state_dict"])
+    except (KeyError, RuntimeError) as err:
+        raise CheckpointError(f"checkpoint {path}: actor weights do not match its metadata ({err})") from None
+    return meta, _numpy_policy(actor)
+
+
+def train(cfg: TrainConfig, callback: Callback | None = None, resume: bool = False) -> TrainResult:
+    """Train from scratch, warm-started (cfg.warm_start) or resumed (resume=True, same run_dir)."""
+    return Trainer(cfg, resume=resume).learn(callback)

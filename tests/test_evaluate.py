@@ -1,0 +1,84 @@
+"""Held-out evaluation and the train / eval / play commands."""
+
+import json
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from starter_kit import make_env
+from starter_kit_schedule.cli import app
+from starter_kit_schedule.trainer.evaluate import EVAL_SEED_BASE, collect_episodes, evaluate
+from starter_kit_schedule.trainer.trainer import train
+
+from test_trainer import tiny
+
+SHORT = {"termination": {"episode_seconds": 0.2}}
+
+
+@pytest.fixture(scope="module")
+def checkpoint(tmp_path_factory):
+    return train(tiny(tmp_path_factory.mktemp("ckpt"))).checkpoint
+
+
+def test_every_world_contributes_its_first_episodes():
+    env = make_env("vbot_navigation_section001", num_envs=4, seed=0, termination={"episode_seconds": 0.05})
+    env.qpos[0, 2] = 0.05  # world 0 falls at once: it must not crowd out the others
+    ep = collect_episodes(env, lambda obs: np.zeros((4, 12)), episodes=8)
+    assert len(ep) == 8 and sorted(ep.env_ids.tolist()) == [0, 0, 1, 1, 2, 2, 3, 3]
+
+
+def test_evaluate_metrics_and_official_score(checkpoint):
+    r = evaluate(checkpoint, episodes=20, num_envs=10, env_overrides=SHORT)
+    assert r.episodes == 20 and r.diverged_episodes == 0
+    assert r.time_out_rate + r.fall_rate + r.out_of_bounds_rate == pytest.approx(1.0)
+    assert r.reach_centre_rate == 0.0 and r.time_to_centre_mean is None  # 0.2 s from 10 m: nobody arrives
+    assert r.official.rounds == 2 and r.official.max_points == 20 and r.official.worst == 0
+    assert set(r.term_sums) >= {"progress", "termination"}
+    again = evaluate(checkpoint, episodes=20, num_envs=10, env_overrides=SHORT)
+    assert again.mean_return == r.mean_return  # deterministic actions, same held-out seed
+    other = evaluate(checkpoint, episodes=20, num_envs=10, seed=1, env_overrides=SHORT)
+    assert other.mean_return != r.mean_return
+    assert EVAL_SEED_BASE > 2**31 - 1
+
+
+def test_cli_eval_json_and_bad_checkpoint(checkpoint, tmp_path):
+    runner = CliRunner()
+    res = runner.invoke(app, ["eval", "--checkpoint", str(checkpoint), "--episodes", "1", "--json"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    assert data["episodes"] == 1 and data["env_id"] == "vbot_navigation_section001"
+    bad = tmp_path / "bad.pt"
+    bad.write_text("garbage")
+    res = runner.invoke(app, ["eval", "--checkpoint", str(bad), "--episodes", "1"])
+    assert res.exit_code == 2 and "unreadable" in res.stderr and len(res.stderr.strip().splitlines()) == 1
+
+
+def test_cli_train_then_play(tmp_path):
+    cfg = tmp_path / "tiny.yaml"
+    cfg.write_text("num_envs: 8\nppo: {num_steps_per_env: 8, num_learning_epochs: 1, num_mini_batches: 2, "
+                   "actor_hidden_dims: [16], critic_hidden_dims: [16]}\ntorch_threads: 1\n")
+    runner = CliRunner()
+    run = tmp_path / "run"
+    res = runner.invoke(app, ["train", "--config", str(cfg), "--steps", "128", "--seed", "3", "--run-dir", str(run)])
+    assert res.exit_code == 0, res.output
+    assert (run / "checkpoints" / "latest.pt").exists()
+    res = runner.invoke(app, ["train", "--config", str(cfg), "--steps", "128", "--run-dir", str(run)])
+    assert res.exit_code == 2 and "--resume" in res.stderr  # never overwrite a run
+    res = runner.invoke(app, ["play", "--checkpoint", str(run / "checkpoints" / "latest.pt"),
+                              "--video", str(tmp_path / "p.mp4"), "--seconds", "0.2"])
+    assert res.exit_code == 0, res.output
+    assert (tmp_path / "p.mp4").stat().st_size > 1000
+
+
+def test_cli_train_bad_input(tmp_path):
+    runner = CliRunner()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("num_envz: 8\n")
+    res = runner.invoke(app, ["train", "--config", str(bad)])
+    assert res.exit_code == 2 and "num_envz" in res.stderr and str(bad) in res.stderr
+    res = runner.invoke(app, ["train", "--reward", "nope", "--run-dir", str(tmp_path / "r")])
+    assert res.exit_code == 2 and "unknown reward variant 'nope'" in res.stderr
+    res = runner.invoke(app, ["train", "--warm-start", str(tmp_path / "x.pt")])
+    assert res.exit_code == 2 and "--lr" in res.stderr
+    assert not (tmp_path / "r").exists()  # nothing half-written

@@ -1,0 +1,142 @@
+"""The trainer: run folders, checkpoints, determinism, warm start vs resume, deadline, NaN."""
+
+import json
+
+import numpy as np
+import pytest
+import torch
+
+from starter_kit_schedule.trainer import metrics
+from starter_kit_schedule.trainer.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig, WarmStart
+from starter_kit_schedule.trainer.trainer import Trainer, load_policy, train
+
+TINY_PPO = PPOConfig(num_steps_per_env=8, num_learning_epochs=1, num_mini_batches=2,
+                     actor_hidden_dims=(32, 32), critic_hidden_dims=(32, 32))
+
+
+def tiny(tmp_path, name="run", iterations=2, **kw):
+    kw.setdefault("num_envs", 8)
+    return TrainConfig(num_envs=kw.pop("num_envs"), total_steps=kw.pop("num_envs_steps", 8 * 8 * iterations),
+                       ppo=kw.pop("ppo", TINY_PPO), run_dir=tmp_path / name, save_every=kw.pop("save_every", 1),
+                       callback_every=1, torch_threads=1, **kw)
+
+
+def test_run_folder_checkpoints_and_tags(tmp_path):
+    cfg = tiny(tmp_path)
+    result = train(cfg)
+    assert result.stopped == "completed" and result.iterations == 2 and result.env_steps == 128
+    resolved = json.loads((cfg.run_dir / "resolved_config.json").read_text())
+    assert resolved["seed"] == 0 and resolved["reward_id"].startswith("flat_nav_v1@")
+    assert resolved["env"]["env_id"] == "vbot_navigation_section001"
+    names = sorted(p.name for p in (cfg.run_dir / "checkpoints").iterdir())
+    assert names == ["latest.pt", "model_000001.pt", "model_000002.pt"]  # no temp files left behind
+    meta, state = load_checkpoint(result.checkpoint)
+    assert meta.iteration == 2 and meta.env_steps == 128 and meta.obs_dims == {"policy": 54, "critic": 58}
+    assert meta.num_actions == 12 and meta.config_hash == cfg.config_hash() and meta.reward_id == resolved["reward_id"]
+    assert {"actor_state_dict", "critic_state_dict", "optimizer_state_dict"} <= set(state)
+    tags = metrics.read_scalars(cfg.run_dir)
+    for tag in (metrics.LEARNING_RATE, metrics.FPS, metrics.ACTION_STD, metrics.ENV_STEPS, "Loss/value"):
+        assert [step for step, _ in tags[tag]] == [1, 2]
+
+
+def test_episode_tags_reach_tensorboard(tmp_path):
+    cfg = tiny(tmp_path, env_overrides={"termination": {"episode_seconds": 0.05}})
+    train(cfg)
+    tags = metrics.read_scalars(cfg.run_dir)
+    assert metrics.SUCCESS_RATE in tags and metrics.FALL_RATE in tags and metrics.MEAN_REWARD in tags
+    assert metrics.TERM_PREFIX + "progress" in tags and metrics.TERM_PREFIX + "termination" in tags
+
+
+def test_same_seed_same_first_iterations(tmp_path):
+    a = Trainer(tiny(tmp_path, "a", iterations=1))  # one trainer at a time, as in a process
+    a.learn()
+    b = Trainer(tiny(tmp_path, "b", iterations=1))
+    b.learn()
+    for pa, pb in zip(a.alg.actor.parameters(), b.alg.actor.parameters()):
+        assert torch.equal(pa, pb)
+    c = Trainer(tiny(tmp_path, "c", iterations=1, seed=1))
+    c.learn()
+    assert not all(torch.equal(pa, pc) for pa, pc in zip(a.alg.actor.parameters(), c.alg.actor.parameters()))
+
+
+def test_warm_start_loads_weights_and_sets_the_asked_lr(tmp_path):
+    source = train(tiny(tmp_path, "source"))
+    cfg = tiny(tmp_path, "warm", warm_start=WarmStart(checkpoint=source.checkpoint, learning_rate=1.23e-4,
+                                                      freeze_normalizer=True))
+    trainer = Trainer(cfg)
+    assert trainer.learning_rate == pytest.approx(1.23e-4)  # the optimizer's own LR, not the saved one
+    assert trainer.alg.optimizer.state_dict()["state"] == {}  # a fresh optimizer
+    _, state = load_checkpoint(source.checkpoint)
+    for k, v in state["actor_state_dict"].items():
+        assert torch.equal(trainer.alg.actor.state_dict()[k], v)
+    norm_before = trainer.alg.actor.obs_normalizer._mean.clone()
+    result = trainer.learn()
+    assert result.learning_rate == pytest.approx(1.23e-4)  # "fixed": the adaptive schedule would undo it
+    assert metrics.read_scalars(cfg.run_dir)[metrics.LEARNING_RATE][0][1] == pytest.approx(1.23e-4)
+    assert torch.equal(trainer.alg.actor.obs_normalizer._mean, norm_before)  # frozen
+    assert json.loads((cfg.run_dir / "resolved_config.json").read_text())["warm_start_effective_lr"] == \
+        pytest.approx(1.23e-4)
+
+
+def test_resume_continues_iteration_optimizer_and_rng(tmp_path):
+    cfg = tiny(tmp_path, iterations=4)
+    first = Trainer(cfg).learn(callback=lambda p: p.iteration == 2)  # "interrupted" after 2
+    assert first.stopped == "callback" and first.iterations == 2
+    saved_meta, saved = load_checkpoint(cfg.run_dir / "checkpoints" / "latest.pt")
+    resumed = Trainer(cfg, resume=True)
+    assert resumed.iteration == 2 and resumed.env_steps == 128
+    assert resumed.learning_rate == pytest.approx(saved_meta.learning_rate)
+    assert resumed.alg.optimizer.state_dict()["state"]  # Adam moments restored
+    assert torch.equal(torch.get_rng_state(), saved["torch_rng"])
+    done = resumed.learn()
+    assert done.stopped == "completed" and done.iterations == 4
+    assert [s for s, _ in metrics.read_scalars(cfg.run_dir)[metrics.ENV_STEPS]][-2:] == [3, 4]
+
+
+def test_deadline_stops_cleanly_and_saves(tmp_path):
+    cfg = tiny(tmp_path, iterations=1000, deadline_s=0.5, save_every=10_000)
+    result = train(cfg)
+    assert result.stopped == "deadline" and 0 < result.iterations < 1000
+    assert load_checkpoint(result.checkpoint)[0].iteration == result.iterations
+
+
+def test_nan_loss_stops_as_diverged_keeping_the_last_good_checkpoint(tmp_path):
+    trainer = Trainer(tiny(tmp_path, iterations=5))
+    real_update, calls = trainer.alg.update, []
+
+    def update():
+        calls.append(1)
+        losses = real_update()
+        return {k: (float("nan") if len(calls) == 3 else v) for k, v in losses.items()}
+
+    trainer.alg.update = update
+    result = trainer.learn()
+    assert result.stopped == "diverged" and result.iterations == 3
+    assert result.checkpoint.name == "model_000002.pt"
+    assert not (tmp_path / "run" / "checkpoints" / "model_000003.pt").exists()
+
+
+def test_checkpoint_errors_name_the_problem(tmp_path):
+    result = train(tiny(tmp_path))
+    with pytest.raises(CheckpointError, match="does not exist"):
+        load_checkpoint(tmp_path / "nope.pt")
+    bad = tmp_path / "corrupt.pt"
+    bad.write_bytes(b"not a checkpoint")
+    with pytest.raises(CheckpointError, match="unreadable"):
+        load_checkpoint(bad)
+    meta, state = load_checkpoint(result.checkpoint)
+    other = save_checkpoint(tmp_path / "other.pt", meta.model_copy(update={"obs_dims": {"policy": 60, "critic": 64}}),
+                            state)
+    with pytest.raises(CheckpointError, match="observation group 'policy' of size 60"):
+        Trainer(tiny(tmp_path, "w", warm_start=WarmStart(checkpoint=other, learning_rate=1e-4)))
+    with pytest.raises(Exception, match="Extra inputs"):
+        TrainConfig(num_envz=4)
+
+
+def test_load_policy_acts_deterministically(tmp_path):
+    result = train(tiny(tmp_path))
+    meta, policy = load_policy(result.checkpoint)
+    obs = {"policy": np.random.default_rng(0).normal(size=(3, 54)), "critic": np.zeros((3, 58))}
+    a1, a2 = policy(obs), policy(obs)
+    assert a1.shape == (3, 12) and np.array_equal(a1, a2)
