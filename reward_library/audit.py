@@ -79,6 +79,15 @@ def _fall(env: VBotEnv, i: int, k: int) -> bool:
     return True
 
 
+def _march(env: VBotEnv, i: int, k: int) -> np.ndarray:
+    """Trot in place: open-loop 2 Hz leg swings in diagonal pairs, the base left to physics."""
+    phase = 2 * np.pi * 2.0 * k * env.dt + np.array([0.0, np.pi, np.pi, 0.0])  # FR, FL, RR, RL
+    lift = np.clip(np.sin(phase), 0, None)
+    a = np.zeros((4, 3))
+    a[:, 1], a[:, 2] = 1.0 * lift, -2.0 * lift  # fold thigh and calf: the foot rises
+    return np.clip(a.ravel(), -1, 1)
+
+
 def _spin(env: VBotEnv, i: int, k: int) -> bool:
     """Turn in place at 2 rad/s."""
     yaw = env.spawn_pose[i, 2] + 2.0 * env.dt * k
@@ -86,13 +95,14 @@ def _spin(env: VBotEnv, i: int, k: int) -> bool:
     return True
 
 
-Script = Callable[[VBotEnv, int, int], bool]
+Script = Callable[[VBotEnv, int, int], "np.ndarray | bool"]  # returns actions, or True for zero actions
 # behaviour → factory of a fresh script (a script may keep state within one audit)
 BEHAVIOURS: dict[str, Callable[[], Script]] = {
     "stand_still_at_spawn": lambda: _stand,
     "hover_just_outside_target": lambda: _hover_outside,
     DESIRED: _walk_and_stop,
     "fall_immediately": lambda: _fall,
+    "march_in_place": lambda: _march,
     "spin_in_place": lambda: _spin,
 }
 
@@ -145,10 +155,13 @@ def audit(cfg: RewardConfig, env_id: str, seconds: float = 20.0, seed: int = 0) 
     steps = np.zeros(len(names), int)
     ended = ["time_limit"] * len(names)
     for k in range(env.max_episode_steps):
+        actions = np.zeros((len(names), 12))
         for i, script in enumerate(scripts):
             if alive[i]:
-                script(env, i, k)
-        r = env.step(np.zeros((len(names), 12)))
+                out = script(env, i, k)
+                if isinstance(out, np.ndarray):
+                    actions[i] = out
+        r = env.step(actions)
         totals += r.reward * alive
         for key, v in r.reward_terms.items():
             terms.setdefault(key, np.zeros(len(names)))

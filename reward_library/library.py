@@ -7,20 +7,27 @@ Status (candidate / champion / rejected) and notes may change; they are outside 
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 
 import yaml
 
 from reward_library.config import RewardConfig, RewardConfigError, parse_reward_config
 
-VARIANTS_DIR = Path(__file__).parent / "variants"
+SHIPPED_DIR = Path(__file__).parent / "variants"
+
+
+def variants_dir() -> Path:
+    """The archive in use: the shipped one, or the folder MOTRIX_REWARD_LIBRARY names (a team's own)."""
+    return Path(os.environ.get("MOTRIX_REWARD_LIBRARY", SHIPPED_DIR))
 
 
 class VariantNotFound(RewardConfigError):
     pass
 
 
-def variant_files(root: Path = VARIANTS_DIR) -> dict[str, Path]:
+def variant_files(root: Path | None = None) -> dict[str, Path]:
+    root = root or variants_dir()
     files: dict[str, Path] = {}
     for path in sorted(root.rglob("*.yaml")):
         if path.stem in files:
@@ -49,18 +56,18 @@ def read_variant_file(path: Path) -> RewardConfig:
     return cfg
 
 
-def load_variant(name: str, root: Path = VARIANTS_DIR) -> RewardConfig:
+def load_variant(name: str, root: Path | None = None) -> RewardConfig:
     files = variant_files(root)
     if name not in files:
         raise VariantNotFound(f"unknown reward variant {name!r}; known: {', '.join(sorted(files)) or '(none)'}")
     return read_variant_file(files[name])
 
 
-def load_all(root: Path = VARIANTS_DIR) -> dict[str, RewardConfig]:
+def load_all(root: Path | None = None) -> dict[str, RewardConfig]:
     return {name: read_variant_file(path) for name, path in variant_files(root).items()}
 
 
-def lineage(name: str, root: Path = VARIANTS_DIR) -> list[RewardConfig]:
+def lineage(name: str, root: Path | None = None) -> list[RewardConfig]:
     """The variant and its ancestors, newest first."""
     chain, seen = [], set()
     current: str | None = name

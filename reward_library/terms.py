@@ -158,13 +158,16 @@ def action_rate(s: StepState) -> np.ndarray:
 class AirTimeParams(Params):
     target: float = Field(0.25, gt=0, description="swing duration that breaks even, s")
     max_time: float = Field(0.5, gt=0, description="longer swings earn no more")
+    min_speed: float = Field(0.3, ge=0, description="paid only while the base moves faster, m/s")
 
 
 @term("gait", kind="event", params=AirTimeParams)
-def feet_air_time(s: StepState, target: float, max_time: float) -> np.ndarray:
-    """At each touchdown, Σ (swing time − target); only while walking (not reached)."""
+def feet_air_time(s: StepState, target: float, max_time: float, min_speed: float) -> np.ndarray:
+    """At each touchdown, Σ (swing time − target); only while walking: not reached and moving
+    (marching in place earns nothing)."""
     swing = np.minimum(s.feet_air_time, max_time) - target
-    return (swing * s.feet_first_contact).sum(axis=1) * ~s.reached
+    moving = np.sqrt(_sq(s.lin_vel_world[:, :2])) > min_speed
+    return (swing * s.feet_first_contact).sum(axis=1) * (~s.reached & moving)
 
 
 @term("gait")

@@ -27,6 +27,16 @@ def _policy(name: str, num_envs: int, seed: int):
     raise UserError(f"unknown policy {name!r}; known: zero, random")
 
 
+def _sizes(text: str) -> list[int]:
+    try:
+        ns = [int(s) for s in text.split(",")]
+    except ValueError:
+        raise UserError(f"--sizes must be comma-separated integers, got {text!r}") from None
+    if min(ns) < 1:
+        raise UserError(f"--sizes must be positive, got {text!r}")
+    return ns
+
+
 @env_app.command("list")
 def env_list() -> None:
     """The registered env ids."""
@@ -75,10 +85,7 @@ def bench_env(
     """Full env step vs raw Batch.step physics on the same states, per number of worlds."""
     from starter_kit.bench import env_throughput
 
-    try:
-        ns = [int(s) for s in sizes.split(",")]
-    except ValueError:
-        raise UserError(f"--sizes must be comma-separated integers, got {sizes!r}") from None
+    ns = _sizes(sizes)
     table = Table(title=f"{env}: control steps/s (random actions ±0.3), {steps} steps")
     for col in ("worlds", "full env step", "raw physics", "ratio"):
         table.add_column(col, justify="right")
@@ -102,4 +109,24 @@ def bench_timestep(steps: int = typer.Option(600, min=50)) -> None:
         table.add_row(str(r.substeps), f"{r.physics_dt:.4f}", str(r.pd_every_substep), f"{r.stand_height:.4f}",
                       f"{r.penetration_p99_mm:.1f}", f"{r.penetration_max_mm:.1f}", f"{r.max_joint_speed:.1f}",
                       f"{r.steps_per_s:,.0f}")
+    console.print(table)
+
+
+@bench_app.command("train")
+@user_errors
+def bench_train(
+    sizes: str = typer.Option("256,1024", help="comma-separated numbers of worlds"),
+    iterations: int = typer.Option(5, min=1),
+) -> None:
+    """End-to-end PPO training steps/s beside env-only and raw physics steps/s, same run."""
+    from starter_kit_schedule.trainer.bench import training_throughput
+
+    ns = _sizes(sizes)
+    table = Table(title=f"training throughput (default PPO, {iterations} iterations of 24 steps per env)")
+    for col in ("worlds", "training steps/s", "env-only steps/s", "raw physics steps/s", "time in env", "time in update"):
+        table.add_column(col, justify="right")
+    for n in ns:
+        r = training_throughput(n, iterations)
+        table.add_row(str(n), f"{r.train_steps_per_s:,.0f}", f"{r.env_steps_per_s:,.0f}",
+                      f"{r.physics_steps_per_s:,.0f}", f"{r.env_share:.0%}", f"{r.update_share:.0%}")
     console.print(table)

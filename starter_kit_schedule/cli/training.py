@@ -172,3 +172,18 @@ def play(
     summary = record_episode(sim, policy, video, seconds=seconds)
     console.print(f"wrote {summary['path']} ({summary['frames']} frames); events: {summary['events']}; "
                   f"final distance {summary['final_distance']:.2f} m")
+
+
+@app.command("export")
+@user_errors
+def export_cmd(
+    checkpoint: Path = typer.Option(..., help="checkpoint file (.pt)"),
+    out: Path = typer.Option(..., help="where to write the weights-only copy"),
+) -> None:
+    """Write a shippable copy of a checkpoint: metadata, actor and critic (no optimizer state)."""
+    from starter_kit_schedule.trainer.checkpoint import export_weights
+
+    if out.exists():
+        raise UserError(f"{out} exists; refusing to overwrite it")
+    path = export_weights(checkpoint, out)
+    console.print(f"wrote {path} ({path.stat().st_size / 1024:.0f} KB)")

@@ -111,3 +111,13 @@ def check_compatible(meta: CheckpointMeta, obs_dims: dict[str, int], num_actions
 
 def now() -> float:
     return time.time()
+
+
+def export_weights(src: Path, dst: Path) -> Path:
+    """A shippable copy of a checkpoint: metadata, actor and critic only (no optimizer, no RNG).
+
+    Enough to evaluate, play and warm-start from; resuming needs the run folder's own checkpoint.
+    """
+    meta, state = load_checkpoint(src)
+    keep = {k: state[k] for k in ("actor_state_dict", "critic_state_dict")}
+    return save_checkpoint(Path(dst), meta, keep)

@@ -89,6 +89,8 @@ class TrainResult:
     mean_reward: float | None
     success_rate: float | None
     checkpoints: list[Path] = field(default_factory=list)
+    collect_s: float = 0.0  # wall time in rollouts (env steps + policy inference)
+    update_s: float = 0.0  # wall time in PPO updates
 
 
 Callback = Callable[[TrainProgress], "bool | None"]  # return True to stop training
@@ -245,6 +247,7 @@ class Trainer:
         deadline = None if cfg.deadline_s is None else start + cfg.deadline_s
         stats = _EpisodeStats(cfg.num_envs)
         stopped: Stop = "completed"
+        collect_s = update_s = 0.0
         last_good = self.checkpoints[-1] if self.checkpoints else None
         if self.iteration == 0:  # spread the first time-outs over an episode, so resets never synchronise
             gen = torch.Generator().manual_seed(cfg.seed)
@@ -268,6 +271,7 @@ class Trainer:
                 t1 = time.monotonic()
                 losses = alg.update()
                 t2 = time.monotonic()
+                collect_s, update_s = collect_s + (t1 - t0), update_s + (t2 - t1)
                 self.iteration += 1
                 self.env_steps += cfg.steps_per_iteration
                 if not _finite(losses, alg):
@@ -294,6 +298,7 @@ class Trainer:
             run_dir=self.run_dir, checkpoint=last_good, iterations=self.iteration, env_steps=self.env_steps,
             wall_s=time.monotonic() - start, stopped=stopped, learning_rate=self.learning_rate,
             mean_reward=stats.mean_reward, success_rate=stats.last_success, checkpoints=list(self.checkpoints),
+            collect_s=collect_s, update_s=update_s,
         )
 
     def _log(self, writer: SummaryWriter, stats: "_EpisodeStats", losses: dict, collect: float, learn: float) -> None:

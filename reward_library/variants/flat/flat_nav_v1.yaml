@@ -1,5 +1,6 @@
 name: flat_nav_v1
 based_on: null
+content_hash: b0346d60d8ba8e9a
 status: candidate
 hypothesis: >
   Walk to the centre at up to 1.8 m/s roughly facing it, then stand still on it. Progress is
@@ -12,8 +13,8 @@ envs: [vbot_navigation_section001]
 scale_by_dt: true
 clip_negative: false
 terms:
-  progress: {weight: 1.0}
-  approach_velocity: {weight: 2.0, params: {max_speed: 1.8, gain: 5.0, sigma: 0.5}}
+  progress: {weight: 2.0}
+  approach_velocity: {weight: 2.0, params: {max_speed: 1.8, gain: 5.0, sigma: 2.0}}
   heading: {weight: 0.3, params: {sigma: 0.5, min_distance: 0.5}}
   fine_position: {weight: 1.0, params: {sigma: 0.05}}
   stand_still: {weight: 1.0, params: {sigma: 0.1}}
@@ -27,7 +28,7 @@ terms:
   torques: {weight: -5.0e-5}
   joint_acc: {weight: -1.0e-7}
   action_rate: {weight: -0.25}
-  feet_air_time: {weight: 0.5, params: {target: 0.2, max_time: 0.5}}
+  feet_air_time: {weight: 0.5, params: {target: 0.2, max_time: 0.5, min_speed: 0.3}}
   foot_slip: {weight: -0.05}
   leg_collision: {weight: -1.0}
   joint_limits: {weight: -2.0, params: {soft_fraction: 0.9}}

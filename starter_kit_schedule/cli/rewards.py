@@ -1,0 +1,172 @@
+"""`automl reward ...`: list, show, diff, new, archive, promote, reject and audit reward variants."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import List, Optional
+
+import typer
+from rich.table import Table
+
+from starter_kit_schedule.cli.common import UserError, app, console, user_errors
+
+reward_app = typer.Typer(help="The reward library: versioned variants, lineage, diff and audit.",
+                         no_args_is_help=True)
+app.add_typer(reward_app, name="reward")
+
+
+@reward_app.command("list")
+@user_errors
+def reward_list(env: Optional[str] = typer.Option(None, help="only variants that apply to this env"),
+                status: Optional[str] = typer.Option(None, help="candidate | champion | rejected")) -> None:
+    """All variants, with status, parent and hash."""
+    from reward_library.library import load_all
+
+    if status not in (None, "candidate", "champion", "rejected"):
+        raise UserError(f"--status {status!r}: known: candidate, champion, rejected")
+    table = Table(title="reward variants")
+    for col in ("name", "status", "based on", "hash", "envs", "terms"):
+        table.add_column(col)
+    for name, cfg in sorted(load_all().items()):
+        if (env and env not in cfg.envs) or (status and cfg.status != status):
+            continue
+        table.add_row(name, cfg.status, cfg.based_on or "—", cfg.compute_hash(), ", ".join(cfg.envs),
+                      str(len(cfg.terms)))
+    console.print(table)
+
+
+@reward_app.command("show")
+@user_errors
+def reward_show(name: str) -> None:
+    """One variant: its terms and weights, and its lineage back to the first variant."""
+    from reward_library.diff import CONTROL_DT
+    from reward_library.library import lineage
+
+    chain = lineage(name)
+    cfg = chain[0]
+    console.print(f"[bold]{cfg.name}[/bold] ({cfg.status}) id {cfg.reward_id}")
+    console.print(f"lineage: {' ← '.join(c.name for c in chain)}")
+    if cfg.hypothesis:
+        console.print(f"hypothesis: {cfg.hypothesis.strip()}")
+    if cfg.notes:
+        console.print(f"notes: {cfg.notes.strip()}")
+    table = Table()
+    for col in ("term", "function", "weight", f"per step (dt {CONTROL_DT})", "params"):
+        table.add_column(col)
+    for key, tw in cfg.terms.items():
+        table.add_row(key, tw.term_of(key), f"{tw.weight:g}", f"{cfg.effective_weight(key, CONTROL_DT):.4g}",
+                      json.dumps(tw.params) if tw.params else "")
+    console.print(table)
+
+
+@reward_app.command("diff")
+@user_errors
+def reward_diff(a: str, b: str, as_json: bool = typer.Option(False, "--json", help="print as one JSON object")) -> None:
+    """Terms added, removed and changed between two variants: weights, effective weights, parameters, flags."""
+    from reward_library.diff import CONTROL_DT, diff
+    from reward_library.library import load_variant
+
+    d = diff(load_variant(a), load_variant(b))
+    if as_json:
+        typer.echo(json.dumps(d.to_json()))
+        return
+    table = Table(title=f"{a} → {b} (effective = per control step, dt {CONTROL_DT})")
+    for col in ("term", "change", "weight", "effective", "params"):
+        table.add_column(col)
+    fmt = lambda v: "—" if v is None else f"{v:g}"  # noqa: E731
+    for r in d.changed:
+        params = "" if r.a_params == r.b_params else f"{r.a_params or '—'} → {r.b_params or '—'}"
+        table.add_row(r.key, r.change, f"{fmt(r.a_weight)} → {fmt(r.b_weight)}",
+                      f"{fmt(r.a_effective)} → {fmt(r.b_effective)}", params)
+    for f in d.flags:
+        table.add_row(f.flag, "flag", f"{f.a} → {f.b}", "", "")
+    console.print(table if d.changed or d.flags else f"{a} and {b} define the same reward")
+
+
+@reward_app.command("new")
+@user_errors
+def reward_new(
+    name: str,
+    from_: str = typer.Option(..., "--from", help="parent variant"),
+    set_: List[str] = typer.Option([], "--set", help="TERM.weight=X, TERM.params.NAME=X, TERM.term=FN, scale_by_dt=B"),
+    remove: List[str] = typer.Option([], "--remove", help="term to drop"),
+    note: str = typer.Option("", help="what changed and why"),
+    hypothesis: Optional[str] = typer.Option(None, help="what this variant should do better"),
+) -> None:
+    """Create a new candidate variant from a parent (the parent is never modified)."""
+    from reward_library.editing import new_variant
+
+    path = new_variant(name, from_, set_, remove, note=note, hypothesis=hypothesis)
+    console.print(f"wrote {path}")
+
+
+@reward_app.command("archive")
+@user_errors
+def reward_archive(
+    name: str,
+    run: Path = typer.Option(..., help="a trial's run folder (its resolved_config.json)"),
+    family: str = typer.Option("flat", help="folder under reward_library/variants"),
+    note: str = typer.Option(""),
+) -> None:
+    """Archive the exact reward a trial ran with as a new variant."""
+    from reward_library.editing import archive_variant
+
+    resolved = run / "resolved_config.json"
+    if not resolved.is_file():
+        raise UserError(f"--run {run}: no resolved_config.json there (not a run folder)")
+    path = archive_variant(name, json.loads(resolved.read_text())["reward"], family, note=note)
+    console.print(f"wrote {path}")
+
+
+@reward_app.command("promote")
+@user_errors
+def reward_promote(name: str, why: str = typer.Option("", help="evidence, e.g. the winning trial")) -> None:
+    """Mark a variant champion."""
+    from reward_library.editing import set_status
+
+    console.print(f"{set_status(name, 'champion', why or None)}: {name} is champion")
+
+
+@reward_app.command("reject")
+@user_errors
+def reward_reject(name: str, why: str = typer.Option(..., help="why it was rejected")) -> None:
+    """Mark a variant rejected, with the reason."""
+    from reward_library.editing import set_status
+
+    console.print(f"{set_status(name, 'rejected', why)}: {name} is rejected")
+
+
+@reward_app.command("audit")
+@user_errors
+def reward_audit(
+    name: str,
+    env: str = typer.Option("vbot_navigation_section001", help="env id"),
+    seconds: float = typer.Option(20.0, min=1.0, help="episode length of each behaviour"),
+    as_json: bool = typer.Option(False, "--json"),
+) -> None:
+    """Reward budget audit: the return of scripted behaviours per term; exit 1 if a degenerate one
+    earns as much as walking to the target and stopping."""
+    from reward_library.audit import audit
+    from reward_library.library import load_variant
+
+    report = audit(load_variant(name), env, seconds=seconds)
+    if as_json:
+        typer.echo(json.dumps({"reward_id": report.reward_id, "env_id": env, "flagged": report.flagged,
+                               "rows": [r.__dict__ for r in report.rows]}))
+    else:
+        terms = list(report.desired.terms)
+        table = Table(title=f"reward audit of {report.reward_id} on {env}, {seconds:g} s episodes")
+        table.add_column("behaviour")
+        table.add_column("return", justify="right")
+        table.add_column("ended")
+        for key in terms:
+            table.add_column(key, justify="right")
+        for r in report.rows:
+            mark = " ⚑" if r.name in report.flagged else ""
+            table.add_row(r.name + mark, f"{r.total:.1f}", r.ended_by, *(f"{r.terms.get(k, 0):.1f}" for k in terms))
+        console.print(table)
+        console.print("[green]passed[/green]: nothing degenerate earns as much as the desired behaviour"
+                      if report.passed else f"[red]flagged[/red]: {', '.join(report.flagged)}")
+    if not report.passed:
+        raise typer.Exit(1)

@@ -1,0 +1,113 @@
+"""Each reward term on hand-built states."""
+
+import numpy as np
+import pytest
+
+from reward_library.terms import TERMS
+
+from reward_states import state
+
+
+def term(name, s, **params):
+    t = TERMS[name]
+    return t.fn(s, **t.params.model_validate(params).model_dump())
+
+
+def test_progress_is_speed_toward_the_target():
+    s = state(prev_distance=np.array([5.0, 5.0]), distance=np.array([4.99, 5.01]))
+    np.testing.assert_allclose(term("progress", s), [1.0, -1.0])
+
+
+def test_approach_velocity_and_its_gate():
+    s = state(lin_vel_world=np.array([[1.5, 0, 0], [0, 0, 0]]))
+    v = term("approach_velocity", s, max_speed=1.5, gain=5.0, sigma=0.5)
+    assert v[0] == pytest.approx(1.0) and v[1] == pytest.approx(np.exp(-1.5**2 / 0.5))
+    assert not term("approach_velocity", state(reached=np.array([True, True]))).any()
+
+
+def test_fine_position_pays_only_once_reached():
+    s = state(distance=np.array([0.35, 0.1]), reached=np.array([False, True]))
+    v = term("fine_position", s, sigma=0.05)
+    assert v[0] == 0.0 and v[1] == pytest.approx(np.exp(-0.01 / 0.05))
+
+
+def test_heading_kernel_and_distance_gate():
+    s = state(heading_error=np.array([0.0, 1.0]), distance=np.array([5.0, 5.0]))
+    np.testing.assert_allclose(term("heading", s, sigma=0.5), [1.0, np.exp(-2.0)])
+    assert not term("heading", state(distance=np.array([0.2, 0.2])), min_distance=0.5).any()
+
+
+def test_stability_terms():
+    s = state(projected_gravity=np.array([[0.1, 0.2, -0.97], [0, 0, -1]]),
+              lin_vel_world=np.array([[0, 0, 0.5], [0, 0, 0]]), ang_vel_body=np.array([[1.0, 2.0, 5.0], [0, 0, 0]]),
+              base_height=np.array([0.16, 0.26]))
+    np.testing.assert_allclose(term("orientation", s), [0.05, 0.0])
+    np.testing.assert_allclose(term("lin_vel_z", s), [0.25, 0.0])
+    np.testing.assert_allclose(term("ang_vel_xy", s), [5.0, 0.0])  # yaw rate is not penalised
+    np.testing.assert_allclose(term("base_height", s, target=0.26), [0.01, 0.0])
+
+
+def test_effort_terms():
+    s = state(torques=np.full((2, 12), 2.0), joint_vel=np.full((2, 12), 1.0), joint_acc=np.full((2, 12), 10.0),
+              filtered_action=np.full((2, 12), 0.5), prev_filtered_action=np.full((2, 12), 0.25))
+    assert term("torques", s)[0] == pytest.approx(48.0)
+    assert term("joint_vel", s)[0] == pytest.approx(12.0)
+    assert term("joint_acc", s)[0] == pytest.approx(1200.0)
+    assert term("action_rate", s)[0] == pytest.approx(12 * 0.0625)
+
+
+def test_feet_air_time_pays_swings_while_walking_only():
+    first = np.array([[True, False, False, True]] * 2)
+    air = np.array([[0.4, 0.0, 0.0, 0.1]] * 2)
+    moving = state(feet_first_contact=first, feet_air_time=air, lin_vel_world=np.array([[1.0, 0, 0], [0.1, 0, 0]]))
+    v = term("feet_air_time", moving, target=0.2, max_time=0.5, min_speed=0.3)
+    assert v[0] == pytest.approx((0.4 - 0.2) + (0.1 - 0.2)) and v[1] == 0.0  # marching in place earns nothing
+    capped = state(feet_first_contact=first, feet_air_time=np.full((2, 4), 2.0), lin_vel_world=np.tile([1.0, 0, 0], (2, 1)))
+    assert term("feet_air_time", capped, target=0.2, max_time=0.5)[0] == pytest.approx(2 * 0.3)
+
+
+def test_foot_slip_and_clearance():
+    vel = np.zeros((2, 4, 3))
+    vel[:, 0, 0] = 2.0
+    contact = np.array([[True, True, True, True], [False, True, True, True]])
+    s = state(foot_vel=vel, foot_contact=contact, foot_height=np.full((2, 4), 0.02))
+    np.testing.assert_allclose(term("foot_slip", s), [4.0, 0.0])
+    np.testing.assert_allclose(term("foot_clearance", s, target=0.06), [0.0, (0.04**2) * 2.0])
+
+
+def test_safety_terms():
+    s = state(fell=np.array([True, False]), timed_out=np.array([False, True]),
+              leg_contact=np.array([[True, False, True] + [False] * 5, [False] * 8]))
+    np.testing.assert_allclose(term("termination", s), [1.0, 0.0])  # a time-out is not punished
+    np.testing.assert_allclose(term("alive", s), [0.0, 1.0])
+    np.testing.assert_allclose(term("leg_collision", s), [2.0, 0.0])
+    q = np.tile([0.0, 0.9, -1.8] * 4, (2, 1))
+    q[0, 0] = 0.733  # hip at its hard limit: beyond the 90% soft range by 0.0733
+    np.testing.assert_allclose(term("joint_limits", state(joint_pos=q), soft_fraction=0.9), [0.0733, 0.0], atol=1e-9)
+
+
+def test_task_terms():
+    s = state(task_events={"centre": np.array([True, False])}, reached=np.array([True, False]),
+              lin_vel_world=np.array([[0.1, 0, 0], [0, 0, 0]]), yaw_rate=np.array([0.2, 0.0]),
+              joint_pos=np.tile([0.1, 0.9, -1.8] * 4, (2, 1)))
+    np.testing.assert_allclose(term("task_event", s, event="centre"), [1.0, 0.0])
+    assert not term("task_event", s, event="smiley_1").any()
+    np.testing.assert_allclose(term("stand_still", s, sigma=0.1), [np.exp(-0.05 / 0.1), 0.0])
+    np.testing.assert_allclose(term("pose_at_target", s), [0.4, 0.0])
+    slow = state(prev_distance=np.array([5.0, 5.0]), distance=np.array([4.999, 4.99]))
+    np.testing.assert_allclose(term("stagnation", slow, min_speed=0.2), [1.0, 0.0])
+
+
+def test_penalty_terms_are_never_negative():
+    rng = np.random.default_rng(0)
+    s = state(8, projected_gravity=rng.normal(size=(8, 3)), lin_vel_world=rng.normal(size=(8, 3)),
+              ang_vel_body=rng.normal(size=(8, 3)), torques=rng.normal(size=(8, 12)) * 10,
+              joint_vel=rng.normal(size=(8, 12)), joint_acc=rng.normal(size=(8, 12)),
+              filtered_action=rng.normal(size=(8, 12)), foot_vel=rng.normal(size=(8, 4, 3)),
+              foot_height=rng.normal(size=(8, 4)), joint_pos=rng.normal(size=(8, 12)) * 2,
+              base_height=rng.uniform(0, 0.5, 8), leg_contact=rng.random((8, 8)) > 0.5,
+              reached=rng.random(8) > 0.5, fell=rng.random(8) > 0.5)
+    for name in ("orientation", "lin_vel_z", "ang_vel_xy", "base_height", "torques", "joint_vel", "joint_acc",
+                 "action_rate", "foot_slip", "foot_clearance", "termination", "leg_collision", "joint_limits",
+                 "pose_at_target", "stagnation"):
+        assert (term(name, s) >= 0).all(), name
