@@ -242,7 +242,8 @@ class Trainer:
     def learn(self, callback: Callback | None = None) -> TrainResult:
         cfg, alg, venv = self.cfg, self.alg, self.venv
         total_iterations = cfg.iterations
-        writer = SummaryWriter(log_dir=str(self.run_dir), flush_secs=10)
+        # a resumed run appends a new event file; the suffix keeps two sessions in one second apart
+        writer = SummaryWriter(log_dir=str(self.run_dir), flush_secs=10, filename_suffix=f".from{self.iteration}")
         start = time.monotonic()
         deadline = None if cfg.deadline_s is None else start + cfg.deadline_s
         stats = _EpisodeStats(cfg.num_envs)
