@@ -13,6 +13,7 @@ os.environ.setdefault("MUJOCO_GL", "egl")
 
 import gymnasium as _gym
 
+from starter_kit import env_ids as _env_ids  # noqa: F401  (registers the env ids)
 from starter_kit.config import EnvConfig
 from starter_kit.registry import env_config, known_env_ids, make_env
 

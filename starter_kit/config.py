@@ -13,6 +13,8 @@ from typing import Annotated, Literal, Union
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
+from starter_kit.terrain.course_geometry import CourseGeometry
+
 
 class Frozen(BaseModel):
     """Base for every config: immutable, unknown keys are errors."""
@@ -64,6 +66,10 @@ class ObservationConfig(Frozen):
     yaw_deadband_deg: float = Field(8.0, ge=0)
     # Extra observation groups, each a separate TensorDict entry beside "policy".
     privileged_critic: bool = Field(True, description="add a 'critic' group with true state")
+    height_scan: bool = Field(False, description="add a 'height_scan' group: terrain heights around the robot")
+    height_scan_x: tuple[float, ...] = (-0.45, -0.3, -0.15, 0.0, 0.15, 0.3, 0.45, 0.6, 0.75, 0.9)  # *(ours)*
+    height_scan_y: tuple[float, ...] = (-0.3, -0.15, 0.0, 0.15, 0.3)  # *(ours)*, heading frame
+    ball_obs: bool = Field(False, description="add a 'balls' group: ball positions/velocities, heading frame")
 
 
 class DiscArena(Frozen):
@@ -74,7 +80,38 @@ class DiscArena(Frozen):
     friction: float = Field(1.0, gt=0)  # *(ours)*: the spec gives 1.0 for boxes, 0.8 for height fields
 
 
-TerrainConfig = Annotated[Union[DiscArena], Field(discriminator="kind")]
+class BallConfig(Frozen):
+    """Rolling balls of section 3 (spec §5): count, lanes, speeds and timing are *(ours)*."""
+
+    count: int = Field(3, ge=0, le=6)
+    radius: float = Field(0.375, gt=0)
+    density: float = Field(1000.0, gt=0)  # ≈ 221 kg at r 0.375
+    lanes_y: tuple[float, ...] = (25.73, 26.33, 26.93)  # 0.6 m apart: neighbours park staggered in x
+    speed: tuple[float, float] = (1.0, 3.0)  # m/s at difficulty 1, scaled by difficulty
+    first_launch_s: tuple[float, float] = (0.0, 6.0)  # launch time of each ball after the episode starts
+    pause_s: tuple[float, float] = (1.0, 4.0)  # wait after a crossing before the ball rolls back
+
+
+class CourseArena(Frozen):
+    """The stage-2 obstacle course, or the sections of it an env uses."""
+
+    kind: Literal["course"] = "course"
+    sections: tuple[int, ...] = (1, 2, 3)
+    difficulty: float = Field(1.0, ge=0.0, le=1.0, description="scales height fields, stair rise, ball speed")
+    terrain_seed: int = Field(0, ge=0, description="seed of the procedural height fields")
+    stairs_only: bool = Field(False, description="section 2 as stairs and platforms: no waves, bridge, riverbed")
+    balls: BallConfig | None = BallConfig()
+    geometry: CourseGeometry = CourseGeometry()
+
+    @model_validator(mode="after")
+    def _known_sections(self) -> "CourseArena":
+        bad = [s for s in self.sections if s not in (1, 2, 3)]
+        if bad or not self.sections:
+            raise ValueError(f"unknown course section(s) {bad or '()'}; known: 1, 2, 3")
+        return self
+
+
+TerrainConfig = Annotated[Union[DiscArena, CourseArena], Field(discriminator="kind")]
 
 
 class CentreTask(Frozen):
@@ -96,7 +133,33 @@ class CentreTask(Frozen):
         return self
 
 
-TaskConfig = Annotated[Union[CentreTask], Field(discriminator="kind")]
+class Waypoint(Frozen):
+    name: str
+    x: float
+    y: float
+    radius: float = Field(0.5, gt=0, description="the route advances once the base is this close")
+
+
+class SpawnArea(Frozen):
+    x: tuple[float, float]
+    y: tuple[float, float]
+    yaw: float = Field(1.5708, description="mean heading, rad (+y = π/2: along the course)")
+    yaw_spread: float = Field(0.5, ge=0, description="uniform ± spread around the mean, rad *(ours)*")
+
+
+class RouteTask(Frozen):
+    """Stage 2: spawn on a section's start platform, follow a route of waypoints; zones score."""
+
+    kind: Literal["route"] = "route"
+    sections: tuple[int, ...] = (1,)
+    spawn: SpawnArea
+    waypoints: tuple[Waypoint, ...] = Field(min_length=1)
+    spawn_height: float = Field(0.30, gt=0, description="base above the surface at spawn")
+    celebration_window_s: float = Field(6.0, gt=0)  # *(ours)*: one full turn within this time
+    celebration_max_drift: float = Field(1.0, gt=0)  # *(ours)*: "in place": base moves less than this, m
+
+
+TaskConfig = Annotated[Union[CentreTask, RouteTask], Field(discriminator="kind")]
 
 
 class TerminationConfig(Frozen):

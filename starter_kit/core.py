@@ -20,11 +20,15 @@ from starter_kit.scene import (
     BODY_GEOMS, FOOT_GEOMS, JOINT_NAMES, LEG_GEOMS, LEGS, build_model, default_joint_pose, torque_limits,
 )
 from starter_kit.state import RewardFn, StepState
-from starter_kit.tasks import make_task
+from starter_kit.tasks import TaskInputs, make_task
 from starter_kit.terrain import make_arena
 
 NUM_ACTIONS = 12
 FOOT_CONTACT_NEWTONS = 1.0  # a foot with more net contact force than this is "in contact"
+Q, V = slice(7, 19), slice(6, 18)  # the robot's joint positions / velocities (balls follow them)
+# points on the body boxes, base frame: "any part of the body" for platform arrival
+BODY_POINTS = np.array([[sx * 0.133, sy * 0.101, 0.074] for sx in (-1, 1) for sy in (-1, 1)]
+                       + [[0.269, sy * 0.079, 0.166] for sy in (-1, 1)])
 
 
 @dataclass
@@ -86,7 +90,8 @@ class VBotEnv:
 
         self.arena = make_arena(cfg)
         self.model = build_model(cfg, self.arena)
-        self.task = make_task(cfg.task, num_envs)
+        self.arena.after_compile(self.model)
+        self.task = make_task(cfg.task, num_envs, self.arena, self.dt)
         self.batch = mjb.Batch(self.model, num_envs, cfg.sim.nthread)
         self._bind()
         self._init_constants()
@@ -116,6 +121,8 @@ class VBotEnv:
         self._foot_force_adr = np.r_[tuple(adr(f"{leg}_foot_contact") for leg in LEGS)]
         self._body_contact_adr = adr("body_contact").start
         self._leg_contact_adr = np.array([adr(f"{g}_contact").start for g in LEG_GEOMS])
+        self._ball_touch_adr = np.array([adr(f"ball_{k}_touch").start for k in range(getattr(self.arena, "ball_count", 0))],
+                                        dtype=int)
         self.home_key = m.keyframe("home").id
         self.base_body = m.body("base").id
         self.base_mass0 = float(m.body_mass[self.base_body])
@@ -156,9 +163,16 @@ class VBotEnv:
             self.rngs[i] = np.random.default_rng([int(seed), int(i)])
 
     def observation_dims(self) -> dict[str, int]:
+        o = self.cfg.observation
         dims = {"policy": obs_mod.POLICY_DIM}
-        if self.cfg.observation.privileged_critic:
+        if o.privileged_critic:
             dims["critic"] = obs_mod.POLICY_DIM + obs_mod.PRIVILEGED_EXTRA_DIM
+        if o.height_scan:
+            dims["height_scan"] = obs_mod.height_scan_dim(o)
+        if o.ball_obs:
+            if not getattr(self.arena, "ball_count", 0):
+                raise ValueError(f"{self.cfg.env_id}: observation.ball_obs needs rolling balls (section 3 with balls)")
+            dims["balls"] = 6 * self.arena.ball_count
         return dims
 
     # ---------------------------------------------------------------- reset
@@ -180,9 +194,10 @@ class VBotEnv:
         self.qpos[ids, 0:2] = spawn[:, :2]
         self.qpos[ids, 2] = self.arena.surface_height(spawn[:, :2]) + self.cfg.task.spawn_height
         self.qpos[ids, 3:7] = yaw_quat(spawn[:, 2])
-        self.qpos[ids, 7:] = self.default_q
+        self.qpos[ids, Q] = self.default_q
         self.qvel[ids] = 0.0
         self.ctrl[ids] = 0.0
+        self.arena.reset_dynamic(self, ids)
         b.forward(ids)
         self.spawn_pose[ids] = spawn
         self.task.reset(ids)
@@ -223,6 +238,7 @@ class VBotEnv:
         prev_filtered = self.filtered.copy()
         self.filtered = c.action_filter_new * actions + (1.0 - c.action_filter_new) * self.filtered
         target_q = self.default_q + c.action_scale * self.filtered
+        self.arena.step_dynamic(self)
         torques = self._physics(target_q)
         self.episode_step += 1
         diverged = self._diverged()
@@ -255,7 +271,7 @@ class VBotEnv:
 
     def _pd(self, target_q: np.ndarray) -> np.ndarray:
         c = self.cfg.control
-        tau = c.kp * (target_q - self.qpos[:, 7:]) - c.kv * self.qvel[:, 6:]
+        tau = c.kp * (target_q - self.qpos[:, Q]) - c.kv * self.qvel[:, V]
         np.clip(tau, -self.torque_limit, self.torque_limit, out=tau)
         self.ctrl[:] = tau
         return tau
@@ -304,7 +320,7 @@ class VBotEnv:
         kin = self._kinematics(slice(None))
         self._last_kin = kin
         cfg, sd, qpos, qvel = self.cfg, self.sensordata, kin["qpos"], kin["qvel"]
-        joint_vel = qvel[:, 6:]
+        joint_vel = qvel[:, V]
         foot_pos = self.geom_xpos[:, self.foot_geom_ids]
         foot_force = -sd[:, self._foot_force_adr].reshape(-1, 4, 3)  # sensor gives the foot's push
         contact = np.einsum("nfi,nfi->nf", foot_force, foot_force) > FOOT_CONTACT_NEWTONS**2
@@ -317,8 +333,9 @@ class VBotEnv:
         self.feet_air_time[contact_filt] = 0.0
         foot_vel = (foot_pos - self.prev_foot_pos) / self.dt
         self.prev_foot_pos = foot_pos
-        ground = self.arena.surface_height(qpos[:, :2])
-        foot_ground = self.arena.surface_height(foot_pos[:, :, :2].reshape(-1, 2)).reshape(-1, 4)
+        ground = self.arena.surface_height(qpos[:, :2], qpos[:, 2])
+        foot_ground = self.arena.surface_height(foot_pos[:, :, :2].reshape(-1, 2),
+                                                foot_pos[:, :, 2].ravel()).reshape(-1, 4)
         body_contact = sd[:, self._body_contact_adr] > 0
         base_height = qpos[:, 2] - ground
         term = cfg.termination
@@ -332,7 +349,11 @@ class VBotEnv:
         reached = kin["reached"]
         self.steps_since_reached = np.where(reached, self.steps_since_reached + 1, 0)
         stop_ready = reached & (np.abs(kin["yaw_rate"]) < cfg.observation.stop_yaw_rate)
-        events = self.task.update(qpos[:, :2])
+        body_xy = (np.einsum("nij,kj->nki", kin["rot"], BODY_POINTS) + qpos[:, None, :3])[..., :2]
+        ball_touch = (sd[:, self._ball_touch_adr] > 0).any(axis=1) if self._ball_touch_adr.size else \
+            np.zeros(self.num_envs, bool)
+        events, advanced = self.task.update(TaskInputs(qpos[:, :3], body_xy, kin["yaw"],
+                                                       upright >= self.cos_tilt_limit, ball_touch))
         for name, first in events.items():
             self.event_steps[name][first] = self.episode_step[first]
         joint_acc = (joint_vel - self.prev_joint_vel) / self.dt
@@ -342,7 +363,7 @@ class VBotEnv:
             base_pos=qpos[:, :3], base_quat=qpos[:, 3:7], base_height=base_height, yaw=kin["yaw"],
             lin_vel_world=qvel[:, :3], lin_vel_body=kin["lin_vel_body"], ang_vel_body=kin["ang_vel_body"],
             yaw_rate=kin["yaw_rate"], projected_gravity=kin["gravity"],
-            joint_pos=qpos[:, 7:], joint_vel=joint_vel, joint_acc=joint_acc, default_joint_pos=self.default_q,
+            joint_pos=qpos[:, Q], joint_vel=joint_vel, joint_acc=joint_acc, default_joint_pos=self.default_q,
             joint_limits=self.joint_limits, torques=torques, torque_limits=self.torque_limit,
             action=actions, filtered_action=self.filtered.copy(), prev_filtered_action=prev_filtered,
             foot_pos=foot_pos, foot_vel=foot_vel, foot_height=foot_pos[:, :, 2] - foot_ground,
@@ -356,7 +377,18 @@ class VBotEnv:
         )
         self.prev_distance = kin["distance"].copy()
         np.minimum(self.min_distance, kin["distance"], out=self.min_distance)
+        if advanced.any():  # the route moved on: observe the new waypoint; distances restart from it
+            self._retarget(np.flatnonzero(advanced))
         return state
+
+    def _retarget(self, ids: np.ndarray) -> None:
+        kin = self._last_kin = dict(self._last_kin)
+        nav = obs_mod.navigation(kin["qpos"][ids, :2], kin["yaw"][ids], self.task.target()[ids], self.cfg.observation)
+        for key, value in nav.items():
+            kin[key] = kin[key].copy()
+            kin[key][ids] = value
+        self.prev_distance[ids] = nav["distance"]
+        self.min_distance[ids] = nav["distance"]
 
     def _accumulate(self, state: StepState, reward: np.ndarray, terms: dict[str, np.ndarray]) -> None:
         self.episode_return += reward
@@ -383,6 +415,13 @@ class VBotEnv:
         if "critic" in self.obs:
             extra = obs_mod.privileged_extra(kin, self.arena)
             self.obs["critic"][ids] = np.concatenate([policy, extra], axis=1)
+        if "height_scan" in self.obs:
+            self.obs["height_scan"][ids] = obs_mod.height_scan(kin, self.arena, self.cfg.observation)
+        if "balls" in self.obs:
+            q, v = self.arena._ball_q, self.arena._ball_v
+            pos = np.stack([self.qpos[ids, a:a + 3] for a in q], axis=1)
+            vel = np.stack([self.qvel[ids, a:a + 3] for a in v], axis=1)
+            self.obs["balls"][ids] = obs_mod.ball_obs(kin, pos, vel)
 
     def _maybe_push(self) -> None:
         """Random horizontal velocity kicks every push interval (off by default)."""

@@ -66,8 +66,8 @@ def policy_obs(kin: dict, default_q: np.ndarray, filtered_action: np.ndarray, st
     out[:, 0:3] = kin["lin_vel_body"] * cfg.lin_vel_scale
     out[:, 3:6] = kin["ang_vel_body"] * cfg.gyro_scale
     out[:, 6:9] = kin["gravity"]
-    out[:, 9:21] = kin["qpos"][:, 7:] - default_q
-    out[:, 21:33] = kin["qvel"][:, 6:] * cfg.joint_vel_scale
+    out[:, 9:21] = kin["qpos"][:, 7:19] - default_q
+    out[:, 21:33] = kin["qvel"][:, 6:18] * cfg.joint_vel_scale
     out[:, 33:45] = filtered_action
     out[:, 45:48] = kin["command"] * np.asarray(cfg.command_scale)
     out[:, 48:50] = kin["target_error"] / cfg.target_scale
@@ -76,6 +76,33 @@ def policy_obs(kin: dict, default_q: np.ndarray, filtered_action: np.ndarray, st
     out[:, 52] = kin["reached"]
     out[:, 53] = stop_ready
     return out
+
+
+def height_scan(kin: dict, arena, cfg: ObservationConfig) -> np.ndarray:
+    """Terrain height minus base height on a grid around the robot, in its heading frame, (N, nx·ny),
+    clipped to ±1 m. Rotating with the heading (not with roll/pitch) keeps the grid level."""
+    gx, gy = np.meshgrid(np.asarray(cfg.height_scan_x), np.asarray(cfg.height_scan_y), indexing="ij")
+    local = np.stack([gx.ravel(), gy.ravel()], axis=1)  # (P, 2)
+    c, s = np.cos(kin["yaw"]), np.sin(kin["yaw"])
+    base = kin["qpos"][:, :3]
+    wx = base[:, 0:1] + c[:, None] * local[:, 0] - s[:, None] * local[:, 1]
+    wy = base[:, 1:2] + s[:, None] * local[:, 0] + c[:, None] * local[:, 1]
+    pts = np.stack([wx, wy], axis=2).reshape(-1, 2)
+    z = np.repeat(base[:, 2], local.shape[0])
+    h = arena.surface_height(pts, z).reshape(base.shape[0], -1)
+    return np.clip(np.nan_to_num(h - base[:, 2:3], neginf=-1.0), -1.0, 1.0)
+
+
+def height_scan_dim(cfg: ObservationConfig) -> int:
+    return len(cfg.height_scan_x) * len(cfg.height_scan_y)
+
+
+def ball_obs(kin: dict, ball_pos: np.ndarray, ball_vel: np.ndarray) -> np.ndarray:
+    """Each ball's position and velocity relative to the robot, heading frame, (N, 6·balls)."""
+    c, s = np.cos(kin["yaw"])[:, None], np.sin(kin["yaw"])[:, None]
+    rel = ball_pos - kin["qpos"][:, None, :3]
+    rot = lambda v: np.stack([c * v[..., 0] + s * v[..., 1], -s * v[..., 0] + c * v[..., 1], v[..., 2]], -1)  # noqa: E731
+    return np.concatenate([rot(rel), rot(ball_vel)], axis=2).reshape(ball_pos.shape[0], -1)
 
 
 def privileged_extra(kin: dict, arena) -> np.ndarray:

@@ -81,5 +81,3 @@ def make_env(
     cfg = config if config is not None else env_config(env_id, **overrides)
     return VBotEnv(cfg, num_envs=num_envs, seed=seed, reward_fn=reward_fn, auto_reset=auto_reset)
 
-
-register("vbot_navigation_section001", lambda: EnvConfig(env_id="vbot_navigation_section001"))

@@ -14,6 +14,14 @@ from starter_kit.core import VBotEnv
 Policy = Callable[[dict[str, np.ndarray]], np.ndarray]  # observation groups → (N, 12) actions
 
 
+def scene_option() -> mujoco.MjvOption:
+    """Show terrain (0), visuals (1), bridge (2), balls (4) and rails (5); hide the robot's
+    collision boxes (3), which its visual geoms already draw."""
+    opt = mujoco.MjvOption()
+    opt.geomgroup[:] = [1, 1, 1, 0, 1, 1]
+    return opt
+
+
 class TrackingRenderer:
     """Renders one world with a camera that follows the robot's base."""
 
@@ -26,7 +34,7 @@ class TrackingRenderer:
 
     def frame(self, model: mujoco.MjModel, data: mujoco.MjData) -> np.ndarray:
         self.camera.lookat[:] = data.qpos[:3]
-        self.renderer.update_scene(data, self.camera)
+        self.renderer.update_scene(data, self.camera, scene_option())
         return self.renderer.render()
 
     def close(self) -> None:
@@ -67,20 +75,27 @@ def record_episode(env: VBotEnv, policy: Policy, path: str | Path, seconds: floa
 
 def top_down_png(env: VBotEnv, path: str | Path, width: int = 900, height: int = 900,
                  extent: tuple[float, float, float, float] | None = None) -> Path:
-    """A top-down picture of the arena (default: its whole playable extent) with the robots in it."""
+    """An orthographic top-down picture of the arena (default: its whole extent) with the robot.
+
+    A long extent (the course) is laid out with y running left to right.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     xmin, xmax, ymin, ymax = extent or env.arena.extent()
     model, data = env.world(0)
+    lengthwise = (ymax - ymin) > (xmax - xmin)
+    across, along = (xmax - xmin), (ymax - ymin)
+    horizontal, vertical = (along, across) if lengthwise else (across, along)
+    model.vis.global_.fovy = 1.04 * max(vertical, horizontal * height / width)  # orthographic: metres
     renderer = mujoco.Renderer(model, height, width)
     try:
         cam = mujoco.MjvCamera()
         cam.type = mujoco.mjtCamera.mjCAMERA_FREE
+        cam.orthographic = 1
         cam.lookat[:] = [(xmin + xmax) / 2, (ymin + ymax) / 2, 0.0]
-        cam.elevation, cam.azimuth = -90.0, 90.0
-        half = max(xmax - xmin, (ymax - ymin) * width / height) / 2
-        cam.distance = 1.08 * half / np.tan(np.deg2rad(model.vis.global_.fovy / 2))
-        renderer.update_scene(data, cam)
+        cam.elevation, cam.azimuth = -90.0, (180.0 if lengthwise else 90.0)  # lengthwise: +y to the right
+        cam.distance = 60.0
+        renderer.update_scene(data, cam, scene_option())
         imageio.imwrite(path, renderer.render())
     finally:
         renderer.close()

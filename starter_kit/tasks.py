@@ -6,9 +6,39 @@ competition scores the first entry only).
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 from starter_kit.config import CentreTask as CentreTaskConfig
+from starter_kit.config import RouteTask as RouteTaskConfig
+
+
+@dataclass
+class TaskInputs:
+    """What a task looks at after a step."""
+
+    base_pos: np.ndarray  # (N, 3)
+    body_xy: np.ndarray  # (N, K, 2) points on the body boxes ("any part of the body")
+    yaw: np.ndarray  # (N,)
+    upright: np.ndarray  # (N,) bool
+    ball_touch: np.ndarray  # (N,) bool
+
+
+class _OnceFlags:
+    """Per-world "already happened this episode" flags for named events."""
+
+    def __init__(self, names, num_envs: int):
+        self.done = {name: np.zeros(num_envs, bool) for name in names}
+
+    def fire(self, name: str, now: np.ndarray) -> np.ndarray:
+        first = now & ~self.done[name]
+        self.done[name] |= first
+        return first
+
+    def reset(self, ids: np.ndarray) -> None:
+        for flags in self.done.values():
+            flags[ids] = False
 
 
 class CentreTask:
@@ -16,12 +46,12 @@ class CentreTask:
 
     event_names = ("inner_fence", "centre")
 
-    def __init__(self, cfg: CentreTaskConfig, num_envs: int):
+    def __init__(self, cfg: CentreTaskConfig, num_envs: int, arena=None):
         self.cfg = cfg
         self.num_envs = num_envs
         self._target = np.tile(np.asarray(cfg.target, dtype=float), (num_envs, 1))
         self._radii = {"inner_fence": cfg.inner_fence_radius, "centre": cfg.centre_radius}
-        self.done = {name: np.zeros(num_envs, bool) for name in self.event_names}
+        self.flags = _OnceFlags(self.event_names, num_envs)
 
     def spawn(self, rng: np.random.Generator) -> tuple[float, float, float]:
         """One spawn pose (x, y, yaw), uniform over the ring's area."""
@@ -33,25 +63,116 @@ class CentreTask:
         return tx + r * np.cos(bearing), ty + r * np.sin(bearing), yaw
 
     def reset(self, ids: np.ndarray) -> None:
-        for flags in self.done.values():
-            flags[ids] = False
+        self.flags.reset(ids)
 
     def target(self) -> np.ndarray:
         return self._target
 
-    def update(self, base_xy: np.ndarray) -> dict[str, np.ndarray]:
-        """First-time events of this step, from the base position (N, 2)."""
-        dist = np.hypot(*(base_xy - self._target).T)
+    def update(self, inputs: TaskInputs) -> tuple[dict[str, np.ndarray], np.ndarray]:
+        """First-time events of this step, and which worlds' targets moved (never, here)."""
+        dist = np.hypot(*(inputs.base_pos[:, :2] - self._target).T)
+        events = {name: self.flags.fire(name, dist < r) for name, r in self._radii.items()}
+        return events, np.zeros(self.num_envs, bool)
+
+
+class CelebrationTracker:
+    """The celebration rule *(ours)*: on the platform and upright, turn at least one full turn
+    (2π of yaw) within `window_steps`, without drifting more than `max_drift` from where the
+    turning began. The single place that decides what a celebration is (swap this class to change it).
+    """
+
+    def __init__(self, num_envs: int, window_steps: int, max_drift: float):
+        self.window = window_steps
+        self.max_drift = max_drift
+        self.dyaw = np.zeros((num_envs, window_steps))  # ring buffer of yaw increments
+        self.sum = np.zeros(num_envs)  # their sum: the turn over the last window
+        self.active = np.zeros(num_envs, bool)  # a valid streak is running
+        self.anchor = np.zeros((num_envs, 2))
+        self.prev_yaw = np.zeros(num_envs)
+        self.k = 0
+
+    def reset(self, ids: np.ndarray) -> None:
+        self.dyaw[ids] = 0.0
+        self.sum[ids] = 0.0
+        self.active[ids] = False
+
+    def update(self, yaw: np.ndarray, xy: np.ndarray, valid: np.ndarray) -> np.ndarray:
+        """Feed one step (valid = inside the platform and upright); returns who celebrates now."""
+        d = (yaw - self.prev_yaw + np.pi) % (2 * np.pi) - np.pi
+        self.prev_yaw = yaw.copy()
+        drifted = np.hypot(*(xy - self.anchor).T) > self.max_drift
+        restart = ~valid | ~self.active | drifted
+        self.dyaw[restart] = 0.0
+        self.sum[restart] = 0.0
+        self.anchor[restart] = xy[restart]
+        d = np.where(restart, 0.0, d)  # a streak's first step has no increment yet
+        self.active = valid
+        slot = self.k % self.window
+        self.k += 1
+        self.sum += d - self.dyaw[:, slot]
+        self.dyaw[:, slot] = d
+        return valid & (np.abs(self.sum) >= 2 * np.pi - 1e-9)
+
+
+class RouteTask:
+    """Stage 2: spawn on the section's start platform; the target is the current waypoint of a
+    route, which advances once the base is within the waypoint's radius. Zone entries, ball
+    touches and celebrations are the scoring events."""
+
+    def __init__(self, cfg: RouteTaskConfig, num_envs: int, arena, dt: float = 0.01):
+        from starter_kit.scoring.zones import course_zones
+
+        self.cfg = cfg
+        self.num_envs = num_envs
+        self.arena = arena
+        self.zones = tuple(z for z in course_zones(arena) if z.section in cfg.sections or z.name == "platform_bingwu")
+        self.celebration_zones = tuple(z for z in self.zones if z.celebrate)
+        self.waypoints = np.array([[w.x, w.y] for w in cfg.waypoints])
+        self.radii = np.array([w.radius for w in cfg.waypoints])
+        self.index = np.zeros(num_envs, int)
+        self.event_names = (tuple(z.name for z in self.zones) + tuple(f"celebrate_{z.name}" for z in self.celebration_zones)
+                            + ("ball_touch", "route_done"))
+        self.flags = _OnceFlags(self.event_names, num_envs)
+        window = int(round(cfg.celebration_window_s / dt))
+        self.trackers = {z.name: CelebrationTracker(num_envs, window, cfg.celebration_max_drift)
+                         for z in self.celebration_zones}
+
+    def spawn(self, rng: np.random.Generator) -> tuple[float, float, float]:
+        s = self.cfg.spawn
+        return (rng.uniform(*s.x), rng.uniform(*s.y), s.yaw + rng.uniform(-s.yaw_spread, s.yaw_spread))
+
+    def reset(self, ids: np.ndarray) -> None:
+        self.index[ids] = 0
+        self.flags.reset(ids)
+        for t in self.trackers.values():
+            t.reset(ids)
+
+    def target(self) -> np.ndarray:
+        return self.waypoints[self.index]
+
+    def update(self, inputs: TaskInputs) -> tuple[dict[str, np.ndarray], np.ndarray]:
+        base, body = inputs.base_pos, inputs.body_xy
         events = {}
-        for name, radius in self._radii.items():
-            first = (dist < radius) & ~self.done[name]
-            self.done[name] |= first
-            events[name] = first
-        return events
+        for z in self.zones:
+            events[z.name] = self.flags.fire(z.name, z.entered(base, body))
+        for z in self.celebration_zones:
+            inside = z.entered(base, body) & inputs.upright
+            done = self.trackers[z.name].update(inputs.yaw, base[:, :2], inside)
+            events[f"celebrate_{z.name}"] = self.flags.fire(f"celebrate_{z.name}", done)
+        events["ball_touch"] = self.flags.fire("ball_touch", inputs.ball_touch)
+        dist = np.hypot(*(base[:, :2] - self.target()).T)
+        last = len(self.waypoints) - 1
+        advanced = (dist < self.radii[self.index]) & (self.index < last)
+        self.index[advanced] += 1
+        events["route_done"] = self.flags.fire("route_done", (self.index == last) & (dist < self.radii[last]))
+        return events, advanced
 
 
-def make_task(cfg, num_envs: int):
-    tasks = {"centre": CentreTask}
-    if cfg.kind not in tasks:
-        raise ValueError(f"unknown task kind {cfg.kind!r}; known: {sorted(tasks)}")
-    return tasks[cfg.kind](cfg, num_envs)
+def make_task(cfg, num_envs: int, arena, dt: float = 0.01):
+    if cfg.kind == "centre":
+        return CentreTask(cfg, num_envs, arena)
+    if cfg.kind == "route":
+        if getattr(arena.cfg, "kind", None) != "course":
+            raise ValueError("a route task needs the course terrain (terrain.kind = 'course')")
+        return RouteTask(cfg, num_envs, arena, dt)
+    raise ValueError(f"unknown task kind {cfg.kind!r}; known: centre, route")

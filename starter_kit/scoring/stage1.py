@@ -6,12 +6,11 @@ A fall, going out of bounds or a non-random start voids that dog's points only.
 
 from __future__ import annotations
 
-from typing import Literal, Sequence
+from typing import Sequence
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-EventKind = Literal["inner_fence", "centre", "fell", "out_of_bounds"]
 VOIDING: frozenset[str] = frozenset({"fell", "out_of_bounds"})
 
 
@@ -32,8 +31,11 @@ class Stage1Rules(_Data):
 
 
 class Event(_Data):
+    """Something that happened to a dog: a zone entry (e.g. "centre", "smiley_2"), a celebration,
+    a ball touch, "fell" or "out_of_bounds"."""
+
     t: float = Field(ge=0, description="seconds since the dog's start")
-    kind: EventKind
+    kind: str
 
 
 class DogRun(_Data):
@@ -100,21 +102,21 @@ def events_from_trajectory(
     return tuple(events)
 
 
+def episode_events(episodes, k: int, dt: float) -> tuple[Event, ...]:
+    """The event log of episode k of an env's EpisodeRecords: task events at their first step,
+    a fall or out-of-bounds at the episode's last step."""
+    events = [Event(t=float(steps[k]) * dt, kind=name) for name, steps in episodes.event_steps.items() if steps[k] >= 0]
+    end = float(episodes.length[k]) * dt
+    if episodes.fell[k]:
+        events.append(Event(t=end, kind="fell"))
+    if episodes.out_of_bounds[k]:
+        events.append(Event(t=end, kind="out_of_bounds"))
+    return tuple(sorted(events, key=lambda e: e.t))
+
+
 def runs_from_episodes(episodes, dt: float) -> list[DogRun]:
     """DogRuns from an env's EpisodeRecords (all env spawns are random starts).
 
     Episodes whose physics diverged are not a dog's doing and are left out, not scored as 0.
     """
-    runs = []
-    for k in range(len(episodes)):
-        if episodes.diverged[k]:
-            continue
-        events = [Event(t=float(episodes.event_steps[name][k]) * dt, kind=name)
-                  for name in ("inner_fence", "centre") if episodes.event_steps[name][k] >= 0]
-        end = float(episodes.length[k]) * dt
-        if episodes.fell[k]:
-            events.append(Event(t=end, kind="fell"))
-        if episodes.out_of_bounds[k]:
-            events.append(Event(t=end, kind="out_of_bounds"))
-        runs.append(DogRun(events=tuple(events)))
-    return runs
+    return [DogRun(events=episode_events(episodes, k, dt)) for k in range(len(episodes)) if not episodes.diverged[k]]

@@ -19,8 +19,9 @@ class Arena(ABC):
         """Add the terrain's geoms, materials and lights to the world body of spec."""
 
     @abstractmethod
-    def surface_height(self, xy: np.ndarray) -> np.ndarray:
-        """Top-surface height under each xy point, (N, 2) → (N,)."""
+    def surface_height(self, xy: np.ndarray, z: np.ndarray | None = None) -> np.ndarray:
+        """Height of the surface under each xy point, (N, 2) → (N,). With z (the points' own
+        heights), the highest surface below each point (e.g. the riverbed under a bridge)."""
 
     @abstractmethod
     def out_of_bounds(self, pos: np.ndarray) -> np.ndarray:
@@ -29,6 +30,15 @@ class Arena(ABC):
     @abstractmethod
     def extent(self) -> tuple[float, float, float, float]:
         """(xmin, xmax, ymin, ymax) of the playable area, for top-down views."""
+
+    def after_compile(self, model: mujoco.MjModel) -> None:
+        """Work that needs the compiled model (e.g. ray-cast height maps)."""
+
+    def reset_dynamic(self, env, ids: np.ndarray) -> None:
+        """Place dynamic obstacles of worlds ids for a new episode (after the robot is placed)."""
+
+    def step_dynamic(self, env) -> None:
+        """Drive dynamic obstacles before a control step (e.g. launch rolling balls)."""
 
 
 def add_skybox_and_light(spec: mujoco.MjSpec) -> None:
@@ -39,7 +49,8 @@ def add_skybox_and_light(spec: mujoco.MjSpec) -> None:
     )
     spec.worldbody.add_light(
         name="sun", pos=[0, 0, 30], dir=[0.2, 0.3, -1], type=mujoco.mjtLightType.mjLIGHT_DIRECTIONAL,
-        diffuse=[0.8, 0.8, 0.8], specular=[0.2, 0.2, 0.2], castshadow=True,
+        diffuse=[0.6, 0.6, 0.6], specular=[0.1, 0.1, 0.1], castshadow=True,
     )
-    spec.visual.headlight.ambient = [0.35, 0.35, 0.35]
-    spec.visual.headlight.diffuse = [0.4, 0.4, 0.4]
+    spec.visual.headlight.ambient = [0.25, 0.25, 0.25]
+    spec.visual.headlight.diffuse = [0.3, 0.3, 0.3]
+    spec.visual.headlight.specular = [0.0, 0.0, 0.0]

@@ -56,7 +56,7 @@ class DiscGround(Arena):
             rgba=[0.85, 0.1, 0.08, 1], **visual,
         )
 
-    def surface_height(self, xy: np.ndarray) -> np.ndarray:
+    def surface_height(self, xy: np.ndarray, z: np.ndarray | None = None) -> np.ndarray:
         return np.zeros(xy.shape[0])
 
     def out_of_bounds(self, pos: np.ndarray) -> np.ndarray:

@@ -23,9 +23,20 @@ EVAL_PREFIX = "Eval/"  # + evaluation metric, written by callbacks (orchestrator
 
 
 def read_scalars(run_dir: Path) -> dict[str, list[tuple[int, float]]]:
-    """All scalars of a run folder: tag → [(iteration, value), ...] in order."""
+    """All scalars of a run folder: tag → [(iteration, value), ...] by iteration.
+
+    A resumed run writes a second event file that may repeat iterations logged after the last
+    checkpoint; for each iteration the most recently written value wins.
+    """
     from tensorboard.backend.event_processing.event_accumulator import EventAccumulator
 
-    acc = EventAccumulator(str(run_dir), size_guidance={"scalars": 0})
-    acc.Reload()
-    return {tag: [(e.step, e.value) for e in acc.Scalars(tag)] for tag in acc.Tags().get("scalars", [])}
+    latest: dict[str, dict[int, tuple[float, float]]] = {}
+    for path in sorted(Path(run_dir).glob("events.out.tfevents.*")):
+        acc = EventAccumulator(str(path), size_guidance={"scalars": 0}, purge_orphaned_data=False)
+        acc.Reload()
+        for tag in acc.Tags().get("scalars", []):
+            per_step = latest.setdefault(tag, {})
+            for e in acc.Scalars(tag):
+                if e.step not in per_step or e.wall_time >= per_step[e.step][0]:
+                    per_step[e.step] = (e.wall_time, e.value)
+    return {tag: [(step, v) for step, (_, v) in sorted(steps.items())] for tag, steps in latest.items()}

@@ -33,7 +33,12 @@ from starter_kit_schedule.trainer.checkpoint import (
 )
 from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig
 
-OBS_GROUPS = {"actor": ["policy"], "critic": ["critic"]}
+def obs_groups_for(dims: dict[str, int]) -> dict[str, list[str]]:
+    """The actor sees the official 54 numbers plus any extra groups (height scan, balls); the
+    critic sees its privileged group (or the policy group) plus the same extras."""
+    extras = [g for g in dims if g not in ("policy", "critic")]
+    return {"actor": ["policy", *extras], "critic": ["critic" if "critic" in dims else "policy", *extras]}
+
 Stop = Literal["completed", "deadline", "diverged", "callback"]
 
 
@@ -115,9 +120,10 @@ class Trainer:
         self.env = make_env(cfg.env_id, num_envs=cfg.num_envs, seed=cfg.seed, reward_fn=self.reward_fn,
                             **cfg.env_overrides)
         self.venv = RslVecEnv(self.env)
+        self.obs_groups = obs_groups_for(self.env.observation_dims())
         with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints the models
             self.alg: PPO = PPO.construct_algorithm(self.venv.get_observations(), self.venv,
-                                                   rsl_train_cfg(cfg.ppo, OBS_GROUPS), "cpu")
+                                                   rsl_train_cfg(cfg.ppo, self.obs_groups), "cpu")
         self.iteration = 0
         self.env_steps = 0
         self.checkpoints: list[Path] = []
@@ -211,7 +217,7 @@ class Trainer:
             env_config_hash=self.env.cfg.config_hash(), reward_id=self.reward_fn.reward_id,
             iteration=self.iteration, env_steps=self.env_steps, seed=self.cfg.seed, git_revision=git_revision(),
             created=time.time(), actor_hidden_dims=ppo.actor_hidden_dims, critic_hidden_dims=ppo.critic_hidden_dims,
-            activation=ppo.activation, obs_normalization=ppo.obs_normalization, obs_groups=OBS_GROUPS,
+            activation=ppo.activation, obs_normalization=ppo.obs_normalization, obs_groups=self.obs_groups,
             learning_rate=self.learning_rate, train_config_json=self.cfg.model_dump_json(),
         )
 

@@ -1,0 +1,99 @@
+"""The 30 m obstacle course in numbers (spec §5), as one frozen config.
+
+World frame: x across (−5 … 5), y along the course, z up; heights are top surfaces.
+Values the spec does not give are marked *(ours)*. `difficulty` in the arena config scales the
+height-field amplitudes, the stair rises (and with them every height of section 2 above the
+"2026" level, so the course stays connected) and the ball speeds.
+"""
+
+from __future__ import annotations
+
+from pydantic import BaseModel, ConfigDict, Field
+
+
+class _Frozen(BaseModel):
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+
+class HeightFieldSpec(_Frozen):
+    y0: float
+    y1: float
+    base_z: float  # height of the field's zero level
+    max_height: float  # highest bump above base_z at difficulty 1
+    cell: float = Field(0.05, gt=0, description="grid spacing, m *(ours)*")
+
+
+class CourseGeometry(_Frozen):
+    half_width: float = 5.0  # the course spans x ∈ [−5, 5] unless noted
+    side_limit: float = 5.0  # |x| beyond this is out of bounds outside walled parts *(ours)*
+    slab: float = 0.3  # thickness of platform boxes below their top *(ours)*
+
+    # section 1
+    back_wall: tuple[float, float, float] = (-4.0, -3.5, 2.45)  # y0, y1, height
+    start: tuple[float, float] = (-3.5, -1.5)
+    bumps: HeightFieldSpec = HeightFieldSpec(y0=-1.5, y1=1.5, base_z=0.0, max_height=0.277)
+    strip1: tuple[float, float] = (1.5, 2.0)
+    ramp1: tuple[float, float, float, float] = (2.0, 6.83, 0.0, 1.294)  # y0, y1, z0, z1 (15°)
+    platform_2026: tuple[float, float, float] = (6.83, 8.83, 1.294)
+
+    # section 2
+    waves: HeightFieldSpec = HeightFieldSpec(y0=8.83, y1=11.83, base_z=1.294, max_height=0.10)
+    strip2: tuple[float, float] = (11.83, 12.33)
+    stairs_y: tuple[float, float] = (12.33, 14.33)
+    steps: int = 10
+    left_x: tuple[float, float] = (-5.0, -1.0)
+    right_x: tuple[float, float] = (-1.0, 5.0)
+    left_rise: float = 0.15
+    right_rise: float = 0.10
+    left_landing_y: tuple[float, float] = (14.33, 15.33)
+    right_landing_y: tuple[float, float] = (14.33, 14.58)
+    post_radius: float = 0.4
+    post_x: tuple[float, float] = (-1.4, -4.6)
+    post_height: float = 1.0  # *(ours)*
+    near_post_y: float = 14.83  # *(ours)*: the middle of the left landing
+    far_post_y: float = 20.73
+    bridge_x: tuple[float, float] = (-4.32, -1.68)
+    bridge_y: tuple[float, float] = (15.20, 20.44)
+    bridge_planks: int = 23
+    plank_length: float = 0.22
+    plank_thickness: float = 0.05  # *(ours)*
+    bridge_end_z: float = 2.80
+    bridge_mid_z: float = 2.595
+    rail_thickness: float = 0.06
+    rail_top_at_ends: float = 3.15
+    riverbed_y: tuple[float, float] = (14.58, 21.08)
+    riverbed_bottom: tuple[float, float, float] = (17.54, 18.12, 1.294)  # y0, y1, z
+    # slope segments from the top down (degrees at difficulty 1, horizontal lengths): the spec gives
+    # the angles; lengths are *(ours)*, chosen so the four slopes drop 1.0 m over 2.96 m.
+    riverbed_slopes_deg: tuple[float, ...] = (23.0, 18.0, 11.0, 4.5)
+    riverbed_slope_lengths: tuple[float, ...] = (1.7306, 0.4647, 0.4647, 0.30)
+    stones: tuple[tuple[float, float, float], ...] = (
+        (0.36, 15.84, 1.20), (3.50, 15.84, 1.20), (2.00, 17.83, 0.80), (0.36, 19.72, 1.20), (3.50, 19.72, 1.20))
+    stone_radius: float = 0.75
+    under_bridge_packets: tuple[tuple[float, float], ...] = ((-3.0, 16.6), (-3.0, 19.0))  # *(ours)*
+    far_left_landing_y: tuple[float, float] = (20.33, 21.33)
+    far_right_landing_y: tuple[float, float] = (21.08, 21.33)  # *(ours)*: the spec's 20.33 would cut a step into the slope
+    down_stairs_y: tuple[float, float] = (21.33, 23.33)
+    platform_bingwu: tuple[float, float, float] = (23.33, 25.33, 1.294)
+    bingwu_wall_x: float = 5.25
+    bingwu_wall_height: float = 1.2
+
+    # section 3
+    ball_zone_y: tuple[float, float] = (25.33, 27.33)
+    ball_wall_x: float = 4.96
+    ball_wall_y1: float = 30.36
+    ball_wall_height: float = 1.0  # *(ours)*
+    ramp3: tuple[float, float, float, float] = (27.33, 27.83, 1.294, 1.494)  # 21.8°
+    rough: HeightFieldSpec = HeightFieldSpec(y0=27.83, y1=30.83, base_z=1.343, max_height=0.149)
+    platform_zhongguojie: tuple[float, float, float] = (30.83, 33.83, 1.494)
+    zhongguojie_wall_x: float = 4.52
+    zhongguojie_wall_height: float = 1.0  # *(ours)*
+    domes: tuple[tuple[float, float], ...] = ((-3.0, 31.23), (0.0, 31.23), (3.0, 31.23))
+    dome_radius: float = 0.75
+    dome_proud: float = 0.10
+    end_wall: tuple[float, float, float] = (33.83, 34.83, 2.45)  # height *(ours)*
+
+    # sections as y ranges, for spawning, bounds and scoring
+    section_y: dict[int, tuple[float, float]] = {1: (-3.5, 8.83), 2: (6.83, 25.33), 3: (23.33, 33.83)}
+    friction_box: float = 1.0
+    friction_hfield: float = 0.8
