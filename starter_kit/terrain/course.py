@@ -332,8 +332,10 @@ class CourseGround(Arena):
             mask = np.zeros(6, np.uint8)
             mask[group] = 1
             dist, _ = batch.ray(pnt, np.array([0.0, 0.0, -1.0]), geomgroup=mask)
-            z = np.where(dist[0] >= 0, top - dist[0], -np.inf)
-            layers.append(z.reshape(gy.shape))
+            z = np.where(dist[0] >= 0, top - dist[0], -np.inf).reshape(gy.shape)
+            if group == BRIDGE:  # bridge the 8 mm gaps between planks: a foot does not fall through them
+                z = np.max([np.roll(z, s, axis=0) for s in range(-2, 3)], axis=0)
+            layers.append(z)
         self.layers = np.stack(layers).astype(np.float32)
         self._map_origin = np.array([MAP_X[0], MAP_Y[0]])
 
