@@ -100,3 +100,36 @@ def top_down_png(env: VBotEnv, path: str | Path, width: int = 900, height: int =
     finally:
         renderer.close()
     return path
+
+
+def flythrough(env: VBotEnv, path: str | Path, seconds: float = 12.0, fps: int = 30, width: int = 960,
+               height: int = 544) -> Path:
+    """An MP4 of a camera gliding along the arena's length (the course: start to finish), with the
+    physics running so balls roll."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    xmin, xmax, ymin, ymax = env.arena.extent()
+    renderer = mujoco.Renderer(env.model, height, width)
+    cam = mujoco.MjvCamera()
+    cam.type = mujoco.mjtCamera.mjCAMERA_FREE
+    cam.distance, cam.elevation, cam.azimuth = 9.0, -30.0, 45.0
+    frames = int(seconds * fps)
+    steps_per_frame = max(1, round(1.0 / (fps * env.dt)))
+    tmp = path.with_name(path.stem + ".partial" + path.suffix)
+    zero = np.zeros((env.num_envs, 12))
+    try:
+        with imageio.get_writer(tmp, fps=fps, codec="libx264", quality=7, macro_block_size=8) as writer:
+            for f in range(frames):
+                for _ in range(steps_per_frame):
+                    env.step(zero)
+                y = ymin + (ymax - ymin) * f / max(frames - 1, 1)
+                model, data = env.world(0)
+                ground = env.arena.surface_height(np.array([[0.0, y]]))[0]
+                cam.lookat[:] = [(xmin + xmax) / 2, y, ground if np.isfinite(ground) else 0.0]
+                renderer.update_scene(data, cam, scene_option())
+                writer.append_data(renderer.render())
+        tmp.replace(path)
+    finally:
+        renderer.close()
+        tmp.unlink(missing_ok=True)
+    return path

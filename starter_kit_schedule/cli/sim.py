@@ -75,6 +75,20 @@ def env_topdown(
     typer.echo(f"wrote {top_down_png(sim, out, width=size, height=size)}")
 
 
+@env_app.command("flythrough")
+@user_errors
+def env_flythrough(
+    env: str = typer.Option("vbot_navigation_long_course", help="env id"),
+    seconds: float = typer.Option(12.0, min=1.0),
+    out: Path = typer.Option(Path("runs/videos/flythrough.mp4")),
+) -> None:
+    """An MP4 of a camera gliding along the course from start to finish."""
+    from starter_kit.render import flythrough
+
+    sim = starter_kit.make_env(env, num_envs=1, seed=0)
+    typer.echo(f"wrote {flythrough(sim, out, seconds=seconds)}")
+
+
 @bench_app.command("env")
 @user_errors
 def bench_env(
