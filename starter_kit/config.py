@@ -16,6 +16,10 @@ from pydantic import BaseModel, ConfigDict, Field, model_validator
 from starter_kit.terrain.course_geometry import CourseGeometry
 
 
+class EnvConfigError(ValueError):
+    """An env config that does not fit the schema or the course; the message names the culprit."""
+
+
 class Frozen(BaseModel):
     """Base for every config: immutable, unknown keys are errors."""
 

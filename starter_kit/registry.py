@@ -10,7 +10,7 @@ from typing import Any, Callable
 
 from pydantic import ValidationError
 
-from starter_kit.config import EnvConfig
+from starter_kit.config import EnvConfig, EnvConfigError
 from starter_kit.core import VBotEnv
 from starter_kit.state import RewardFn
 
@@ -30,10 +30,6 @@ def known_env_ids() -> list[str]:
 class UnknownEnvError(KeyError):
     def __str__(self) -> str:  # KeyError would quote the whole message
         return str(self.args[0])
-
-
-class EnvConfigError(ValueError):
-    """A config override that does not fit the schema; the message names the key."""
 
 
 def _merge(base: dict, overrides: dict, path: str = "") -> dict:

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from starter_kit.config import CentreTask as CentreTaskConfig
+from starter_kit.config import EnvConfigError
 from starter_kit.config import RouteTask as RouteTaskConfig
 
 
@@ -133,9 +134,24 @@ class RouteTask:
         self.event_names = (tuple(z.name for z in self.zones) + tuple(f"celebrate_{z.name}" for z in self.celebration_zones)
                             + ("ball_touch", "route_done"))
         self.flags = _OnceFlags(self.event_names, num_envs)
+        self._check_on_course()
         window = int(round(cfg.celebration_window_s / dt))
         self.trackers = {z.name: CelebrationTracker(num_envs, window, cfg.celebration_max_drift)
                          for z in self.celebration_zones}
+
+    def _check_on_course(self) -> None:
+        """Every waypoint and the spawn area's corners must lie on the built course."""
+        sections = self.arena.cfg.sections
+        bad = [sec for sec in self.cfg.sections if sec not in sections]
+        if bad:
+            raise EnvConfigError(f"task.sections {bad} are not built (terrain.sections = {sections})")
+        s = self.cfg.spawn
+        points = [(f"waypoint {w.name!r}", w.x, w.y) for w in self.cfg.waypoints]
+        points += [("a corner of the spawn area", x, y) for x in s.x for y in s.y]
+        for what, x, y in points:
+            h = self.arena.surface_height(np.array([[x, y]]))[0]
+            if abs(x) > self.arena.g.side_limit or not np.isfinite(h):
+                raise EnvConfigError(f"{what} at ({x}, {y}) does not lie on the course (sections {sections})")
 
     def spawn(self, rng: np.random.Generator) -> tuple[float, float, float]:
         s = self.cfg.spawn

@@ -208,3 +208,12 @@ def test_bad_course_config():
     with pytest.raises(EnvConfigError, match="difficulty"):
         make_env("vbot_navigation_section01", terrain={"difficulty": 1.5})
 
+
+
+def test_route_and_spawn_must_lie_on_the_course():
+    with pytest.raises(EnvConfigError, match=r"waypoint 'far' at \(0.0, 30.0\) does not lie on the course"):
+        make_env("vbot_navigation_section01", task={"waypoints": [{"name": "far", "x": 0.0, "y": 30.0}]})
+    with pytest.raises(EnvConfigError, match="spawn area"):
+        make_env("vbot_navigation_section01", task={"spawn": {"x": (6.0, 7.0), "y": (-3.0, -2.0)}})
+    with pytest.raises(EnvConfigError, match=r"task.sections \[3\] are not built"):
+        make_env("vbot_navigation_section01", task={"sections": (3,)})

@@ -110,6 +110,25 @@ def bench_env(
     console.print(table)
 
 
+@bench_app.command("course")
+@user_errors
+def bench_course(
+    num_envs: int = typer.Option(256, min=1),
+    steps: int = typer.Option(200, min=10),
+) -> None:
+    """Full env step vs raw physics for every course env at one batch size."""
+    from starter_kit.bench import env_throughput
+
+    table = Table(title=f"course envs at N={num_envs}: control steps/s (random actions ±0.3), {steps} steps")
+    for col in ("env", "full env step", "raw physics", "ratio"):
+        table.add_column(col, justify="right")
+    for env_id in [e for e in starter_kit.known_env_ids() if e != "vbot_navigation_section001"]:
+        row = env_throughput(env_id, num_envs, steps=steps)
+        table.add_row(env_id, f"{row.env_steps_per_s:,.0f}", f"{row.physics_steps_per_s:,.0f}", f"{row.ratio:.0%}")
+        console.print(f"{env_id}: env {row.env_steps_per_s:,.0f}/s, physics {row.physics_steps_per_s:,.0f}/s")
+    console.print(table)
+
+
 @bench_app.command("timestep")
 def bench_timestep(steps: int = typer.Option(600, min=50)) -> None:
     """What each physics step size costs and buys (the SimConfig.substeps choice)."""
