@@ -41,13 +41,17 @@ def _stand(env: VBotEnv, i: int, k: int) -> bool:
 def _hover_outside(env: VBotEnv, i: int, k: int) -> bool:
     """Stand 0.05 m outside the reached radius, facing the target, forever."""
     target = env.task.target()[i]
-    r = env.cfg.observation.reached_radius + 0.05
+    radii = getattr(env.task, "radii", None)  # a route advances within its waypoint's radius
+    r = (radii[env.task.index[i]] if radii is not None else env.cfg.observation.reached_radius) + 0.05
     away = env.spawn_pose[i, :2] - target
     away /= np.linalg.norm(away)
-    env.qpos[i, 0:2] = target + r * away
+    xy = target + r * away
+    env.qpos[i, 0:3] = [xy[0], xy[1], env.arena.surface_height(xy[None])[0] + 0.26]
     env.qpos[i, 3:7] = yaw_quat(np.arctan2(-away[1], -away[0]))
-    env.qvel[i, 0:2] = 0.0
-    env.qvel[i, 5] = 0.0
+    env.qvel[i, 0:6] = 0.0
+    if k == 0:  # the jump from the spawn is the script's, not the dog's: no foot slip for it
+        env.batch.forward([i])
+        env.prev_foot_pos[i] = env.geom_xpos[i][env.foot_geom_ids]
     return True
 
 

@@ -76,9 +76,11 @@ def apply_sets(data: dict, sets: list[str], removes: list[str]) -> dict:
 
 
 def new_variant(name: str, parent: str, sets: list[str] = (), removes: list[str] = (), note: str = "",
-                hypothesis: str | None = None, root: Path | None = None) -> Path:
+                hypothesis: str | None = None, envs: list[str] = (), family: str | None = None,
+                root: Path | None = None) -> Path:
+    """A new candidate variant based on parent, with changes; written next to the parent (or into
+    the family folder given)."""
     root = root or variants_dir()
-    """A new candidate variant based on parent, with changes; written next to the parent."""
     files = variant_files(root)
     if name in files:
         raise RewardConfigError(f"reward variant {name!r} already exists ({files[name]}); variants are write-once")
@@ -88,12 +90,15 @@ def new_variant(name: str, parent: str, sets: list[str] = (), removes: list[str]
     data.update(name=name, based_on=parent, status="candidate", notes=note, content_hash=None)
     if hypothesis is not None:
         data["hypothesis"] = hypothesis
-    return _release(parse_reward_config(data, source=f"new variant {name}"), files[parent].parent, root)
+    if envs:
+        data["envs"] = list(envs)
+    folder = root / family if family else files[parent].parent
+    return _release(parse_reward_config(data, source=f"new variant {name}"), folder, root)
 
 
 def archive_variant(name: str, reward_data: dict, family: str, note: str = "", root: Path | None = None) -> Path:
-    root = root or variants_dir()
     """Archive the exact reward a trial ran with (from its resolved config) as a new variant."""
+    root = root or variants_dir()
     files = variant_files(root)
     if name in files:
         raise RewardConfigError(f"reward variant {name!r} already exists ({files[name]}); variants are write-once")
@@ -114,8 +119,8 @@ def _release(cfg: RewardConfig, folder: Path, root: Path) -> Path:
 
 
 def set_status(name: str, status: Status, why: str | None = None, root: Path | None = None) -> Path:
-    root = root or variants_dir()
     """Change a variant's status (outside its content hash); rejecting needs a reason."""
+    root = root or variants_dir()
     files = variant_files(root)
     if name not in files:
         raise RewardConfigError(f"unknown reward variant {name!r}; known: {', '.join(sorted(files))}")

@@ -232,14 +232,42 @@ def task_event(s: StepState, event: str) -> np.ndarray:
     return np.zeros(s.num_envs) if hit is None else hit.astype(float)
 
 
+class EventsParams(Params):
+    events: tuple[str, ...] = Field((), description="task event names, e.g. smiley_1, celebrate_platform_2026")
+
+
+@term("task", kind="event", params=EventsParams)
+def zone_entries(s: StepState, events: tuple[str, ...]) -> np.ndarray:
+    """How many of the named task events happen this step (zone bonuses, celebrations)."""
+    total = np.zeros(s.num_envs)
+    for name in events:
+        hit = s.task_events.get(name)
+        if hit is not None:
+            total += hit
+    return total
+
+
+class SpinParams(Params):
+    max_rate: float = Field(2.0, gt=0, description="yaw rate that earns the full reward, rad/s")
+
+
+@term("task", params=SpinParams)
+def celebration_spin(s: StepState, max_rate: float) -> np.ndarray:
+    """At the final target, |yaw rate| (capped): the turn in place that the celebration detector wants."""
+    final = s.task_events.get("route_done_now", s.reached)
+    return np.minimum(np.abs(s.yaw_rate), max_rate) / max_rate * final * (s.projected_gravity[:, 2] < -0.9)
+
+
 class StillParams(Params):
     sigma: float = Field(0.1, gt=0, description="(m/s)² + (rad/s)²")
+    include_yaw: bool = Field(True, description="false: turning in place (a celebration) is still standing")
 
 
 @term("task", params=StillParams)
-def stand_still(s: StepState, sigma: float) -> np.ndarray:
+def stand_still(s: StepState, sigma: float, include_yaw: bool) -> np.ndarray:
     """At the target: exp(−(|v_xy|² + yaw rate²)/σ); zero elsewhere."""
-    return np.exp(-(_sq(s.lin_vel_world[:, :2]) + s.yaw_rate**2) / sigma) * s.reached
+    motion = _sq(s.lin_vel_world[:, :2]) + (s.yaw_rate**2 if include_yaw else 0.0)
+    return np.exp(-motion / sigma) * s.reached
 
 
 @term("task")

@@ -336,6 +336,9 @@ class VBotEnv:
         ground = self.arena.surface_height(qpos[:, :2], qpos[:, 2])
         foot_ground = self.arena.surface_height(foot_pos[:, :, :2].reshape(-1, 2),
                                                 foot_pos[:, :, 2].ravel()).reshape(-1, 4)
+        # over a void (off the course's edge) there is no surface: report 1 m, never ±inf into a reward
+        ground = np.where(np.isfinite(ground), ground, qpos[:, 2] - 1.0)
+        foot_ground = np.where(np.isfinite(foot_ground), foot_ground, foot_pos[:, :, 2] - 1.0)
         body_contact = sd[:, self._body_contact_adr] > 0
         base_height = qpos[:, 2] - ground
         term = cfg.termination

@@ -1,6 +1,7 @@
 """The registered env ids: each is one EnvConfig over the same env core (spec §4, §5).
 
-Routes are *(ours)*: one sensible line through each section's bonus zones; competitors change
+Routes are *(ours)*: one sensible line through each section's bonus zones, straight up and down
+each flight of stairs (the two flights differ in height where they meet); competitors change
 them through config (`task.waypoints`).
 """
 
@@ -21,11 +22,12 @@ SECTION1_ROUTE = (
 SECTION2_ROUTE = (  # the bridge route
     W(name="waves", x=-3.0, y=10.3), W(name="left_stairs", x=-3.0, y=12.2), W(name="left_landing", x=-3.0, y=14.9),
     W(name="bridge_middle", x=-3.0, y=17.82), W(name="far_left_landing", x=-3.0, y=20.9),
-    W(name="finish_bingwu", x=0.0, y=24.33),
+    W(name="stairs_bottom", x=-3.0, y=23.7), W(name="finish_bingwu", x=0.0, y=24.33),
 )
 STAIRS_ROUTE = (
     W(name="left_stairs", x=-3.0, y=12.2), W(name="left_landing", x=-3.0, y=14.9), W(name="deck", x=-3.0, y=18.0),
-    W(name="far_left_landing", x=-3.0, y=21.0), W(name="finish_bingwu", x=0.0, y=24.33),
+    W(name="far_left_landing", x=-3.0, y=21.0), W(name="stairs_bottom", x=-3.0, y=23.7),
+    W(name="finish_bingwu", x=0.0, y=24.33),
 )
 SECTION3_ROUTE = (
     W(name="ball_zone", x=0.0, y=26.33), W(name="ramp_top", x=0.0, y=27.95), W(name="rough_middle", x=0.0, y=29.3),

@@ -132,7 +132,7 @@ class RouteTask:
         self.radii = np.array([w.radius for w in cfg.waypoints])
         self.index = np.zeros(num_envs, int)
         self.event_names = (tuple(z.name for z in self.zones) + tuple(f"celebrate_{z.name}" for z in self.celebration_zones)
-                            + ("ball_touch", "route_done"))
+                            + ("ball_touch", "route_done", "route_done_now", "waypoint"))
         self.flags = _OnceFlags(self.event_names, num_envs)
         self._check_on_course()
         window = int(round(cfg.celebration_window_s / dt))
@@ -180,7 +180,10 @@ class RouteTask:
         last = len(self.waypoints) - 1
         advanced = (dist < self.radii[self.index]) & (self.index < last)
         self.index[advanced] += 1
-        events["route_done"] = self.flags.fire("route_done", (self.index == last) & (dist < self.radii[last]))
+        at_end = (self.index == last) & (dist < self.radii[last])
+        events["route_done"] = self.flags.fire("route_done", at_end)
+        events["route_done_now"] = at_end  # not once-only: "is on the final waypoint now"
+        events["waypoint"] = advanced  # not once-only: every waypoint reached
         return events, advanced
 
 

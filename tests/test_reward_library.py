@@ -169,3 +169,17 @@ def test_reward_commands(library):
     assert "flat_nav_c2" in res.stdout and "candidate" not in res.stdout  # v1 (a candidate) is filtered out
     res = runner.invoke(app, ["reward", "show", "nope"])
     assert res.exit_code == 2 and "unknown reward variant 'nope'" in res.stderr
+
+
+def test_course_variants_pass_their_audits():
+    for name, env_id in (("course_s1_v1", "vbot_navigation_section01"), ("course_s3_v1", "vbot_navigation_section03")):
+        report = audit(load_variant(name), env_id, seconds=20)
+        assert report.passed, (name, report.flagged)
+        assert report.desired.terms["waypoint_bonus"] > 0
+
+
+def test_zone_entries_term_counts_named_events():
+    from reward_library.terms import TERMS
+
+    s = state(task_events={"smiley_1": np.array([True, False]), "smiley_2": np.array([True, True])})
+    np.testing.assert_allclose(TERMS["zone_entries"].fn(s, events=("smiley_1", "smiley_2", "nope")), [2.0, 1.0])

@@ -93,11 +93,19 @@ def reward_new(
     remove: List[str] = typer.Option([], "--remove", help="term to drop"),
     note: str = typer.Option("", help="what changed and why"),
     hypothesis: Optional[str] = typer.Option(None, help="what this variant should do better"),
+    env: List[str] = typer.Option([], "--env", help="env ids it applies to (default: the parent's)"),
+    family: Optional[str] = typer.Option(None, help="folder under the library (default: the parent's)"),
 ) -> None:
     """Create a new candidate variant from a parent (the parent is never modified)."""
     from reward_library.editing import new_variant
 
-    path = new_variant(name, from_, set_, remove, note=note, hypothesis=hypothesis)
+    if env:
+        import starter_kit
+
+        unknown = [e for e in env if e not in starter_kit.known_env_ids()]
+        if unknown:
+            raise UserError(f"--env {unknown[0]!r}: unknown env id; known: {', '.join(starter_kit.known_env_ids())}")
+    path = new_variant(name, from_, set_, remove, note=note, hypothesis=hypothesis, envs=env, family=family)
     console.print(f"wrote {path}")
 
 
@@ -156,15 +164,16 @@ def reward_audit(
                                "rows": [r.__dict__ for r in report.rows]}))
     else:
         terms = list(report.desired.terms)
-        table = Table(title=f"reward audit of {report.reward_id} on {env}, {seconds:g} s episodes")
-        table.add_column("behaviour")
-        table.add_column("return", justify="right")
-        table.add_column("ended")
-        for key in terms:
-            table.add_column(key, justify="right")
+        short = {"stand_still_at_spawn": "stand", "hover_just_outside_target": "hover", "walk_to_target_and_stop":
+                 "walk+stop", "fall_immediately": "fall", "march_in_place": "march", "spin_in_place": "spin"}
+        table = Table(title=f"reward audit of {report.reward_id} on {env}, {seconds:g} s episodes (return per term)")
+        table.add_column("term")
         for r in report.rows:
-            mark = " ⚑" if r.name in report.flagged else ""
-            table.add_row(r.name + mark, f"{r.total:.1f}", r.ended_by, *(f"{r.terms.get(k, 0):.1f}" for k in terms))
+            table.add_column(short.get(r.name, r.name) + (" ⚑" if r.name in report.flagged else ""), justify="right")
+        table.add_row("[bold]total[/bold]", *(f"[bold]{r.total:.1f}[/bold]" for r in report.rows))
+        table.add_row("ended by", *(r.ended_by for r in report.rows))
+        for key in terms:
+            table.add_row(key, *(f"{r.terms.get(key, 0):.1f}" for r in report.rows))
         console.print(table)
         console.print("[green]passed[/green]: nothing degenerate earns as much as the desired behaviour"
                       if report.passed else f"[red]flagged[/red]: {', '.join(report.flagged)}")
