@@ -98,6 +98,9 @@ def train(
             if p.success_rate is not None:
                 extra += f"  centre {p.success_rate:.0%}"
             bar.update(task, completed=p.iteration, rate=f"{p.steps_per_s:,.0f} steps/s", extra=extra)
+            if not console.is_terminal:  # a log file gets a plain line per callback instead of a live bar
+                print(f"it {p.iteration}/{p.total_iterations} steps {p.env_steps:,} {p.steps_per_s:,.0f}/s "
+                      f"lr {p.learning_rate:.2e} {extra} wall {p.wall_s:.0f}s", flush=True)
 
         result = trainer.learn(on_progress)
     console.print(f"{result.stopped}: {result.iterations} iterations, {result.env_steps:,} env steps in "

@@ -256,9 +256,10 @@ class Trainer:
         stopped: Stop = "completed"
         collect_s = update_s = 0.0
         last_good = self.checkpoints[-1] if self.checkpoints else None
-        if self.iteration == 0:  # spread the first time-outs over an episode, so resets never synchronise
-            gen = torch.Generator().manual_seed(cfg.seed)
-            venv.episode_length_buf = torch.randint(0, int(venv.max_episode_length), (cfg.num_envs,), generator=gen)
+        # every world starts an episode here (fresh, warm-started or resumed): spread their first
+        # time-outs over an episode length, so that resets never synchronise
+        gen = torch.Generator().manual_seed(cfg.seed * 1_000_003 + self.iteration)
+        venv.episode_length_buf = torch.randint(0, int(venv.max_episode_length), (cfg.num_envs,), generator=gen)
         obs = venv.get_observations()
         alg.train_mode()
         try:
