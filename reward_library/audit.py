@@ -49,9 +49,10 @@ def _hover_outside(env: VBotEnv, i: int, k: int) -> bool:
     env.qpos[i, 0:3] = [xy[0], xy[1], env.arena.surface_height(xy[None])[0] + 0.26]
     env.qpos[i, 3:7] = yaw_quat(np.arctan2(-away[1], -away[0]))
     env.qvel[i, 0:6] = 0.0
-    if k == 0:  # the jump from the spawn is the script's, not the dog's: no foot slip for it
+    if k == 0:  # the jump from the spawn is the script's, not the dog's: no slip or progress for it
         env.batch.forward([i])
         env.prev_foot_pos[i] = env.geom_xpos[i][env.foot_geom_ids]
+        env.prev_distance[i] = env.min_distance[i] = r
     return True
 
 

@@ -86,6 +86,12 @@ def fine_position(s: StepState, sigma: float) -> np.ndarray:
     return np.exp(-s.distance**2 / sigma) * s.reached
 
 
+@term("tracking", params=KernelParams)
+def yaw_rate_tracking(s: StepState, sigma: float) -> np.ndarray:
+    """exp(−(yaw rate − commanded yaw rate)²/σ): turn toward the target as the official command asks."""
+    return np.exp(-(s.yaw_rate - s.command[:, 2]) ** 2 / sigma)
+
+
 class HeadingParams(Params):
     sigma: float = Field(0.5, gt=0, description="rad²")
     min_distance: float = Field(0.5, ge=0, description="not paid closer than this (heading is ill-defined)")

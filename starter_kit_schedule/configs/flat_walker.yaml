@@ -3,7 +3,7 @@
 # experienced from the first iterations (a distance curriculum in one distribution); episodes are
 # 20 s: enough to walk 11.5 m and then practise standing still. Evaluation uses the official env.
 env_id: vbot_navigation_section001
-reward: flat_nav_v1
+reward: flat_nav_v2
 num_envs: 512
 env_overrides:
   task: {spawn_radius: [1.0, 11.5]}
