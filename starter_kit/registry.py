@@ -32,11 +32,12 @@ class UnknownEnvError(KeyError):
         return str(self.args[0])
 
 
-def _merge(base: dict, overrides: dict, path: str = "") -> dict:
+def merge_overrides(base: dict, overrides: dict) -> dict:
+    """Nested dict update: overrides win key by key, sub-dicts merge."""
     out = dict(base)
     for key, value in overrides.items():
         if isinstance(value, dict) and isinstance(base.get(key), dict):
-            out[key] = _merge(base[key], value, f"{path}{key}.")
+            out[key] = merge_overrides(base[key], value)
         else:
             out[key] = value
     return out
@@ -58,7 +59,7 @@ def env_config(env_id: str, **overrides: Any) -> EnvConfig:
     if env_id not in _REGISTRY:
         raise UnknownEnvError(f"unknown env id {env_id!r}; known: {', '.join(known_env_ids())}")
     base = _REGISTRY[env_id]().model_dump()
-    merged = _merge(base, overrides)
+    merged = merge_overrides(base, overrides)
     try:
         return EnvConfig.model_validate(merged)
     except ValidationError as err:

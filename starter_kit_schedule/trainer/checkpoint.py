@@ -109,8 +109,15 @@ def check_compatible(meta: CheckpointMeta, obs_dims: dict[str, int], num_actions
         raise CheckpointError(f"{source} (trained on {meta.env_id}) does not fit env {env_id}: " + "; ".join(problems))
 
 
-def now() -> float:
-    return time.time()
+GROUP_SWITCHES = {"height_scan": "height_scan", "balls": "ball_obs"}  # obs group → ObservationConfig flag
+
+
+def observation_overrides(meta: CheckpointMeta) -> dict:
+    """Env overrides that switch on the extra observation groups a checkpoint's networks read, so it
+    can be evaluated or played on an env id whose default leaves them off."""
+    needed = {g for groups in meta.obs_groups.values() for g in groups}
+    flags = {flag: True for group, flag in GROUP_SWITCHES.items() if group in needed}
+    return {"observation": flags} if flags else {}
 
 
 def export_weights(src: Path, dst: Path) -> Path:

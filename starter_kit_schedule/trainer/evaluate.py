@@ -13,9 +13,10 @@ from pydantic import BaseModel, ConfigDict
 from reward_library.config import CompositeReward
 from reward_library.library import load_variant
 from starter_kit import make_env
+from starter_kit.registry import merge_overrides
 from starter_kit.core import EpisodeRecords
 from starter_kit.scoring import runs_from_episodes, score_rounds
-from starter_kit_schedule.trainer.checkpoint import check_compatible
+from starter_kit_schedule.trainer.checkpoint import check_compatible, observation_overrides
 from starter_kit_schedule.trainer.config import MAX_TRAIN_SEED
 from starter_kit_schedule.trainer.trainer import load_policy
 
@@ -36,6 +37,21 @@ class OfficialScore(BaseModel):
     worst: int
     best: int
     totals: list[int]
+
+
+class CourseResult(BaseModel):
+    """Stage-2 points per episode (spec §5 rules, `starter_kit.scoring.stage2`)."""
+
+    model_config = ConfigDict(frozen=True)
+
+    sections: list[int]
+    max_points: int
+    mean: float
+    worst: int
+    best: int
+    finish_rate: float  # episodes that reached the route's final waypoint
+    voided_rate: float
+    section_means: dict[str, float]
 
 
 class EvalResult(BaseModel):
@@ -62,6 +78,7 @@ class EvalResult(BaseModel):
     mean_return: float
     term_sums: dict[str, float]
     official: OfficialScore | None
+    course: CourseResult | None = None
     env_steps: int
     wall_s: float
 
@@ -119,6 +136,24 @@ def _select(ep: EpisodeRecords, idx: np.ndarray) -> EpisodeRecords:
     )
 
 
+def course_summary(ep: EpisodeRecords, dt: float, sections: tuple[int, ...]) -> CourseResult | None:
+    from starter_kit.scoring import episode_events, score_course
+    from starter_kit.scoring.stage2 import SECTION_MAX
+
+    ok = np.flatnonzero(~ep.diverged)
+    if not len(ok):
+        return None
+    scores = [score_course(episode_events(ep, k, dt), sections) for k in ok]
+    totals = [c.total for c in scores]
+    done = ep.event_steps.get("route_done", np.full(len(ep), -1))[ok] >= 0
+    return CourseResult(
+        sections=list(sections), max_points=sum(SECTION_MAX[s] for s in sections), mean=float(np.mean(totals)),
+        worst=min(totals), best=max(totals), finish_rate=float(done.mean()),
+        voided_rate=float(np.mean([any(sc.voided for sc in c.sections) for c in scores])),
+        section_means={str(s): float(np.mean([c.sections[i].points for c in scores])) for i, s in enumerate(sections)},
+    )
+
+
 def summarize(ep: EpisodeRecords, dt: float) -> dict:
     """Rates and times over scored (non-diverged) episodes, plus the official stage-1 score."""
     ok = ~ep.diverged
@@ -157,12 +192,14 @@ def evaluate(checkpoint: Path, env_id: str | None = None, episodes: int = 1000, 
     meta, policy = load_policy(Path(checkpoint))
     env_id = env_id or meta.env_id
     reward_name = meta.reward_id.split("@")[0]
+    overrides = merge_overrides(observation_overrides(meta), env_overrides or {})
     env = make_env(env_id, num_envs=min(num_envs, episodes), seed=eval_env_seed(seed),
-                   reward_fn=CompositeReward(load_variant(reward_name)), **(env_overrides or {}))
+                   reward_fn=CompositeReward(load_variant(reward_name)), **overrides)
     check_compatible(meta, env.observation_dims(), 12, env_id, checkpoint)
     start = time.monotonic()
     ep = collect_episodes(env, policy, episodes, progress)
+    course = course_summary(ep, env.dt, env.cfg.task.sections) if env.cfg.task.kind == "route" else None
     return EvalResult(
         checkpoint=str(checkpoint), env_id=env_id, trained_on=meta.env_id, reward_id=meta.reward_id, seed=seed,
-        env_steps=int(ep.length.sum()), wall_s=time.monotonic() - start, **summarize(ep, env.dt),
+        env_steps=int(ep.length.sum()), wall_s=time.monotonic() - start, course=course, **summarize(ep, env.dt),
     )

@@ -23,7 +23,7 @@ from rsl_rl.models import MLPModel
 from tensordict import TensorDict
 from torch.utils.tensorboard import SummaryWriter
 
-from reward_library.config import CompositeReward
+from reward_library.config import CompositeReward, RewardConfig, RewardConfigError
 from reward_library.library import load_variant
 from starter_kit import make_env
 from starter_kit.vecenv import RslVecEnv
@@ -101,6 +101,18 @@ class TrainResult:
 Callback = Callable[[TrainProgress], "bool | None"]  # return True to stop training
 
 
+def with_weights(reward: RewardConfig, weights: dict[str, float]) -> RewardConfig:
+    """The variant with some term weights replaced (a search trial's reward); its id changes hash."""
+    unknown = [k for k in weights if k not in reward.terms]
+    if unknown:
+        raise RewardConfigError(f"{reward.name}: reward weight for unknown term {unknown[0]!r}; "
+                                f"terms: {', '.join(reward.terms)}")
+    if not weights:
+        return reward
+    terms = {k: tw.model_copy(update={"weight": weights.get(k, tw.weight)}) for k, tw in reward.terms.items()}
+    return reward.model_copy(update={"terms": terms, "content_hash": None})
+
+
 def seed_everything(seed: int) -> None:
     random.seed(seed)
     np.random.seed(seed % 2**32)
@@ -115,7 +127,7 @@ class Trainer:
         self.run_dir = Path(cfg.run_dir)
         torch.set_num_threads(cfg.torch_threads)
         seed_everything(cfg.seed)  # before anything random is built
-        self.reward_cfg = load_variant(cfg.reward)
+        self.reward_cfg = with_weights(load_variant(cfg.reward), cfg.reward_weights)
         self.reward_fn = CompositeReward(self.reward_cfg)
         self.env = make_env(cfg.env_id, num_envs=cfg.num_envs, seed=cfg.seed, reward_fn=self.reward_fn,
                             **cfg.env_overrides)

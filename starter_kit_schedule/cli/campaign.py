@@ -1,0 +1,217 @@
+"""Campaign commands: `automl --mode stage|full|hp-search|eval ...`, resume, status, promote, checkpoints."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Optional
+
+import typer
+from rich.table import Table
+
+from starter_kit_schedule.cli.common import UserError, app, console, user_errors
+
+DB_HELP = "campaign database URL (default: sqlite:///runs/automl.db, or $MOTRIX_DB)"
+
+
+def _store(db: Optional[str]):
+    from starter_kit_schedule.db.store import Store
+
+    return Store(db)
+
+
+def _reporter():
+    from starter_kit_schedule.scheduler import Reporter
+
+    last = {"t": 0.0}
+
+    def trial_line(info: dict) -> None:
+        now = time.monotonic()
+        if now - last["t"] < 15:  # a live line every 15 s is enough in a log
+            return
+        last["t"] = now
+        pct = 100 * info["env_steps"] / max(info["steps"], 1)
+        score = "" if info["last"] is None else f", last eval {info['last']:.3g}"
+        console.print(f"  trial {info['trial']}: iteration {info['iteration']}, {info['env_steps']:,} steps "
+                      f"({pct:.0f}%){score}")
+
+    return Reporter(line=console.print, trial=trial_line)
+
+
+def start_campaign(mode: str, plan: str, budget_hours: float, hp_trials: Optional[int], stage: Optional[str],
+                   env: Optional[str], campaign: Optional[str], db: Optional[str], warm_from: Optional[Path],
+                   checkpoint: Optional[Path], episodes: int, seed: Optional[int]) -> None:
+    from starter_kit_schedule.plan import PlanError, load_plan
+    from starter_kit_schedule.scheduler import CampaignError, Scheduler, create_campaign
+
+    if mode == "eval":
+        if checkpoint is None:
+            raise UserError("--mode eval needs --checkpoint PATH")
+        from starter_kit_schedule.cli.training import eval_cmd
+
+        return eval_cmd(checkpoint=checkpoint, env=env, episodes=episodes, seed=0, as_json=False)
+    try:
+        p = load_plan(plan)
+    except PlanError as err:
+        raise UserError(str(err)) from None
+    updates = {}
+    if hp_trials is not None:
+        if hp_trials < 1:
+            raise UserError(f"--hp-trials must be at least 1, got {hp_trials}")
+        updates["stages"] = tuple(s.model_copy(update={"trials": hp_trials}) for s in p.stages)
+    if seed is not None:
+        updates["seed"] = seed
+    p = p.model_copy(update=updates)
+    if env is not None and stage is None:
+        matches = [s.name for s in p.stages if s.env_id == env]
+        if not matches:
+            raise UserError(f"--env {env!r}: no stage of plan {p.name!r} uses it; stages: "
+                            + ", ".join(f"{s.name} ({s.env_id})" for s in p.stages))
+        stage = matches[0]
+    campaign = campaign or f"{p.name}-{time.strftime('%Y%m%d-%H%M%S')}"
+    store = _store(db)
+    try:
+        create_campaign(store, p, mode, budget_hours, campaign, Path("runs/campaigns") / campaign, stage, warm_from)
+        console.print(f"campaign {campaign} (database {store.url}); `automl status {campaign}` to follow it")
+        Scheduler(store, campaign, _reporter()).run()
+    except CampaignError as err:
+        raise UserError(str(err)) from None
+
+
+@app.callback(invoke_without_command=True)
+def root(
+    ctx: typer.Context,
+    mode: Optional[str] = typer.Option(None, help="stage | full | hp-search | eval: start a campaign"),
+    budget_hours: float = typer.Option(1.0, help="wall-clock budget of the whole campaign"),
+    hp_trials: Optional[int] = typer.Option(None, help="Optuna trials per stage (default: the plan's)"),
+    plan: str = typer.Option("default", help="shipped plan name or a plan YAML file"),
+    stage: Optional[str] = typer.Option(None, help="--mode stage: the stage to run (default: the first)"),
+    env: Optional[str] = typer.Option(None, help="--mode stage: pick the stage by env id; --mode eval: the env"),
+    campaign: Optional[str] = typer.Option(None, help="campaign name (default: <plan>-<time>)"),
+    db: Optional[str] = typer.Option(None, help=DB_HELP),
+    warm_from: Optional[Path] = typer.Option(None, help="checkpoint that plays the previous stage's champion"),
+    checkpoint: Optional[Path] = typer.Option(None, help="--mode eval: the checkpoint"),
+    episodes: int = typer.Option(1000, help="--mode eval: held-out episodes"),
+    seed: Optional[int] = typer.Option(None, help="campaign seed (default: the plan's)"),
+) -> None:
+    """MotrixArena S1: simulate, train, evaluate and run AutoML campaigns.
+
+    `automl --mode stage --budget-hours 12 --hp-trials 8` runs a campaign; the rest are subcommands.
+    """
+    if ctx.invoked_subcommand is not None:
+        return
+    if mode is None:
+        console.print(ctx.get_help())
+        raise typer.Exit(0)
+    user_errors(start_campaign)(mode, plan, budget_hours, hp_trials, stage, env, campaign, db, warm_from,
+                                checkpoint, episodes, seed)
+
+
+@app.command()
+@user_errors
+def resume(campaign: Optional[str] = typer.Argument(None, help="default: the newest campaign"),
+           db: Optional[str] = typer.Option(None, help=DB_HELP)) -> None:
+    """Continue a campaign from the database alone: its stored plan, budget clock and trials."""
+    from starter_kit_schedule.db import repo
+    from starter_kit_schedule.scheduler import CampaignError, Scheduler
+
+    store = _store(db)
+    with store.session() as s:
+        camp = repo.campaign(s, campaign) if campaign else repo.latest_campaign(s)
+        if camp is None:
+            known = ", ".join(c.id for c in repo.campaigns(s)) or "(none)"
+            raise UserError(f"unknown campaign {campaign!r}; known: {known}" if campaign else "no campaign to resume")
+        campaign = camp.id
+    try:
+        sched = Scheduler(store, campaign, _reporter())
+        n = sched.recover()
+        console.print(f"resuming {campaign}" + (f"; {n} interrupted trial(s) re-queued" if n else ""))
+        sched.run()
+    except CampaignError as err:
+        raise UserError(str(err)) from None
+
+
+def _fmt_s(seconds: float | None) -> str:
+    if seconds is None:
+        return "—"
+    return f"{seconds / 3600:.2f} h" if seconds >= 3600 else f"{seconds / 60:.1f} min"
+
+
+@app.command()
+@user_errors
+def status(campaign: Optional[str] = typer.Argument(None, help="default: the newest campaign"),
+           db: Optional[str] = typer.Option(None, help=DB_HELP),
+           as_json: bool = typer.Option(False, "--json", help="print the report as one JSON object")) -> None:
+    """The campaign report: stages and champions, trials, budget spent/left, warnings."""
+    from starter_kit_schedule.status import report
+
+    try:
+        r = report(_store(db), campaign)
+    except LookupError as err:
+        raise UserError(str(err)) from None
+    if as_json:
+        typer.echo(json.dumps(r, default=str))
+        return
+    console.print(f"[bold]{r['campaign']}[/bold] — {r['status']} ({r['mode']}); budget {_fmt_s(r['budget_s'])}, "
+                  f"spent {_fmt_s(r['spent_s'])}, left {_fmt_s(r['left_s'])}")
+    st = Table(title="stages")
+    for col in ("stage", "env", "status", "budget", "spent", "champion", "evaluation", "decision"):
+        st.add_column(col)
+    for s in r["stages"]:
+        ch = s["champion"]
+        ev = ch and ch["evaluation"]
+        st.add_row(s["name"], s["env_id"], s["status"], _fmt_s(s["budget_s"]), _fmt_s(s["spent_s"]),
+                   f"trial {ch['trial']}" if ch else "—",
+                   f"{ev['metric']} {ev['score']:.3g} ({ev['kind']}, {ev['episodes']} ep.)" if ev else "—",
+                   s["decision"] or "")
+    console.print(st)
+    tt = Table(title="trials")
+    for col in ("id", "stage", "kind", "status", "score", "peak", "steps", "time", "lr", "params"):
+        tt.add_column(col)
+    for t in r["trials"]:
+        tt.add_row(str(t["id"]), t["stage"], t["kind"], t["status"], "—" if t["score"] is None else f"{t['score']:.3g}",
+                   "—" if t["peak"] is None else f"{t['peak']:.3g}" + (" ↘" if t["peak_then_decline"] else ""),
+                   f"{(t['env_steps'] or 0):,}", _fmt_s(t["wall_s"]),
+                   "—" if t["effective_lr"] is None else f"{t['effective_lr']:.2e}",
+                   ", ".join(f"{k}={v:.3g}" if isinstance(v, float) else f"{k}={v}" for k, v in t["params"].items()))
+    console.print(tt)
+    for w in r["warnings"]:
+        console.print(f"[yellow]warning[/yellow]: {w}")
+
+
+@app.command()
+@user_errors
+def promote(campaign: str, stage: str = typer.Option(..., help="stage name"),
+            trial: Optional[int] = typer.Option(None, help="use this trial's final checkpoint"),
+            checkpoint: Optional[Path] = typer.Option(None, help="or this checkpoint file"),
+            db: Optional[str] = typer.Option(None, help=DB_HELP)) -> None:
+    """Pin a stage's champion by hand (evaluated first, on the stage's env and fresh seeds)."""
+    from starter_kit_schedule.manual import pin_champion
+
+    if (trial is None) == (checkpoint is None):
+        raise UserError("give exactly one of --trial N or --checkpoint PATH")
+    result = pin_champion(_store(db), campaign, stage, trial, checkpoint)
+    console.print(result)
+
+
+@app.command()
+@user_errors
+def checkpoints(campaign: str, db: Optional[str] = typer.Option(None, help=DB_HELP),
+                gc: bool = typer.Option(False, "--gc", help="delete all but champions and each trial's peak/final")) -> None:
+    """List a campaign's checkpoints with their evaluations; --gc frees disk."""
+    from starter_kit_schedule.manual import collect_garbage, list_checkpoints
+
+    store = _store(db)
+    rows = list_checkpoints(store, campaign)
+    if gc:
+        freed, kept = collect_garbage(store, campaign)
+        console.print(f"deleted {freed} checkpoint file(s); kept {kept}")
+        rows = list_checkpoints(store, campaign)
+    t = Table(title=f"checkpoints of {campaign}")
+    for col in ("id", "stage", "trial", "kind", "iteration", "env steps", "best eval", "role", "path"):
+        t.add_column(col)
+    for r in rows:
+        t.add_row(str(r["id"]), r["stage"], str(r["trial"]), r["kind"], str(r["iteration"]), f"{r['env_steps']:,}",
+                  "—" if r["score"] is None else f"{r['score']:.3g}", r["role"], r["path"] if not r["deleted"] else "(deleted)")
+    console.print(t)

@@ -1,0 +1,113 @@
+"""Reading and writing campaign records. Everything that builds an SQL query lives here."""
+
+from __future__ import annotations
+
+from datetime import datetime, timezone
+
+from sqlalchemy import select
+from sqlalchemy.orm import Session
+
+from starter_kit_schedule.db.models import Campaign, Checkpoint, Evaluation, Event, Stage, Trial, utcnow
+
+TERMINAL = ("complete", "pruned", "failed")
+
+
+def campaign(s: Session, campaign_id: str) -> Campaign | None:
+    return s.get(Campaign, campaign_id)
+
+
+def campaigns(s: Session) -> list[Campaign]:
+    return list(s.scalars(select(Campaign).order_by(Campaign.created_at)))
+
+
+def latest_campaign(s: Session) -> Campaign | None:
+    return s.scalars(select(Campaign).order_by(Campaign.created_at.desc())).first()
+
+
+def stage(s: Session, campaign_id: str, name: str) -> Stage | None:
+    return s.scalars(select(Stage).where(Stage.campaign_id == campaign_id, Stage.name == name)).first()
+
+
+def trial(s: Session, trial_id: int) -> Trial | None:
+    return s.get(Trial, trial_id)
+
+
+def stage_trials(s: Session, stage_id: int) -> list[Trial]:
+    return list(s.scalars(select(Trial).where(Trial.stage_id == stage_id).order_by(Trial.id)))
+
+
+def running_trials(s: Session, campaign_id: str) -> list[Trial]:
+    q = select(Trial).join(Stage).where(Stage.campaign_id == campaign_id, Trial.status.in_(("running", "queued")))
+    return list(s.scalars(q))
+
+
+def trial_evaluations(s: Session, trial_id: int, kinds: tuple[str, ...] = ("intermediate", "final")) -> list[Evaluation]:
+    q = (select(Evaluation).join(Checkpoint).where(Checkpoint.trial_id == trial_id, Evaluation.kind.in_(kinds))
+         .order_by(Evaluation.id))
+    return list(s.scalars(q))
+
+
+def checkpoint(s: Session, checkpoint_id: int) -> Checkpoint | None:
+    return s.get(Checkpoint, checkpoint_id)
+
+
+def campaign_checkpoints(s: Session, campaign_id: str) -> list[Checkpoint]:
+    q = select(Checkpoint).join(Trial).join(Stage).where(Stage.campaign_id == campaign_id).order_by(Checkpoint.id)
+    return list(s.scalars(q))
+
+
+def final_checkpoint(s: Session, trial_id: int) -> Checkpoint | None:
+    q = select(Checkpoint).where(Checkpoint.trial_id == trial_id, Checkpoint.kind == "final").order_by(Checkpoint.id.desc())
+    return s.scalars(q).first()
+
+
+def add_event(s: Session, campaign_id: str, kind: str, message: str, level: str = "info", **data) -> Event:
+    ev = Event(campaign_id=campaign_id, kind=kind, message=message, level=level, data=data)
+    s.add(ev)
+    return ev
+
+
+def events(s: Session, campaign_id: str, level: str | None = None) -> list[Event]:
+    q = select(Event).where(Event.campaign_id == campaign_id)
+    if level:
+        q = q.where(Event.level == level)
+    return list(s.scalars(q.order_by(Event.id)))
+
+
+def add_checkpoint(s: Session, trial_id: int, path: str, iteration: int, env_steps: int, kind: str,
+                   meta: dict) -> Checkpoint:
+    ck = Checkpoint(trial_id=trial_id, path=path, iteration=iteration, env_steps=env_steps, kind=kind, meta=meta)
+    s.add(ck)
+    s.flush()
+    return ck
+
+
+def add_evaluation(s: Session, checkpoint_id: int, kind: str, env_id: str, seed: int, episodes: int, metric: str,
+                   score: float, metrics: dict) -> Evaluation:
+    ev = Evaluation(checkpoint_id=checkpoint_id, kind=kind, env_id=env_id, seed=seed, episodes=episodes, metric=metric,
+                    score=score, metrics=metrics)
+    s.add(ev)
+    s.flush()
+    return ev
+
+
+def heartbeat(s: Session, trial_id: int, iteration: int | None = None, env_steps: int | None = None) -> bool:
+    """Record that the trial is alive (and how far it got); returns whether it was asked to stop."""
+    t = s.get(Trial, trial_id)
+    t.heartbeat_at = utcnow()
+    if iteration is not None:
+        t.iteration, t.env_steps = iteration, env_steps
+    return bool(t.stop_requested)
+
+
+def seconds_since(at: datetime | None) -> float:
+    if at is None:
+        return float("inf")
+    if at.tzinfo is None:  # SQLite hands back naive datetimes
+        at = at.replace(tzinfo=timezone.utc)
+    return (utcnow() - at).total_seconds()
+
+
+def results_for_reward(s: Session, reward_name: str) -> list[Trial]:
+    """Trials that trained with a reward variant (the library links to results, never copies them)."""
+    return list(s.scalars(select(Trial).where(Trial.reward_variant == reward_name).order_by(Trial.id)))

@@ -1,0 +1,89 @@
+"""Campaign decisions as pure functions over recorded data: budget, trial scores, promotion.
+
+No I/O here: the scheduler reads rows, calls these, and records what they return.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal, Sequence
+
+EVAL_OVERHEAD = 0.15  # share of a trial's time kept for its evaluations *(ours)*
+
+
+def metric_value(metrics: dict, metric: str) -> float:
+    """The named metric of an evaluation (EvalResult as a dict), in the metric's own units:
+    official_* points out of 20, course_mean points, rates in [0, 1]."""
+    official, course = metrics.get("official"), metrics.get("course")
+    if metric == "official_mean":
+        return float(official["mean"]) if official else 0.0
+    if metric == "official_worst":
+        return float(official["worst"]) if official else 0.0
+    if metric == "course_mean":
+        return float(course["mean"]) if course else 0.0
+    if metric == "finish_rate":
+        return float(course["finish_rate"]) if course else 0.0
+    if metric == "reach_rate":
+        return float(course["finish_rate"]) if course else float(metrics["reach_centre_rate"])
+    raise ValueError(f"unknown metric {metric!r}; known: official_mean, official_worst, course_mean, finish_rate, "
+                     "reach_rate")
+
+
+def stage_budget(total_s: float, spent_s: float, shares: Sequence[float], index: int) -> float:
+    """Seconds for stage `index` now: what is left of the campaign, split over this and the later
+    stages by their shares — so time an earlier stage did not use flows to the later ones."""
+    left = max(total_s - spent_s, 0.0)
+    rest = sum(shares[index:])
+    return left * shares[index] / rest if rest > 0 else 0.0
+
+
+def trial_deadline(stage_left_s: float, trials_left: int) -> float:
+    """Wall-clock for the next trial's training, leaving room for its evaluations."""
+    return max(stage_left_s, 0.0) / max(trials_left, 1) * (1 - EVAL_OVERHEAD)
+
+
+@dataclass(frozen=True)
+class TrialScore:
+    score: float  # final window: the mean of the last `window` evaluations
+    peak: float
+    peak_then_decline: bool
+
+
+def trial_score(scores: Sequence[float], window: int = 2, decline: float = 0.15) -> TrialScore:
+    """Score a trial on the final window of its held-out evaluations (in time order), never the peak.
+
+    Peak-then-decline: the best evaluation came before the end and the final window is more than
+    `decline` (relative to the peak's magnitude) below it.
+    """
+    if not scores:
+        raise ValueError("a trial without evaluations has no score")
+    final = sum(scores[-window:]) / len(scores[-window:])
+    peak = max(scores)
+    dropped = peak - final > decline * max(abs(peak), 1e-9)
+    return TrialScore(final, peak, dropped and scores.index(peak) < len(scores) - 1)
+
+
+@dataclass(frozen=True)
+class Decision:
+    action: Literal["promote", "continue", "stop"]
+    reason: str
+
+
+def decide_promotion(champion_score: float | None, champion_fall_rate: float | None, champion_steps: int,
+                     threshold: float, max_fall_rate: float, min_steps: int, rounds_used: int, patience: int,
+                     budget_left_s: float, retrain_allowed: bool) -> Decision:
+    """Promote when the re-evaluated champion meets the stage's thresholds; otherwise retrain the
+    best with more steps while patience and budget last; otherwise stop."""
+    if champion_score is None:
+        return Decision("stop", "no complete trial to name champion")
+    meets = champion_score >= threshold and (champion_fall_rate or 0.0) <= max_fall_rate
+    if meets and champion_steps >= min_steps:
+        return Decision("promote", f"score {champion_score:.3g} ≥ {threshold:g}, {champion_steps:,} steps")
+    why = (f"score {champion_score:.3g} < {threshold:g}" if champion_score < threshold else
+           f"fall rate {champion_fall_rate:.2f} > {max_fall_rate:g}" if not meets else
+           f"{champion_steps:,} steps < {min_steps:,}")
+    if retrain_allowed and rounds_used < patience and budget_left_s > 0:
+        return Decision("continue", f"{why}: retrain the best with more steps (round {rounds_used + 1}/{patience})")
+    if not retrain_allowed:
+        return Decision("stop", f"{why}; hp-search mode does not retrain")
+    return Decision("stop", f"{why}; patience ({patience}) or budget used up")

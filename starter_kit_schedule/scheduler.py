@@ -1,0 +1,420 @@
+"""The campaign loop: stages in order, Optuna trials as worker processes, champions, promotion.
+
+Everything it decides comes from `decisions` over rows it reads; everything it learns is written
+to the database at once, so that a killed orchestrator resumes from the database alone.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Callable
+
+from starter_kit_schedule import search
+from starter_kit_schedule.db import repo
+from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
+from starter_kit_schedule.db.store import Store
+from starter_kit_schedule.decisions import decide_promotion, metric_value, stage_budget, trial_deadline
+from starter_kit_schedule.plan import Plan, PlanError, plan_from_json
+
+MIN_TRIAL_S = 20.0  # do not start a trial with less budget than this
+POLL_S = 1.0
+REEVAL_SEED_OFFSET = 20_000  # fresh seeds for re-evaluating the top trials
+
+
+class CampaignError(ValueError):
+    """Bad campaign input (unknown campaign, stage, missing champion...): one line, nothing written."""
+
+
+@dataclass
+class Reporter:
+    """Where the loop says what it does (the CLI passes a rich console line printer)."""
+
+    line: Callable[[str], None] = print
+    trial: Callable[[dict], None] = lambda info: None
+
+
+def stages_to_run(plan: Plan, mode: str, target: str | None) -> list[str]:
+    if mode == "stage":
+        return [plan.stage(target).name] if target else [plan.stages[0].name]
+    return [s.name for s in plan.stages]
+
+
+def create_campaign(store: Store, plan: Plan, mode: str, budget_hours: float, campaign_id: str, run_root: Path,
+                    target_stage: str | None = None, warm_from: Path | None = None) -> str:
+    """Validate everything first, then write the campaign, its plan snapshot and its stages."""
+    if budget_hours <= 0:
+        raise CampaignError(f"--budget-hours must be positive, got {budget_hours}")
+    if mode not in ("stage", "full", "hp-search"):
+        raise CampaignError(f"unknown mode {mode!r}; known: stage, full, hp-search, eval")
+    try:
+        names = stages_to_run(plan, mode, target_stage)
+    except PlanError as err:
+        raise CampaignError(str(err)) from None
+    first = next(i for i, s in enumerate(plan.stages) if s.name == names[0])
+    if first > 0 and plan.stages[first].warm_start is not None and warm_from is None:
+        raise CampaignError(f"stage {names[0]!r} warm-starts from the previous stage's champion, and a new campaign "
+                            f"has none: give --warm-from CHECKPOINT (or run --mode full)")
+    if warm_from is not None and not Path(warm_from).is_file():
+        raise CampaignError(f"--warm-from {warm_from}: no such checkpoint")
+    with store.session() as s:
+        if repo.campaign(s, campaign_id) is not None:
+            raise CampaignError(f"campaign {campaign_id!r} exists; use `automl resume {campaign_id}`")
+        camp = Campaign(id=campaign_id, mode=mode, target_stage=names[0] if mode == "stage" else None,
+                        plan=plan.model_dump(mode="json"), seed=plan.seed, budget_s=budget_hours * 3600.0,
+                        run_root=str(run_root), status="running")
+        s.add(camp)
+        for i, st in enumerate(plan.stages):
+            s.add(Stage(campaign_id=campaign_id, index=i, name=st.name, env_id=st.env_id,
+                        status="pending" if st.name in names else "skipped"))
+        repo.add_event(s, campaign_id, "created", f"campaign {campaign_id}: {mode}, {budget_hours:g} h, "
+                       f"stages {', '.join(names)}", warm_from=str(warm_from) if warm_from else None)
+    if warm_from is not None:
+        _register_external_champion(store, campaign_id, first, Path(warm_from))
+    return campaign_id
+
+
+def _register_external_champion(store: Store, campaign_id: str, stage_index: int, path: Path) -> None:
+    """A checkpoint from outside the campaign (e.g. the pretrained walker), recorded as the champion
+    of the stage before `stage_index`, so that warm starts and lineage stay in the database."""
+    from starter_kit_schedule.trainer.checkpoint import load_checkpoint
+
+    meta, _ = load_checkpoint(path)
+    with store.session() as s:
+        prev = next(st for st in repo.campaign(s, campaign_id).stages if st.index == stage_index - 1)
+        t = Trial(stage_id=prev.id, kind="external", params={}, reward_variant=meta.reward_id.split("@")[0],
+                  reward_id=meta.reward_id, seed=meta.seed, steps=meta.env_steps, status="complete",
+                  run_dir=str(path.parent), env_steps=meta.env_steps)
+        s.add(t)
+        s.flush()
+        ck = repo.add_checkpoint(s, t.id, str(path), meta.iteration, meta.env_steps, "final", meta.model_dump(mode="json"))
+        prev.champion_checkpoint_id = ck.id
+        prev.decision = f"external champion {path}"
+
+
+class Scheduler:
+    def __init__(self, store: Store, campaign_id: str, reporter: Reporter | None = None):
+        self.store = store
+        self.campaign_id = campaign_id
+        self.report = reporter or Reporter()
+        self._tick = time.monotonic()
+        with store.session() as s:
+            camp = repo.campaign(s, campaign_id)
+            if camp is None:
+                known = ", ".join(c.id for c in repo.campaigns(s)) or "(none)"
+                raise CampaignError(f"unknown campaign {campaign_id!r}; known: {known}")
+            self.plan = plan_from_json(camp.plan)
+            self.run_root = Path(camp.run_root)
+
+    # ------------------------------------------------------------ the campaign
+
+    def run(self) -> str:
+        with self.store.session() as s:
+            camp = repo.campaign(s, self.campaign_id)
+            names = [st.name for st in camp.stages if st.status != "skipped"]
+            camp.status = "running"
+        status = "completed"
+        for name in names:
+            with self.store.session() as s:
+                st = repo.stage(s, self.campaign_id, name)
+                done = st.status in ("promoted", "stopped")
+                outcome = st.status
+            if not done:
+                outcome = self.run_stage(name)
+            if outcome != "promoted":
+                status = "stopped"
+                self._event("campaign_stopped", f"stage {name} ended {outcome}; later stages need its champion")
+                break
+        with self.store.session() as s:
+            camp = repo.campaign(s, self.campaign_id)
+            camp.status = status
+            if self._budget_left(s) <= 0 and status == "stopped":
+                camp.message = "budget used up"
+        self.report.line(f"campaign {self.campaign_id}: {status}")
+        return status
+
+    def recover(self) -> int:
+        """After a crash: trials left running by a dead process are killed if alive, marked failed
+        and their parameters re-queued. Returns how many."""
+        count = 0
+        with self.store.session() as s:
+            for t in repo.running_trials(s, self.campaign_id):
+                _kill(t.pid)
+                t.status, t.finished_at = "failed", utcnow()
+                t.error = "orchestrator died while the trial ran; re-queued"
+                was_search, t.kind = t.kind == "search", "lost"  # not counted: its parameters run again
+                st = t.stage
+                if t.optuna_number is not None and was_search:
+                    study = self._study(st)
+                    search.finish(study, t.optuna_number, "failed")
+                    search.enqueue(study, dict(t.params), again=True)
+                repo.add_event(s, self.campaign_id, "trial_requeued", f"trial {t.id} failed with the orchestrator; "
+                               "its parameters are queued again", level="warning")
+                count += 1
+        return count
+
+    # ------------------------------------------------------------ a stage
+
+    def run_stage(self, name: str) -> str:
+        cfg = self.plan.stage(name)
+        with self.store.session() as s:
+            st = repo.stage(s, self.campaign_id, name)
+            st.status = "running"
+            st.started_at = st.started_at or utcnow()
+            st.budget_s = self._stage_budget(s, st)
+            prev = self._previous_champion(s, st)
+            stage_id, fresh = st.id, not repo.stage_trials(s, st.id)
+        self._tick = time.monotonic()  # time before a stage starts (e.g. between runs) is not its
+        self.report.line(f"stage {name}: {cfg.env_id}, {cfg.trials} trials, budget {st.budget_s / 60:.1f} min")
+        study = self._study_for(stage_id)
+        if fresh:
+            self._seed_study(study, cfg, stage_id)
+        failures = 0
+        while True:
+            with self.store.session() as s:
+                trials = [t for t in repo.stage_trials(s, stage_id) if t.kind == "search"]  # not "lost" ones
+                finished = sum(t.status in repo.TERMINAL for t in trials)
+                left = self._stage_left(s, stage_id)
+            if finished >= cfg.trials:
+                break
+            if left < MIN_TRIAL_S:
+                self._event("budget", f"stage {name}: budget used up after {finished} trials", level="warning")
+                break
+            number, params = search.ask(study, cfg.search)
+            trial_id = self._new_trial(stage_id, cfg, params, number, "search", cfg.steps_per_trial, prev,
+                                       trial_deadline(left, cfg.trials - finished))
+            status = self._run_trial(trial_id, study, number)
+            failures = failures + 1 if status == "failed" else 0
+            if failures >= self.plan.max_consecutive_failures:
+                msg = (f"stage {name}: {failures} trials failed in a row; stopping it (see `automl status "
+                       f"{self.campaign_id}` and the trials' worker.log)")
+                self._event("stage_failed", msg, level="error")
+                return self._end_stage(stage_id, "stopped", msg)
+        return self._choose_and_decide(stage_id, cfg, prev)
+
+    def _choose_and_decide(self, stage_id: int, cfg, prev) -> str:
+        rounds = 0
+        while True:
+            champion = self._name_champion(stage_id, cfg)
+            with self.store.session() as s:
+                st = s.get(Stage, stage_id)
+                rounds = st.rounds
+                score = fall = steps = None
+                if champion is not None:
+                    ck = repo.checkpoint(s, champion)
+                    reeval = [e for e in ck.evaluations if e.kind == "reeval"] or ck.evaluations
+                    score, fall, steps = reeval[-1].score, reeval[-1].metrics["fall_rate"], ck.env_steps
+                left = self._stage_left(s, stage_id)
+            p = cfg.promotion
+            decision = decide_promotion(score, fall, steps or 0, p.threshold, p.max_fall_rate, p.min_steps, rounds,
+                                        p.patience, left - MIN_TRIAL_S, self._mode() != "hp-search")
+            self._event("decision", f"stage {cfg.name}: {decision.action} ({decision.reason})")
+            if decision.action == "promote":
+                return self._end_stage(stage_id, "promoted", decision.reason)
+            if decision.action == "stop":
+                return self._end_stage(stage_id, "stopped", decision.reason)
+            with self.store.session() as s:
+                st = s.get(Stage, stage_id)
+                st.rounds += 1
+                best = repo.checkpoint(s, champion).trial
+                params, steps_more = dict(best.params), best.steps * 2
+            trial_id = self._new_trial(stage_id, cfg, params, None, "retrain", steps_more, champion,
+                                       trial_deadline(left, 1), same_lr=True)
+            self._run_trial(trial_id, None, None)
+
+    def _name_champion(self, stage_id: int, cfg) -> int | None:
+        """Re-evaluate the top-k complete trials' final checkpoints on fresh seeds; the best wins."""
+        from starter_kit_schedule.trainer.evaluate import evaluate
+
+        with self.store.session() as s:
+            done = [t for t in repo.stage_trials(s, stage_id) if t.status == "complete" and t.score is not None]
+            top = sorted(done, key=lambda t: t.score, reverse=True)[:cfg.top_k]
+            candidates = []
+            for t in top:
+                ck = repo.final_checkpoint(s, t.id)
+                if ck is not None:
+                    reeval = [e.score for e in ck.evaluations if e.kind == "reeval"]
+                    candidates.append((t.id, ck.id, ck.path, reeval[-1] if reeval else None))
+        best, best_score = None, -float("inf")
+        overrides = self.plan.stage_env_overrides(cfg)
+        for trial_id, ck_id, path, value in candidates:
+            if value is None:  # not re-evaluated yet (a resumed campaign keeps the earlier result)
+                result = evaluate(Path(path), cfg.env_id, episodes=cfg.reeval_episodes,
+                                  seed=REEVAL_SEED_OFFSET + ck_id, env_overrides=overrides)
+                data = result.model_dump(mode="json")
+                value = metric_value(data, cfg.promotion.metric)
+                with self.store.session() as s:
+                    repo.add_evaluation(s, ck_id, "reeval", cfg.env_id, result.seed, result.episodes,
+                                        cfg.promotion.metric, value, data)
+                self.report.line(f"  re-evaluated trial {trial_id}: {cfg.promotion.metric} {value:.3g}")
+            if value > best_score:
+                best, best_score = ck_id, value
+        if best is not None:
+            with self.store.session() as s:
+                s.get(Stage, stage_id).champion_checkpoint_id = best
+        self._charge(stage_id)
+        return best
+
+    def _end_stage(self, stage_id: int, status: str, reason: str) -> str:
+        self._charge(stage_id)
+        with self.store.session() as s:
+            st = s.get(Stage, stage_id)
+            st.status, st.decision, st.finished_at = status, reason, utcnow()
+        self.report.line(f"stage {status}: {reason}")
+        return status
+
+    # ------------------------------------------------------------ trials
+
+    def _new_trial(self, stage_id: int, cfg, params: dict, number: int | None, kind: str, steps: int,
+                   warm_checkpoint_id: int | None, deadline: float, same_lr: bool = False) -> int:
+        with self.store.session() as s:
+            st = s.get(Stage, stage_id)
+            n = len(repo.stage_trials(s, stage_id))
+            seed = (self.plan.seed * 1_000 + st.index * 100 + n) % (2**31 - 1)
+            if same_lr and warm_checkpoint_id is not None:  # a retrain continues at its own LR
+                lr = repo.checkpoint(s, warm_checkpoint_id).meta.get("learning_rate")
+                params = {**params, "learning_rate": params.get("learning_rate", lr)}
+            t = Trial(stage_id=stage_id, optuna_number=number, kind=kind, params=params, reward_variant=cfg.reward,
+                      seed=seed, steps=steps, status="queued", deadline_s=deadline,
+                      warm_start_checkpoint_id=warm_checkpoint_id)
+            s.add(t)
+            s.flush()
+            t.run_dir = str(self.run_root / cfg.name / f"trial_{t.id:04d}")
+            return t.id
+
+    def _run_trial(self, trial_id: int, study, number: int | None) -> str:
+        """Launch the worker process and watch it: heartbeat, intermediate evaluations → pruner."""
+        with self.store.session() as s:
+            t = repo.trial(s, trial_id)
+            run_dir = Path(t.run_dir)
+            timeout = self.plan.trial_timeout_s
+        run_dir.mkdir(parents=True, exist_ok=True)
+        log = open(run_dir / "worker.log", "ab")
+        started = time.monotonic()
+        proc = subprocess.Popen([sys.executable, "-m", "starter_kit_schedule.worker", "--db", self.store.url,
+                                 "--trial", str(trial_id)], stdout=log, stderr=subprocess.STDOUT,
+                                start_new_session=True)
+        with self.store.session() as s:
+            t = repo.trial(s, trial_id)
+            t.pid, t.status, t.heartbeat_at = proc.pid, "running", utcnow()
+        reported = 0
+        try:
+            while proc.poll() is None:
+                time.sleep(POLL_S)
+                with self.store.session() as s:
+                    t = repo.trial(s, trial_id)
+                    evals = repo.trial_evaluations(s, trial_id, ("intermediate",))
+                    if repo.seconds_since(t.heartbeat_at) > timeout:
+                        _kill(proc.pid)
+                        proc.wait()
+                        t.status, t.finished_at = "failed", utcnow()
+                        t.error = f"hung: no heartbeat for {timeout:.0f} s; killed (pid {proc.pid})"
+                        repo.add_event(s, self.campaign_id, "trial_hung", f"trial {trial_id}: {t.error}",
+                                       level="error")
+                        break
+                    for ev in evals[reported:]:
+                        reported += 1
+                        if study is not None and search.report(study, number, ev.checkpoint.iteration, ev.score):
+                            t.stop_requested = True
+                            repo.add_event(s, self.campaign_id, "pruned",
+                                           f"trial {trial_id} pruned at iteration {ev.checkpoint.iteration}")
+                    info = {"trial": trial_id, "iteration": t.iteration, "env_steps": t.env_steps or 0,
+                            "steps": t.steps, "last": evals[-1].score if evals else None}
+                self.report.trial(info)
+        finally:
+            log.close()
+        elapsed = time.monotonic() - started
+        with self.store.session() as s:
+            t = repo.trial(s, trial_id)
+            if t.status not in repo.TERMINAL:
+                t.status, t.finished_at = "failed", utcnow()
+                t.error = t.error or f"worker exited with code {proc.returncode} without finishing the trial"
+            status, score, stage_id = t.status, t.score, t.stage_id
+        self._charge(stage_id)
+        if study is not None and number is not None:
+            search.finish(study, number, status, score)
+        self.report.line(f"  trial {trial_id}: {status}" + (f", score {score:.3g}" if score is not None else "")
+                         + f" ({elapsed / 60:.1f} min)")
+        return status
+
+    # ------------------------------------------------------------ helpers
+
+    def _charge(self, stage_id: int) -> None:
+        """Add the wall time since the last charge to the stage and the campaign clock (persisted,
+        so the clock survives a resume; trials, evaluations and overheads all count)."""
+        now = time.monotonic()
+        elapsed, self._tick = now - self._tick, now
+        with self.store.session() as s:
+            s.get(Stage, stage_id).spent_s += elapsed
+            repo.campaign(s, self.campaign_id).spent_s += elapsed
+
+    def _mode(self) -> str:
+        with self.store.session() as s:
+            return repo.campaign(s, self.campaign_id).mode
+
+    def _event(self, kind: str, message: str, level: str = "info") -> None:
+        with self.store.session() as s:
+            repo.add_event(s, self.campaign_id, kind, message, level=level)
+
+    def _budget_left(self, s) -> float:
+        camp = repo.campaign(s, self.campaign_id)
+        return camp.budget_s - camp.spent_s
+
+    def _stage_budget(self, s, st: Stage) -> float:
+        """What this stage may use: what it spent already (a resumed stage) plus its share of what
+        is left of the campaign, shared with the stages after it."""
+        camp = repo.campaign(s, self.campaign_id)
+        active = [x for x in camp.stages if x.status != "skipped"]
+        shares = [self.plan.stage(x.name).budget_share for x in active]
+        pos = [x.id for x in active].index(st.id)
+        return stage_budget(camp.budget_s, camp.spent_s, shares, pos) + st.spent_s
+
+    def _stage_left(self, s, stage_id: int) -> float:
+        st = s.get(Stage, stage_id)
+        return min(st.budget_s - st.spent_s, self._budget_left(s))
+
+    def _previous_champion(self, s, st: Stage) -> int | None:
+        if st.index == 0 or self.plan.stage(st.name).warm_start is None:
+            return None
+        prev = next(x for x in repo.campaign(s, self.campaign_id).stages if x.index == st.index - 1)
+        if prev.champion_checkpoint_id is None:
+            raise CampaignError(f"stage {st.name!r} warm-starts from stage {prev.name!r}, which has no champion")
+        return prev.champion_checkpoint_id
+
+    def _study(self, st: Stage):
+        cfg = self.plan.stage(st.name)
+        warmup = max(1, int(cfg.steps_per_trial / (cfg.num_envs * self.plan.ppo.get("num_steps_per_env", 24)) / 3))
+        return search.open_study(self.run_root, f"{self.campaign_id}.{st.name}", self.plan.seed * 100 + st.index,
+                                 cfg.trials, warmup)
+
+    def _study_for(self, stage_id: int):
+        with self.store.session() as s:
+            return self._study(s.get(Stage, stage_id))
+
+    def _seed_study(self, study, cfg, stage_id: int) -> None:
+        """Try the previous stage's best parameters first, then the plan's seed configs."""
+        with self.store.session() as s:
+            st = s.get(Stage, stage_id)
+            prev = None if st.index == 0 else next(
+                (x for x in repo.campaign(s, self.campaign_id).stages if x.index == st.index - 1), None)
+            prev_params = None
+            if prev is not None and prev.champion_checkpoint_id is not None:
+                prev_params = repo.checkpoint(s, prev.champion_checkpoint_id).trial.params
+        for params in ([prev_params] if prev_params else []) + list(cfg.seed_params):
+            usable = {k: v for k, v in params.items() if k in cfg.search and cfg.search[k].kind != "fixed"}
+            if usable:
+                search.enqueue(study, usable)
+
+
+def _kill(pid: int | None) -> None:
+    if not pid:
+        return
+    try:
+        os.killpg(os.getpgid(pid), signal.SIGKILL)
+    except (ProcessLookupError, PermissionError):
+        pass

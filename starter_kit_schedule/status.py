@@ -1,0 +1,61 @@
+"""The campaign status report as plain data (for the terminal table, `--json` and the HTML page)."""
+
+from __future__ import annotations
+
+from starter_kit_schedule.db import repo
+from starter_kit_schedule.db.store import Store
+
+STALE_HEARTBEAT_S = 120.0
+
+
+def report(store: Store, campaign_id: str | None = None) -> dict:
+    """Everything the status command shows, read from the database alone."""
+    with store.session() as s:
+        camp = repo.campaign(s, campaign_id) if campaign_id else repo.latest_campaign(s)
+        if camp is None:
+            known = ", ".join(c.id for c in repo.campaigns(s)) or "(none)"
+            raise LookupError(f"unknown campaign {campaign_id!r}; known: {known}" if campaign_id
+                              else "no campaigns in this database yet")
+        stages, warnings, trials_out = [], [], []
+        for st in camp.stages:
+            champion = repo.checkpoint(s, st.champion_checkpoint_id) if st.champion_checkpoint_id else None
+            champ_eval = None
+            if champion is not None and champion.evaluations:
+                ev = ([e for e in champion.evaluations if e.kind == "reeval"] or champion.evaluations)[-1]
+                champ_eval = {"metric": ev.metric, "score": ev.score, "episodes": ev.episodes, "kind": ev.kind,
+                              "fall_rate": ev.metrics.get("fall_rate"), "reach_rate": ev.metrics.get("reach_centre_rate"),
+                              "official": ev.metrics.get("official"), "course": ev.metrics.get("course")}
+            stages.append({
+                "name": st.name, "env_id": st.env_id, "status": st.status, "budget_s": st.budget_s,
+                "spent_s": st.spent_s, "rounds": st.rounds, "decision": st.decision,
+                "champion": None if champion is None else {"checkpoint": champion.path, "trial": champion.trial_id,
+                                                           "env_steps": champion.env_steps, "evaluation": champ_eval},
+            })
+            for t in st.trials:
+                trials_out.append({
+                    "id": t.id, "stage": st.name, "kind": t.kind, "optuna": t.optuna_number, "status": t.status,
+                    "params": t.params, "reward": t.reward_id or t.reward_variant, "seed": t.seed,
+                    "score": t.score, "peak": t.peak_score, "peak_then_decline": t.peak_then_decline,
+                    "env_steps": t.env_steps, "steps": t.steps, "wall_s": t.wall_s, "effective_lr": t.effective_lr,
+                    "run_dir": t.run_dir, "error": t.error,
+                })
+                if t.status == "failed" and t.kind != "lost":
+                    warnings.append(f"trial {t.id} ({st.name}) failed: {t.error}")
+                if t.peak_then_decline:
+                    warnings.append(f"trial {t.id} ({st.name}) peaked at {t.peak_score:.3g} then declined to "
+                                    f"{t.score:.3g}")
+                if t.status == "running" and repo.seconds_since(t.heartbeat_at) > STALE_HEARTBEAT_S:
+                    warnings.append(f"trial {t.id} ({st.name}) is running but its heartbeat is "
+                                    f"{repo.seconds_since(t.heartbeat_at):.0f} s old (stale worker?)")
+        done = [t for t in trials_out if t["wall_s"]]
+        per_trial = sum(t["wall_s"] for t in done) / len(done) if done else None
+        remaining = sum(1 for st in camp.stages if st.status in ("pending", "running"))
+        return {
+            "campaign": camp.id, "status": camp.status, "mode": camp.mode, "created": camp.created_at.isoformat(),
+            "budget_s": camp.budget_s, "spent_s": camp.spent_s, "left_s": max(camp.budget_s - camp.spent_s, 0.0),
+            "eta_s": None if camp.status != "running" else max(camp.budget_s - camp.spent_s, 0.0),
+            "mean_trial_s": per_trial, "stages_left": remaining, "stages": stages, "trials": trials_out,
+            "warnings": warnings, "message": camp.message,
+            "events": [{"at": e.at.isoformat(), "level": e.level, "kind": e.kind, "message": e.message}
+                       for e in repo.events(s, camp.id)[-20:]],
+        }

@@ -1,0 +1,41 @@
+"""From a trial's recorded parameters to the TrainConfig it runs (pure)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from starter_kit_schedule.plan import Plan, Stage, WarmStartRule
+from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig, WarmStart
+from starter_kit.registry import merge_overrides
+
+TRAIN_KEYS = {"num_envs"}
+
+
+def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, steps: int, run_dir: Path,
+                 deadline_s: float | None, warm_checkpoint: Path | None, warm_base_lr: float | None,
+                 retrain: bool = False) -> TrainConfig:
+    """The trial's training: plan PPO defaults ← searched PPO params; reward.<term> → weights; warm
+    start at (the trial's LR, else the champion's) × the stage's LR multiplier. A retrain continues
+    its own champion at that champion's LR (multiplier 1)."""
+    ppo_params = {k: v for k, v in params.items() if not k.startswith("reward.") and k not in TRAIN_KEYS}
+    ppo = PPOConfig.model_validate({**plan.ppo, **ppo_params})
+    warm = None
+    if warm_checkpoint is not None and (stage.warm_start is not None or retrain):
+        base = params.get("learning_rate", warm_base_lr if warm_base_lr is not None else ppo.learning_rate)
+        rule = stage.warm_start or WarmStartRule()
+        multiplier = 1.0 if retrain else rule.lr_multiplier
+        warm = WarmStart(checkpoint=warm_checkpoint, learning_rate=base * multiplier, schedule=rule.schedule,
+                         freeze_normalizer=rule.freeze_normalizer)
+    env = merge_overrides(plan.stage_env_overrides(stage), stage.train_overrides)
+    return TrainConfig(
+        env_id=stage.env_id, env_overrides=env, reward=stage.reward,
+        reward_weights={k.removeprefix("reward."): float(v) for k, v in params.items() if k.startswith("reward.")},
+        num_envs=int(params.get("num_envs", stage.num_envs)), total_steps=steps, seed=seed, ppo=ppo,
+        callback_every=1, save_every=10**9, deadline_s=deadline_s, run_dir=run_dir, warm_start=warm,
+    )
+
+
+def eval_every(stage: Stage, cfg: TrainConfig) -> int:
+    """Iterations between intermediate evaluations: the plan's, or four per trial."""
+    return stage.eval_every or max(1, cfg.iterations // 4)

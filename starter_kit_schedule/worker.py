@@ -1,0 +1,122 @@
+"""One trial, run as its own process: `python -m starter_kit_schedule.worker --db URL --trial ID`.
+
+It trains with the trainer's deadline, beats its heartbeat into the database at every
+iteration, evaluates on held-out seeds every few iterations (checkpoint + evaluation rows), stops
+when the orchestrator asks (pruning), and always ends the trial in one terminal state.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import traceback
+from pathlib import Path
+
+from starter_kit_schedule.db import repo
+from starter_kit_schedule.db.models import utcnow
+from starter_kit_schedule.db.store import Store
+from starter_kit_schedule.decisions import metric_value, trial_score
+from starter_kit_schedule.plan import plan_from_json
+
+INTERMEDIATE_EPISODE_SHARE = 0.5  # intermediate evaluations use half the final evaluation's episodes
+
+
+def eval_seed(trial_seed: int) -> int:
+    """Held-out evaluation seed of a trial (intermediate and final evaluations share it)."""
+    return 10_000 + trial_seed
+
+
+def run_trial(store: Store, trial_id: int) -> str:
+    """Run the trial to a terminal state; returns it."""
+    from starter_kit_schedule.trainer.checkpoint import load_checkpoint
+    from starter_kit_schedule.trainer.evaluate import evaluate
+    from starter_kit_schedule.trainer.trainer import Trainer
+    from starter_kit_schedule.trials import eval_every, train_config
+
+    with store.session() as s:
+        t = repo.trial(s, trial_id)
+        st, camp = t.stage, t.stage.campaign
+        plan = plan_from_json(camp.plan)
+        stage = plan.stage(st.name)
+        warm = repo.checkpoint(s, t.warm_start_checkpoint_id) if t.warm_start_checkpoint_id else None
+        warm_path = Path(warm.path) if warm else None
+        warm_base_lr = (warm.trial.params.get("learning_rate", plan.ppo.get("learning_rate"))) if warm else None
+        cfg = train_config(plan, stage, dict(t.params), t.seed, t.steps, Path(t.run_dir), t.deadline_s, warm_path,
+                           warm_base_lr, retrain=t.kind == "retrain")
+        t.status, t.pid, t.started_at, t.heartbeat_at = "running", os.getpid(), utcnow(), utcnow()
+        env_overrides = plan.stage_env_overrides(stage)
+    metric = stage.promotion.metric
+    scores: list[float] = []
+
+    def record(trainer, kind: str) -> float:
+        path = trainer.save()
+        episodes = stage.eval_episodes if kind == "final" else max(1, int(stage.eval_episodes * INTERMEDIATE_EPISODE_SHARE))
+        result = evaluate(path, stage.env_id, episodes=episodes, seed=eval_seed(cfg.seed), env_overrides=env_overrides)
+        data = result.model_dump(mode="json")
+        value = metric_value(data, metric)
+        meta, _ = load_checkpoint(path)
+        with store.session() as s:
+            ck = repo.add_checkpoint(s, trial_id, str(path), trainer.iteration, trainer.env_steps,
+                                     "final" if kind == "final" else "periodic", meta.model_dump(mode="json"))
+            repo.add_evaluation(s, ck.id, kind, stage.env_id, result.seed, result.episodes, metric, value, data)
+        scores.append(value)
+        return value
+
+    try:
+        trainer = Trainer(cfg)
+        with store.session() as s:
+            t = repo.trial(s, trial_id)
+            t.effective_lr = trainer.learning_rate  # read back from the optimizer
+            t.reward_id = trainer.reward_fn.reward_id
+        every = eval_every(stage, cfg)
+
+        def callback(progress) -> bool:
+            with store.session() as s:
+                stop = repo.heartbeat(s, trial_id, progress.iteration, progress.env_steps)
+            if progress.iteration % every == 0 and progress.iteration < progress.total_iterations:
+                record(trainer, "intermediate")
+            return stop
+
+        result = trainer.learn(callback)
+        if result.stopped == "diverged":
+            return _finish(store, trial_id, "failed", result, error="training diverged (NaN loss or weights)")
+        with store.session() as s:
+            pruned = repo.trial(s, trial_id).stop_requested
+        if pruned:
+            return _finish(store, trial_id, "pruned", result)
+        record(trainer, "final")
+        ts = trial_score(scores)
+        return _finish(store, trial_id, "complete", result, score=ts.score, peak=ts.peak, decline=ts.peak_then_decline)
+    except Exception as err:  # anything: the trial fails, with the reason recorded
+        with store.session() as s:
+            t = repo.trial(s, trial_id)
+            t.status, t.finished_at = "failed", utcnow()
+            t.error = f"{type(err).__name__}: {err}"[:2000]
+            repo.add_event(s, t.stage.campaign_id, "trial_failed", f"trial {trial_id} failed: {t.error}",
+                           level="error", traceback=traceback.format_exc()[-4000:])
+        return "failed"
+
+
+def _finish(store: Store, trial_id: int, status: str, result, score=None, peak=None, decline=False, error=None) -> str:
+    with store.session() as s:
+        t = repo.trial(s, trial_id)
+        t.status, t.finished_at, t.wall_s, t.env_steps = status, utcnow(), result.wall_s, result.env_steps
+        t.score, t.peak_score, t.peak_then_decline, t.error = score, peak, decline, error
+        if decline:
+            repo.add_event(s, t.stage.campaign_id, "peak_then_decline",
+                           f"trial {trial_id}: peak {peak:.3g} then final window {score:.3g}", level="warning")
+    return status
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__)
+    ap.add_argument("--db", required=True)
+    ap.add_argument("--trial", type=int, required=True)
+    args = ap.parse_args(argv)
+    status = run_trial(Store(args.db, migrate=False), args.trial)
+    return 0 if status in ("complete", "pruned") else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,138 @@
+"""The orchestrator end to end on the tiny smoke plan: rows, files, warm-start LR, kill and resume."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from starter_kit_schedule.cli import app
+from starter_kit_schedule.db import repo
+from starter_kit_schedule.db.store import Store
+from starter_kit_schedule.plan import PlanError, load_plan
+from starter_kit_schedule.scheduler import CampaignError, Scheduler, create_campaign
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def campaign_cmd(db, name, *extra):
+    return [sys.executable, str(ROOT / "starter_kit_schedule" / "automl.py"), "--mode", "full", "--plan", "smoke",
+            "--budget-hours", "0.25", "--db", db, "--campaign", name, *extra]
+
+
+def check_finished_campaign(store, name, trials_per_stage=2):
+    with store.session() as s:
+        camp = repo.campaign(s, name)
+        assert camp.status == "completed" and 0 < camp.spent_s < camp.budget_s
+        flat, bumps = camp.stages
+        assert flat.status == bumps.status == "promoted"
+        for st in (flat, bumps):
+            search = [t for t in st.trials if t.kind == "search"]
+            assert len(search) == trials_per_stage and all(t.status == "complete" for t in search)
+            assert all(t.score is not None and t.env_steps >= t.steps for t in search)
+            champion = repo.checkpoint(s, st.champion_checkpoint_id)
+            assert Path(champion.path).is_file() and champion.kind == "final"
+            assert any(e.kind == "reeval" for e in champion.evaluations)
+            for t in search:
+                assert (Path(t.run_dir) / "resolved_config.json").is_file()
+                kinds = [e.kind for e in repo.trial_evaluations(s, t.id)]
+                assert kinds[-1] == "final" and "intermediate" in kinds
+        # the second stage warm-started from the first stage's champion at half its LR, read back
+        for t in [t for t in bumps.trials if t.kind == "search"]:
+            assert t.warm_start_checkpoint_id == flat.champion_checkpoint_id
+            assert t.effective_lr == pytest.approx(t.params["learning_rate"] * 0.5)
+            resolved = json.loads((Path(t.run_dir) / "resolved_config.json").read_text())
+            assert resolved["warm_start_effective_lr"] == pytest.approx(t.effective_lr)
+        assert (Path(camp.run_root) / "optuna.db").is_file()  # Optuna's own file, apart from ours
+        return camp
+
+
+def test_smoke_campaign_killed_and_resumed(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    db = f"sqlite:///{tmp_path / 'automl.db'}"
+    store = Store(db)
+    proc = subprocess.Popen(campaign_cmd(db, "c1"), start_new_session=True, stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    deadline = time.time() + 120
+    while time.time() < deadline:  # kill the orchestrator while its second trial is running
+        with store.session() as s:
+            running = [t for t in repo.stage_trials(s, 1) if t.status == "running"] if repo.campaign(s, "c1") else []
+            if running and running[0].id == 2:
+                break
+        time.sleep(0.2)
+    else:
+        proc.kill()
+        pytest.fail("the campaign never started its second trial")
+    os.killpg(proc.pid, signal.SIGKILL)  # the orchestrator dies; its worker is left orphaned
+    proc.wait()
+    with store.session() as s:
+        assert repo.campaign(s, "c1").status == "running"
+    res = CliRunner().invoke(app, ["resume", "c1", "--db", db])
+    assert res.exit_code == 0, res.output
+    assert "re-queued" in res.output
+    camp = check_finished_campaign(store, "c1")
+    with store.session() as s:
+        lost = [t for t in repo.stage_trials(s, 1) if t.kind == "lost"]
+        assert len(lost) == 1 and lost[0].status == "failed" and "re-queued" in lost[0].error
+        requeued = [t for t in repo.stage_trials(s, 1) if t.kind == "search" and t.params == lost[0].params]
+        assert requeued and requeued[0].status == "complete"
+    res = CliRunner().invoke(app, ["status", "c1", "--db", db, "--json"])
+    data = json.loads(res.stdout)
+    assert [st["status"] for st in data["stages"]] == ["promoted", "promoted"]
+    assert data["left_s"] > 0 and data["spent_s"] == pytest.approx(camp.spent_s)
+
+
+def test_bad_campaign_input_writes_nothing(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    db = f"sqlite:///{tmp_path / 'automl.db'}"
+    runner = CliRunner()
+    for args, expect in ((["--mode", "full", "--plan", "smoke", "--budget-hours", "0"], "--budget-hours"),
+                         (["--mode", "walk", "--plan", "smoke"], "unknown mode 'walk'"),
+                         (["--mode", "stage", "--plan", "nope"], "unknown plan 'nope'"),
+                         (["--mode", "stage", "--plan", "smoke", "--stage", "moon"], "no stage 'moon'"),
+                         (["--mode", "stage", "--plan", "smoke", "--stage", "bumps"], "--warm-from"),
+                         (["resume", "ghost"], "unknown campaign 'ghost'")):
+        res = runner.invoke(app, [*args, "--db", db])
+        assert res.exit_code == 2, (args, res.output)
+        assert expect in res.stderr and len(res.stderr.strip().splitlines()) == 1
+    with Store(db).session() as s:
+        assert repo.campaigns(s) == []
+
+
+def test_bad_plans_name_the_key(tmp_path):
+    bad = tmp_path / "p.yaml"
+    text = (ROOT / "starter_kit_schedule" / "plans" / "smoke.yaml").read_text()
+    bad.write_text(text.replace("env_id: vbot_navigation_section01\n", "env_id: vbot_navigation_moon\n"))
+    with pytest.raises(PlanError, match=r"stages.1.env_id.*unknown env id 'vbot_navigation_moon'"):
+        load_plan(bad)
+    bad.write_text(text.replace("reward: course_s1_v1", "reward: nope_v9"))
+    with pytest.raises(PlanError, match=r"stages.1.reward.*unknown reward variant 'nope_v9'"):
+        load_plan(bad)
+    bad.write_text(text.replace("trials: 2", "trials: 2\n    triels: 3", 1))
+    with pytest.raises(PlanError, match=r"stages.0.triels"):
+        load_plan(bad)
+    bad.write_text(text.replace("learning_rate: {kind: float", "gravity: {kind: float", 1))
+    with pytest.raises(PlanError, match="'gravity' is not searchable"):
+        load_plan(bad)
+
+
+def test_a_failing_stage_stops_with_a_clear_message(tmp_path):
+    plan = load_plan("smoke")
+    broken = plan.model_copy(update={"max_consecutive_failures": 2, "stages": (
+        plan.stages[0].model_copy(update={"reward": "flat_nav_v2", "search": {}, "trials": 3,
+                                          "env_overrides": {"observation": {"height_scan": True},
+                                                            "termination": {"episode_seconds": 1.0}},
+                                          "train_overrides": {"task": {"spawn_radius": [5.0, 1.0]}}}),)})
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, broken, "stage", 0.1, "broken", tmp_path / "runs")
+    assert Scheduler(store, "broken").run() == "stopped"
+    with store.session() as s:
+        st = repo.campaign(s, "broken").stages[0]
+        assert st.status == "stopped" and "2 trials failed in a row" in st.decision
+        assert all(t.status == "failed" and "spawn_radius" in t.error for t in st.trials)
+        assert [e.kind for e in repo.events(s, "broken", level="error")].count("trial_failed") == 2
