@@ -82,6 +82,8 @@ class Stage(_Frozen):
     num_envs: int = Field(256, ge=1)
     search: dict[str, Param] = Field(default_factory=dict)
     warm_start: WarmStartRule | None = WarmStartRule()
+    initial_checkpoint: str | None = Field(None, description="warm-start source when there is no previous "
+                                           "champion (e.g. the shipped walker); relative to the repository root")
     promotion: Promotion = Promotion()
     budget_share: float = Field(gt=0)
     eval_episodes: int = Field(50, ge=1, description="held-out episodes of a trial's final evaluation")
@@ -166,6 +168,8 @@ def check_references(plan: Plan, source: str) -> None:
     from reward_library.library import load_variant
 
     for i, s in enumerate(plan.stages):
+        if s.initial_checkpoint is not None and not resolve_checkpoint(s.initial_checkpoint).is_file():
+            raise PlanError(f"{source}: key 'stages.{i}.initial_checkpoint': no such file {s.initial_checkpoint!r}")
         if s.env_id not in starter_kit.known_env_ids():
             raise PlanError(f"{source}: key 'stages.{i}.env_id': unknown env id {s.env_id!r}; known: "
                             f"{', '.join(starter_kit.known_env_ids())}")
@@ -173,6 +177,14 @@ def check_references(plan: Plan, source: str) -> None:
             load_variant(s.reward)
         except ValueError as err:
             raise PlanError(f"{source}: key 'stages.{i}.reward': {err}") from None
+
+
+REPO_ROOT = Path(__file__).resolve().parent.parent
+
+
+def resolve_checkpoint(path: str) -> Path:
+    p = Path(path)
+    return p if p.is_absolute() else REPO_ROOT / p
 
 
 def plan_from_json(data: dict) -> Plan:

@@ -57,7 +57,8 @@ def create_campaign(store: Store, plan: Plan, mode: str, budget_hours: float, ca
     except PlanError as err:
         raise CampaignError(str(err)) from None
     first = next(i for i, s in enumerate(plan.stages) if s.name == names[0])
-    if first > 0 and plan.stages[first].warm_start is not None and warm_from is None:
+    if (first > 0 and plan.stages[first].warm_start is not None and warm_from is None
+            and plan.stages[first].initial_checkpoint is None):
         raise CampaignError(f"stage {names[0]!r} warm-starts from the previous stage's champion, and a new campaign "
                             f"has none: give --warm-from CHECKPOINT (or run --mode full)")
     if warm_from is not None and not Path(warm_from).is_file():
@@ -79,6 +80,14 @@ def create_campaign(store: Store, plan: Plan, mode: str, budget_hours: float, ca
     return campaign_id
 
 
+def configured_lr(meta) -> float:
+    """The learning rate a checkpoint's run was configured with (its optimizer's last LR may be any
+    point of the adaptive schedule's sawtooth)."""
+    import json
+
+    return float(json.loads(meta.train_config_json)["ppo"]["learning_rate"])
+
+
 def _register_external_champion(store: Store, campaign_id: str, stage_index: int, path: Path) -> None:
     """A checkpoint from outside the campaign (e.g. the pretrained walker), recorded as the champion
     of the stage before `stage_index`, so that warm starts and lineage stay in the database."""
@@ -87,7 +96,7 @@ def _register_external_champion(store: Store, campaign_id: str, stage_index: int
     meta, _ = load_checkpoint(path)
     with store.session() as s:
         prev = next(st for st in repo.campaign(s, campaign_id).stages if st.index == stage_index - 1)
-        t = Trial(stage_id=prev.id, kind="external", params={}, reward_variant=meta.reward_id.split("@")[0],
+        t = Trial(stage_id=prev.id, kind="external", params={"learning_rate": configured_lr(meta)}, reward_variant=meta.reward_id.split("@")[0],
                   reward_id=meta.reward_id, seed=meta.seed, steps=meta.env_steps, status="complete",
                   run_dir=str(path.parent), env_steps=meta.env_steps)
         s.add(t)
@@ -379,12 +388,37 @@ class Scheduler:
         return min(st.budget_s - st.spent_s, self._budget_left(s))
 
     def _previous_champion(self, s, st: Stage) -> int | None:
-        if st.index == 0 or self.plan.stage(st.name).warm_start is None:
+        cfg = self.plan.stage(st.name)
+        if cfg.warm_start is None:
             return None
+        if st.index == 0 or cfg.initial_checkpoint is not None and not self._has_previous_champion(s, st):
+            return self._initial_checkpoint(s, st, cfg) if cfg.initial_checkpoint else None
         prev = next(x for x in repo.campaign(s, self.campaign_id).stages if x.index == st.index - 1)
         if prev.champion_checkpoint_id is None:
             raise CampaignError(f"stage {st.name!r} warm-starts from stage {prev.name!r}, which has no champion")
         return prev.champion_checkpoint_id
+
+    def _has_previous_champion(self, s, st: Stage) -> bool:
+        prev = [x for x in repo.campaign(s, self.campaign_id).stages if x.index == st.index - 1]
+        return bool(prev and prev[0].champion_checkpoint_id)
+
+    def _initial_checkpoint(self, s, st: Stage, cfg) -> int:
+        """The plan's initial checkpoint, recorded once as an external trial of this stage."""
+        from starter_kit_schedule.plan import resolve_checkpoint
+        from starter_kit_schedule.trainer.checkpoint import load_checkpoint
+
+        for t in st.trials:
+            if t.kind == "external" and t.checkpoints:
+                return t.checkpoints[0].id
+        path = resolve_checkpoint(cfg.initial_checkpoint)
+        meta, _ = load_checkpoint(path)
+        t = Trial(stage_id=st.id, kind="external", params={"learning_rate": configured_lr(meta)},
+                  reward_variant=meta.reward_id.split("@")[0], reward_id=meta.reward_id, seed=meta.seed,
+                  steps=meta.env_steps, status="complete", run_dir=str(path.parent), env_steps=meta.env_steps)
+        s.add(t)
+        s.flush()
+        return repo.add_checkpoint(s, t.id, str(path), meta.iteration, meta.env_steps, "final",
+                                   meta.model_dump(mode="json")).id
 
     def _study(self, st: Stage):
         cfg = self.plan.stage(st.name)
