@@ -6,8 +6,6 @@ nothing behind, and an existing variant is never overwritten.
 
 from __future__ import annotations
 
-import os
-import tempfile
 from pathlib import Path
 from typing import Any
 
@@ -15,20 +13,12 @@ import yaml
 
 from reward_library.config import RewardConfig, RewardConfigError, Status, parse_reward_config
 from reward_library.library import load_variant, read_variant_file, variant_files, variants_dir
+from starter_kit.atomic import atomic_open
 
 
 def _atomic_write(path: Path, text: str) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "w") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_open(path, "w") as f:
+        f.write(text)
 
 
 def to_yaml(cfg: RewardConfig) -> str:

@@ -2,15 +2,14 @@
 
 from __future__ import annotations
 
-import os
 import subprocess
-import tempfile
-import time
 from pathlib import Path
 from typing import Any
 
 import torch
 from pydantic import BaseModel, ConfigDict
+
+from starter_kit.atomic import atomic_open
 
 OBS_LAYOUT = "motrix-s1-official-54"  # the first 54 numbers follow spec §3
 
@@ -60,18 +59,9 @@ def git_revision(cwd: Path | None = None) -> str:
 def save_checkpoint(path: Path, meta: CheckpointMeta, state: dict[str, Any]) -> Path:
     """Write state + meta to path atomically (temp file in the same folder, fsync, rename)."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     payload = {"meta": meta.model_dump(mode="json"), **state}
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as f:
-            torch.save(payload, f)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
+    with atomic_open(path) as f:
+        torch.save(payload, f)
     return path
 
 
