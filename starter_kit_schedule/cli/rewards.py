@@ -38,7 +38,7 @@ def reward_list(env: Optional[str] = typer.Option(None, help="only variants that
 
 @reward_app.command("show")
 @user_errors
-def reward_show(name: str) -> None:
+def reward_show(name: str, db: Optional[str] = typer.Option(None, help="campaign database to look up results in")) -> None:
     """One variant: its terms and weights, and its lineage back to the first variant."""
     from reward_library.diff import CONTROL_DT
     from reward_library.library import lineage
@@ -57,6 +57,30 @@ def reward_show(name: str) -> None:
     for key, tw in cfg.terms.items():
         table.add_row(key, tw.term_of(key), f"{tw.weight:g}", f"{cfg.effective_weight(key, CONTROL_DT):.4g}",
                       json.dumps(tw.params) if tw.params else "")
+    console.print(table)
+    _show_results(name, db)
+
+
+def _show_results(name: str, db: Optional[str]) -> None:
+    """The trials that trained with this variant, linked from the campaign database (not copied)."""
+    from starter_kit_schedule.db import repo
+    from starter_kit_schedule.db.store import Store, default_url
+
+    url = db or default_url()
+    if url.startswith("sqlite:///") and not Path(url.removeprefix("sqlite:///")).is_file():
+        return
+    store = Store(url)
+    with store.session() as s:
+        trials = repo.results_for_reward(s, name)
+        rows = [(t.stage.campaign_id, t.stage.name, t.id, t.status, t.score, t.reward_id) for t in trials]
+    if not rows:
+        console.print(f"no recorded trials used {name} (database {url})")
+        return
+    table = Table(title=f"trials that used {name} ({url})")
+    for col in ("campaign", "stage", "trial", "status", "score", "reward id"):
+        table.add_column(col)
+    for camp, stage, tid, status, score, rid in rows:
+        table.add_row(camp, stage, str(tid), status, "—" if score is None else f"{score:.3g}", rid or "")
     console.print(table)
 
 
