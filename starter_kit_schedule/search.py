@@ -94,3 +94,32 @@ def best_params(study: optuna.Study) -> dict[str, Any] | None:
 
 def running_numbers(study: optuna.Study) -> list[int]:
     return [t.number for t in study.trials if t.state == optuna.trial.TrialState.RUNNING]
+
+
+def study_figures(run_root: Path, name: str) -> dict:
+    """Optuna's own plots of a stage's study (matplotlib figures): optimisation history, parameter
+    importances and parallel coordinates; {} while fewer than two trials are complete."""
+    path = Path(run_root) / "optuna.db"
+    if not path.is_file():
+        return {}
+    try:
+        study = optuna.load_study(study_name=name, storage=storage_url(run_root))
+    except KeyError:
+        return {}
+    done = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
+    if len(done) < 2:
+        return {}
+    from optuna.visualization import matplotlib as ov
+
+    figures = {}
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        for key, plot in (("history", ov.plot_optimization_history), ("importances", ov.plot_param_importances),
+                          ("parallel", ov.plot_parallel_coordinate)):
+            try:
+                ax = plot(study)
+            except (ValueError, RuntimeError, ZeroDivisionError):  # e.g. importances of constant parameters
+                continue
+            fig = (ax[0] if hasattr(ax, "__len__") else ax).figure
+            figures[key] = fig
+    return figures

@@ -132,6 +132,33 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
         raise UserError(str(err)) from None
 
 
+def _write_report(store, r: dict, html_out: Optional[Path], png: Optional[Path], videos: bool) -> None:
+    from starter_kit_schedule.report import build
+
+    clips = {}
+    if videos:
+        from starter_kit import make_env
+        from starter_kit.render import record_episode
+        from starter_kit_schedule.trainer.checkpoint import observation_overrides
+        from starter_kit_schedule.trainer.evaluate import eval_env_seed
+        from starter_kit_schedule.trainer.trainer import load_policy
+
+        for st in r["stages"]:
+            if st["champion"]:
+                path = Path(st["champion"]["checkpoint"])
+                meta, policy = load_policy(path)
+                sim = make_env(st["env_id"], num_envs=1, seed=eval_env_seed(0), **observation_overrides(meta))
+                out = (png or Path("runs/videos")) / f"{r['campaign']}_{st['name']}.mp4"
+                clips[st["name"]] = Path(record_episode(sim, policy, out, seconds=8.0, fps=25)["path"])
+    page = build(store, r["campaign"], png, clips)
+    if html_out is not None:
+        from starter_kit.atomic import atomic_open
+
+        with atomic_open(html_out, "w") as f:
+            f.write(page)
+        console.print(f"wrote {html_out}")
+
+
 def _fmt_s(seconds: float | None) -> str:
     if seconds is None:
         return "—"
@@ -142,14 +169,20 @@ def _fmt_s(seconds: float | None) -> str:
 @user_errors
 def status(campaign: Optional[str] = typer.Argument(None, help="default: the newest campaign"),
            db: Optional[str] = typer.Option(None, help=DB_HELP),
-           as_json: bool = typer.Option(False, "--json", help="print the report as one JSON object")) -> None:
+           as_json: bool = typer.Option(False, "--json", help="print the report as one JSON object"),
+           html_out: Optional[Path] = typer.Option(None, "--html", help="also write a self-contained HTML page"),
+           png: Optional[Path] = typer.Option(None, help="also write the report's PNGs to this folder"),
+           videos: bool = typer.Option(False, "--videos", help="render and embed a clip of each stage champion")) -> None:
     """The campaign report: stages and champions, trials, budget spent/left, warnings."""
     from starter_kit_schedule.status import report
 
+    store = _store(db)
     try:
-        r = report(_store(db), campaign)
+        r = report(store, campaign)
     except LookupError as err:
         raise UserError(str(err)) from None
+    if html_out is not None or png is not None:
+        _write_report(store, r, html_out, png, videos)
     if as_json:
         typer.echo(json.dumps(r, default=str))
         return
