@@ -15,6 +15,7 @@ $(BIN)/automl: pyproject.toml
 install: $(BIN)/automl
 
 test: install
+	@command -v chromium >/dev/null || echo "note: install Debian chromium for the report test (apt-get install chromium chromium-driver)"
 	MUJOCO_GL=egl $(BIN)/pytest -q
 
 slow: install

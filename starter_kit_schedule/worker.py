@@ -46,6 +46,7 @@ def run_trial(store: Store, trial_id: int) -> str:
                            warm_base_lr, retrain=t.kind == "retrain")
         t.status, t.pid, t.started_at, t.heartbeat_at = "running", os.getpid(), utcnow(), utcnow()
         env_overrides = plan.stage_env_overrides(stage)
+        t_params = dict(t.params)
     metric = stage.promotion.metric
     scores: list[float] = []
 
@@ -87,6 +88,10 @@ def run_trial(store: Store, trial_id: int) -> str:
             return _finish(store, trial_id, "pruned", result)
         record(trainer, "final")
         ts = trial_score(scores)
+        from starter_kit_schedule.trainer.metrics import write_hparams
+
+        write_hparams(Path(cfg.run_dir), {**t_params, "reward": cfg.reward, "seed": cfg.seed},
+                      {"score": ts.score, "peak": ts.peak, "env_steps": result.env_steps})
         return _finish(store, trial_id, "complete", result, score=ts.score, peak=ts.peak, decline=ts.peak_then_decline)
     except Exception as err:  # anything: the trial fails, with the reason recorded
         with store.session() as s:

@@ -40,3 +40,13 @@ def read_scalars(run_dir: Path) -> dict[str, list[tuple[int, float]]]:
                 if e.step not in per_step or e.wall_time >= per_step[e.step][0]:
                     per_step[e.step] = (e.wall_time, e.value)
     return {tag: [(step, v) for step, (_, v) in sorted(steps.items())] for tag, steps in latest.items()}
+
+
+def write_hparams(run_dir: Path, params: dict, results: dict[str, float]) -> None:
+    """Record a trial's hyperparameters and final metrics (TensorBoard's HParams tab), so that
+    `tensorboard --logdir runs/campaigns/<campaign>` compares all trials."""
+    from torch.utils.tensorboard import SummaryWriter
+
+    clean = {k: (v if isinstance(v, (int, float, str, bool)) else str(v)) for k, v in params.items()}
+    with SummaryWriter(log_dir=str(run_dir), filename_suffix=".hparams") as w:
+        w.add_hparams(clean, {f"hparam/{k}": float(v) for k, v in results.items()}, run_name=".")
