@@ -357,8 +357,12 @@ class CourseGround(Arena):
         return np.where(on_deck, deck, ground)
 
     def out_of_bounds(self, pos: np.ndarray) -> np.ndarray:
+        """Beyond the side limit (the walls, where "丙午大吉" is wider), off the course, or fallen below it."""
+        g = self.g
         surface = self.surface_height(pos[:, :2], pos[:, 2])
-        return (np.abs(pos[:, 0]) > self.g.side_limit) | ~np.isfinite(surface) | (pos[:, 2] < surface - 0.3)
+        wide = (pos[:, 1] >= g.platform_bingwu[0]) & (pos[:, 1] <= g.platform_bingwu[1])
+        limit = np.where(wide, g.bingwu_wall_x, g.side_limit)
+        return (np.abs(pos[:, 0]) > limit) | ~np.isfinite(surface) | (pos[:, 2] < surface - 0.3)
 
     def extent(self) -> tuple[float, float, float, float]:
         ys = [self.g.section_y[s] for s in self.cfg.sections]
