@@ -140,3 +140,16 @@ def test_load_policy_acts_deterministically(tmp_path):
     obs = {"policy": np.random.default_rng(0).normal(size=(3, 54)), "critic": np.zeros((3, 58))}
     a1, a2 = policy(obs), policy(obs)
     assert a1.shape == (3, 12) and np.array_equal(a1, a2)
+
+
+def test_warm_start_can_add_an_observation_group_without_changing_the_policy(tmp_path):
+    source = train(tiny(tmp_path, "plain"))  # reads the 54 numbers only
+    cfg = tiny(tmp_path, "scan", env_overrides={"observation": {"height_scan": True}},
+               warm_start=WarmStart(checkpoint=source.checkpoint, learning_rate=1e-4))
+    widened = Trainer(cfg)
+    assert widened.obs_groups["actor"] == ["policy", "height_scan"]
+    _, old_policy = load_policy(source.checkpoint)
+    obs = {k: v.copy() for k, v in widened.env.obs.items()}
+    np.testing.assert_allclose(widened.policy()(obs), old_policy(obs), atol=1e-5)  # same actions as before
+    obs["height_scan"] += 0.3  # the new inputs start with zero weights
+    np.testing.assert_allclose(widened.policy()(obs), old_policy(obs), atol=1e-5)

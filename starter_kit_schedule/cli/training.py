@@ -61,6 +61,7 @@ def train(
     warm_start: Optional[Path] = typer.Option(None, help="checkpoint to warm-start from (actor, critic, normaliser)"),
     lr: Optional[float] = typer.Option(None, help="learning rate of the warm start (required with --warm-start)"),
     freeze_normalizer: bool = typer.Option(False, help="warm start: keep the observation normaliser fixed"),
+    schedule: str = typer.Option("fixed", help="warm start LR schedule: fixed (keeps --lr) or adaptive (KL target)"),
     resume: Optional[Path] = typer.Option(None, help="resume an interrupted run folder (no other flags needed)"),
 ) -> None:
     """Train a PPO policy; writes checkpoints, TensorBoard logs and the resolved config to a run folder."""
@@ -79,7 +80,10 @@ def train(
         if warm_start is not None:
             if lr is None:
                 raise UserError("--warm-start needs --lr (the new learning rate, e.g. previous × 0.5)")
-            ws = {"checkpoint": warm_start, "learning_rate": lr, "freeze_normalizer": freeze_normalizer}
+            if schedule not in ("fixed", "adaptive"):
+                raise UserError(f"--schedule {schedule!r}: known: fixed, adaptive")
+            ws = {"checkpoint": warm_start, "learning_rate": lr, "freeze_normalizer": freeze_normalizer,
+                  "schedule": schedule}
         overrides = {"env_id": env, "total_steps": steps, "seed": seed, "num_envs": num_envs, "reward": reward,
                      "deadline_s": None if deadline_minutes is None else deadline_minutes * 60, "warm_start": ws}
         cfg = _load_train_config(config, overrides)

@@ -85,7 +85,8 @@ def load_checkpoint(path: Path) -> tuple[CheckpointMeta, dict[str, Any]]:
 
 def check_compatible(meta: CheckpointMeta, obs_dims: dict[str, int], num_actions: int, env_id: str,
                      source: Path | str = "checkpoint") -> None:
-    """Refuse a checkpoint whose observation layout or sizes differ from the env's."""
+    """Refuse a checkpoint whose observation layout or sizes differ from the env's (the env may
+    offer more groups than the checkpoint reads)."""
     needed = {g: obs_dims.get(g) for g in {g for groups in meta.obs_groups.values() for g in groups}}
     problems = []
     if meta.obs_layout != OBS_LAYOUT:
@@ -108,6 +109,34 @@ def observation_overrides(meta: CheckpointMeta) -> dict:
     needed = {g for groups in meta.obs_groups.values() for g in groups}
     flags = {flag: True for group, flag in GROUP_SWITCHES.items() if group in needed}
     return {"observation": flags} if flags else {}
+
+
+def expand_inputs(old: dict, new: dict, old_groups: list[str], new_groups: list[str],
+                  dims: dict[str, int]) -> dict:
+    """A model state dict for `new` (a state dict of the target network) that computes exactly what
+    `old` computed: the columns of observation groups the old network did not read get zero weights,
+    and their normaliser entries mean 0, std 1. Lets a warm start add e.g. the height scan."""
+    missing = [g for g in old_groups if g not in new_groups]
+    if missing or new_groups[:len(old_groups)] != old_groups:
+        raise CheckpointError(f"cannot widen inputs {old_groups} to {new_groups}: the old groups must come first")
+    n_old = sum(dims[g] for g in old_groups)
+    out = {}
+    for key, target in new.items():
+        value = old[key]
+        if value.shape == target.shape:
+            out[key] = value
+            continue
+        grown = target.clone()
+        if key.startswith("obs_normalizer."):  # (1, D) buffers
+            grown[..., :n_old] = value
+            grown[..., n_old:] = 0.0 if key.endswith("_mean") else 1.0
+        elif key == "mlp.0.weight":  # (hidden, D): the first layer reads the inputs
+            grown.zero_()
+            grown[:, :n_old] = value
+        else:
+            raise CheckpointError(f"cannot widen {key} from {tuple(value.shape)} to {tuple(target.shape)}")
+        out[key] = grown
+    return out
 
 
 def export_weights(src: Path, dst: Path) -> Path:

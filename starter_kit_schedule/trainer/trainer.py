@@ -29,7 +29,8 @@ from starter_kit import make_env
 from starter_kit.vecenv import RslVecEnv
 from starter_kit_schedule.trainer import metrics
 from starter_kit_schedule.trainer.checkpoint import (
-    OBS_LAYOUT, CheckpointError, CheckpointMeta, check_compatible, git_revision, load_checkpoint, save_checkpoint,
+    OBS_LAYOUT, CheckpointError, CheckpointMeta, check_compatible, expand_inputs, git_revision, load_checkpoint,
+    save_checkpoint,
 )
 from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig
 
@@ -168,12 +169,16 @@ class Trainer:
     def _warm_start(self) -> None:
         ws = self.cfg.warm_start
         meta, state = self._load_checked(ws.checkpoint)
-        try:
-            self.alg.actor.load_state_dict(state["actor_state_dict"])
-            self.alg.critic.load_state_dict(state["critic_state_dict"])
-        except RuntimeError as err:
-            raise CheckpointError(f"{ws.checkpoint}: network shapes differ from this run's "
-                                  f"({str(err).splitlines()[0]})") from None
+        dims = self.env.observation_dims()
+        for name, model in (("actor", self.alg.actor), ("critic", self.alg.critic)):
+            saved = state[f"{name}_state_dict"]
+            if meta.obs_groups[name] != self.obs_groups[name]:  # e.g. this stage adds the height scan
+                saved = expand_inputs(saved, model.state_dict(), meta.obs_groups[name], self.obs_groups[name], dims)
+            try:
+                model.load_state_dict(saved)
+            except RuntimeError as err:
+                raise CheckpointError(f"{ws.checkpoint}: network shapes differ from this run's "
+                                      f"({str(err).splitlines()[0]})") from None
         # a fresh optimizer (construct_algorithm made one) at the asked LR and schedule
         self.alg.schedule = ws.schedule
         self._set_learning_rate(ws.learning_rate)

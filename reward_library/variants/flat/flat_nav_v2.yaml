@@ -1,13 +1,16 @@
 name: flat_nav_v2
 based_on: flat_nav_v1
 content_hash: 95bb5a825bf254c6
-status: candidate
+status: rejected
 hypothesis: 'v1 learned a slow (0.3 m/s), crouched gait: its wide velocity kernel (sigma 2) pays 20% for
   standing still and its posture costs were too weak to matter. A narrower kernel around a reachable 1.5
   m/s, turning as the official yaw command asks, and stronger height/orientation costs should give an
   upright trot at speed.'
 notes: 'After walker_try3 (flat_nav_v1, 9M steps): 30% centre reach in training, crouched posture in the
-  video.'
+  video.
+
+  rejected: walker_v2hs (7M steps): 3% centre reach vs 30% for flat_nav_v1 at equal steps; the sigma-0.5
+  kernel gives no gradient at low speed and yaw tracking pays 17/episode for turning in place'
 tags:
 - flat
 - navigation
