@@ -27,7 +27,7 @@ def test_run_folder_checkpoints_and_tags(tmp_path):
     result = train(cfg)
     assert result.stopped == "completed" and result.iterations == 2 and result.env_steps == 128
     resolved = json.loads((cfg.run_dir / "resolved_config.json").read_text())
-    assert resolved["seed"] == 0 and resolved["reward_id"].startswith("flat_nav_v2@")
+    assert resolved["seed"] == 0 and resolved["reward_id"].startswith("flat_nav_v3@")
     assert resolved["env"]["env_id"] == "vbot_navigation_section001"
     names = sorted(p.name for p in (cfg.run_dir / "checkpoints").iterdir())
     assert names == ["latest.pt", "model_000001.pt", "model_000002.pt"]  # no temp files left behind

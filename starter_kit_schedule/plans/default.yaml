@@ -8,7 +8,7 @@ trial_timeout_s: 900
 stages:
   - name: flat
     env_id: vbot_navigation_section001
-    reward: flat_nav_v2
+    reward: flat_nav_v3
     env_overrides: {observation: {height_scan: true}}
     train_overrides:
       task: {spawn_radius: [1.0, 11.5]}

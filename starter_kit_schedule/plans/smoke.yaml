@@ -8,7 +8,7 @@ ppo: {num_steps_per_env: 8, num_learning_epochs: 1, num_mini_batches: 2, actor_h
 stages:
   - name: flat
     env_id: vbot_navigation_section001
-    reward: flat_nav_v2
+    reward: flat_nav_v3
     env_overrides:
       observation: {height_scan: true}
       termination: {episode_seconds: 1.0}

@@ -57,7 +57,7 @@ class WarmStart(_Frozen):
 class TrainConfig(_Frozen):
     env_id: str = "vbot_navigation_section001"
     env_overrides: dict[str, Any] = Field(default_factory=dict, description="nested EnvConfig overrides")
-    reward: str = Field("flat_nav_v2", description="reward-library variant name")
+    reward: str = Field("flat_nav_v3", description="reward-library variant name")
     reward_weights: dict[str, float] = Field(default_factory=dict, description="term → weight, over the variant's")
     num_envs: int = Field(512, ge=1)
     total_steps: int = Field(10_000_000, ge=1, description="env steps (all worlds) to train for")
