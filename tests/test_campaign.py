@@ -124,7 +124,7 @@ def test_bad_plans_name_the_key(tmp_path):
 def test_a_failing_stage_stops_with_a_clear_message(tmp_path):
     plan = load_plan("smoke")
     broken = plan.model_copy(update={"max_consecutive_failures": 2, "stages": (
-        plan.stages[0].model_copy(update={"reward": "flat_nav_v2", "search": {}, "trials": 3,
+        plan.stages[0].model_copy(update={"reward": "flat_nav_v3", "search": {}, "trials": 3,
                                           "env_overrides": {"observation": {"height_scan": True},
                                                             "termination": {"episode_seconds": 1.0}},
                                           "train_overrides": {"task": {"spawn_radius": [5.0, 1.0]}}}),)})

@@ -29,7 +29,7 @@ def recorded_campaign(tmp_path):
         for k, (lr, scores) in enumerate(((3e-4, [0.1, 0.4, 0.5]), (1e-3, [0.2, 0.6, 0.3]), (1e-4, [0.0, 0.1, 0.2]))):
             number, _ = search.ask(study, plan.stages[0].search)
             t = Trial(stage_id=flat.id, optuna_number=number, params={"learning_rate": lr, "reward.progress": 2.0 + k},
-                      reward_variant="flat_nav_v2", seed=k, steps=3000, status="complete", score=sum(scores[-2:]) / 2,
+                      reward_variant="flat_nav_v3", seed=k, steps=3000, status="complete", score=sum(scores[-2:]) / 2,
                       peak_score=max(scores), peak_then_decline=k == 1, wall_s=60.0 + k, env_steps=3000,
                       finished_at=datetime.now(timezone.utc), effective_lr=lr)
             s.add(t)
@@ -60,7 +60,7 @@ def test_report_sections_and_missing_parts(tmp_path):
                     'data-section="optuna"', "Every trial of this stage failed", "peaked at 0.6 then declined"):
         assert section in page, section
     assert "http://" not in page and "https://" not in page  # offline: no CDN
-    assert "course_s1_v1@" in page and "flat_nav_v2" in page  # champion reward and the next stage's diff
+    assert "course_s1_v1@" in page and "flat_nav_v3" in page  # champion reward and the next stage's diff
     pngs = sorted(p.name for p in (tmp_path / "png").iterdir())
     assert "curves_flat.png" in pngs and "timeline.png" in pngs and any(p.startswith("optuna_flat") for p in pngs)
     create_campaign(store, load_plan("smoke"), "full", 0.5, "empty", tmp_path / "runs2")
