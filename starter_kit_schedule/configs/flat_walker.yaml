@@ -4,7 +4,7 @@
 # 20 s: enough to walk 11.5 m and then practise standing still. Evaluation uses the official env.
 # The height scan (flat here) is on so that the walker can warm-start the course stages of a campaign.
 env_id: vbot_navigation_section001
-reward: flat_nav_v3
+reward: flat_nav_v4
 num_envs: 512
 env_overrides:
   observation: {height_scan: true}
