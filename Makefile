@@ -21,5 +21,5 @@ test: install
 slow: install
 	MUJOCO_GL=egl $(BIN)/pytest -q -m slow
 
-main: install
-	MUJOCO_GL=egl $(BIN)/automl bench env
+main: install  ## a small real campaign (plan quick, half an hour) on the default SQLite database
+	MUJOCO_GL=egl $(BIN)/automl --mode full --plan quick --budget-hours 0.5
