@@ -237,12 +237,17 @@ class Scheduler:
             self._run_trial(trial_id, None, None)
 
     def _name_champion(self, stage_id: int, cfg) -> int | None:
-        """Re-evaluate the top-k complete trials' final checkpoints on fresh seeds; the best wins."""
+        """Re-evaluate the top-k complete trials' final checkpoints on fresh seeds; the best wins.
+
+        The stage's initial checkpoint (an external trial of this stage) is a candidate too, so a
+        fine-tune that made it worse never replaces it."""
         from starter_kit_schedule.trainer.evaluate import evaluate
 
         with self.store.session() as s:
-            done = [t for t in repo.stage_trials(s, stage_id) if t.status == "complete" and t.score is not None]
+            trials = repo.stage_trials(s, stage_id)
+            done = [t for t in trials if t.status == "complete" and t.score is not None and t.kind != "external"]
             top = sorted(done, key=lambda t: t.score, reverse=True)[:cfg.top_k]
+            top += [t for t in trials if t.kind == "external"]
             candidates = []
             for t in top:
                 ck = repo.final_checkpoint(s, t.id)

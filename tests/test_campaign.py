@@ -14,7 +14,7 @@ from typer.testing import CliRunner
 from starter_kit_schedule.cli import app
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
-from starter_kit_schedule.plan import PlanError, load_plan
+from starter_kit_schedule.plan import Param, PlanError, load_plan
 from starter_kit_schedule.scheduler import CampaignError, Scheduler, create_campaign
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -136,3 +136,29 @@ def test_a_failing_stage_stops_with_a_clear_message(tmp_path):
         assert st.status == "stopped" and "2 trials failed in a row" in st.decision
         assert all(t.status == "failed" and "spawn_radius" in t.error for t in st.trials)
         assert [e.kind for e in repo.events(s, "broken", level="error")].count("trial_failed") == 2
+
+
+def test_the_initial_checkpoint_stays_champion_when_fine_tuning_ruins_it(tmp_path):
+    """A stage that starts from the shipped walker re-evaluates it beside its trials: a trial wrecked
+    by an absurd learning rate must not replace it."""
+    plan = load_plan("smoke")
+    short = {"task": {"spawn_radius": [1.5, 2.5]}, "termination": {"episode_seconds": 6.0},
+             "observation": {"height_scan": True}}
+    stage = plan.stages[0].model_copy(update={
+        "reward": "flat_nav_v4", "initial_checkpoint": "starter_kit_schedule/pretrained/flat_walker.pt",
+        "warm_start": plan.stages[1].warm_start, "trials": 1, "top_k": 1, "env_overrides": short,
+        "train_overrides": {}, "search": {"learning_rate": Param(kind="fixed", value=2.0)}})
+    ruin = plan.model_copy(update={"stages": (stage,), "ppo": {"num_steps_per_env": 8, "num_learning_epochs": 4}})
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, ruin, "stage", 0.1, "ruin", tmp_path / "runs")
+    assert Scheduler(store, "ruin").run() == "completed"
+    with store.session() as s:
+        st = repo.campaign(s, "ruin").stages[0]
+        external = [t for t in st.trials if t.kind == "external"]
+        search = [t for t in st.trials if t.kind == "search"]
+        assert len(external) == 1 and len(search) == 1 and search[0].effective_lr == pytest.approx(1.0)
+        reeval = {t.kind: [e.score for e in repo.final_checkpoint(s, t.id).evaluations if e.kind == "reeval"]
+                  for t in (external[0], search[0])}
+        assert reeval["external"][0] > reeval["search"][0]  # the walker reaches a centre 2 m away; the wreck not
+        champion = repo.checkpoint(s, st.champion_checkpoint_id)
+        assert champion.trial.kind == "external" and st.status == "promoted"

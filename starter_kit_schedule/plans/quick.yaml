@@ -1,5 +1,7 @@
 # The README's main job: a small real campaign that fits half an hour on a 2-core machine.
-# Stage flat fine-tunes the shipped pretrained walker (reward flat_nav_v3, the height scan added);
+# Stage flat fine-tunes the shipped pretrained walker with its own reward and finishing-leg settings
+# (40 s episodes from the official ring); the walker itself is re-evaluated beside the trial, so a
+# fine-tune that made it worse does not replace it;
 # stage waves warm-starts from its champion on section 1 (bumps and the 15° ramp) at difficulty 0.4.
 name: quick
 seed: 1
@@ -7,11 +9,11 @@ trial_timeout_s: 600
 stages:
   - name: flat
     env_id: vbot_navigation_section001
-    reward: flat_nav_v3
+    reward: flat_nav_v4
     env_overrides: {observation: {height_scan: true}}
     train_overrides:
-      task: {spawn_radius: [1.0, 11.5]}
-      termination: {episode_seconds: 20.0}
+      task: {spawn_radius: [6.0, 11.5]}
+      termination: {episode_seconds: 40.0}
     initial_checkpoint: starter_kit_schedule/pretrained/flat_walker.pt
     warm_start: {lr_multiplier: 0.5}
     steps_per_trial: 1500000
