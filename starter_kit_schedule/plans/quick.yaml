@@ -35,7 +35,7 @@ stages:
     search:
       learning_rate: {kind: float, low: 1.0e-4, high: 5.0e-4, log: true}
     warm_start: {lr_multiplier: 0.5}
-    promotion: {metric: course_mean, threshold: 6.0, max_fall_rate: 0.5, patience: 0}
+    promotion: {metric: course_mean, threshold: 6.0, max_fall_rate: 0.5, patience: 1}
     budget_share: 0.7
     eval_episodes: 20
     eval_every: 110
