@@ -51,7 +51,7 @@ class Param(_Frozen):
 
 # What a search parameter may set: PPO settings, and reward weights as "reward.<term>".
 SEARCHABLE = {"learning_rate", "entropy_coef", "num_learning_epochs", "num_mini_batches", "gamma", "lam",
-              "clip_param", "desired_kl", "init_noise_std", "num_envs", "value_loss_coef"}
+              "clip_param", "desired_kl", "init_noise_std", "min_noise_std", "num_envs", "value_loss_coef"}
 
 
 class WarmStartRule(_Frozen):

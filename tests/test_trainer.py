@@ -153,3 +153,18 @@ def test_warm_start_can_add_an_observation_group_without_changing_the_policy(tmp
     np.testing.assert_allclose(widened.policy()(obs), old_policy(obs), atol=1e-5)  # same actions as before
     obs["height_scan"] += 0.3  # the new inputs start with zero weights
     np.testing.assert_allclose(widened.policy()(obs), old_policy(obs), atol=1e-5)
+
+
+def test_noise_floor_lifts_collapsed_dimensions_of_a_warm_start(tmp_path):
+    source = train(tiny(tmp_path, "source"))
+    _, state = load_checkpoint(source.checkpoint)
+    std = state["actor_state_dict"]["distribution.std_param"]
+    std[:3] = 1e-3  # as the shipped walker's collapsed joints
+    save_checkpoint(tmp_path / "collapsed.pt", load_checkpoint(source.checkpoint)[0], state)
+    floor = TINY_PPO.model_copy(update={"min_noise_std": 0.05})
+    trainer = Trainer(tiny(tmp_path, "warm", ppo=floor,
+                           warm_start=WarmStart(checkpoint=tmp_path / "collapsed.pt", learning_rate=1e-4)))
+    dist = trainer.alg.get_policy().distribution
+    dist.update(torch.zeros(1, 12))  # what rsl-rl samples actions with
+    out = dist.std.detach()[0]
+    assert out[:3].tolist() == pytest.approx([0.05] * 3) and torch.all(out[3:] == std[3:].clamp(min=0.05))

@@ -38,6 +38,8 @@ class PPOConfig(_Frozen):
     critic_hidden_dims: tuple[int, ...] = (256, 128, 64)
     activation: str = "elu"
     init_noise_std: float = Field(1.0, gt=0)
+    min_noise_std: float = Field(1e-6, gt=0, description="floor of the action noise (rsl-rl's std_range); a few "
+                                 "collapsed dimensions otherwise drive the adaptive LR to its minimum")
     obs_normalization: bool = True
 
 

@@ -59,7 +59,8 @@ def rsl_train_cfg(ppo: PPOConfig, obs_groups: dict[str, list[str]]) -> dict:
         "actor": {
             "class_name": "MLPModel", "hidden_dims": list(ppo.actor_hidden_dims), "activation": ppo.activation,
             "obs_normalization": ppo.obs_normalization,
-            "distribution_cfg": {"class_name": "GaussianDistribution", "init_std": ppo.init_noise_std},
+            "distribution_cfg": {"class_name": "GaussianDistribution", "init_std": ppo.init_noise_std,
+                                 "std_range": (ppo.min_noise_std, 1e6)},
         },
         "critic": {
             "class_name": "MLPModel", "hidden_dims": list(ppo.critic_hidden_dims), "activation": ppo.activation,
