@@ -290,9 +290,10 @@ class Scheduler:
             st = s.get(Stage, stage_id)
             n = len(repo.stage_trials(s, stage_id))
             seed = (self.plan.seed * 1_000 + st.index * 100 + n) % (2**31 - 1)
-            if same_lr and warm_checkpoint_id is not None:  # a retrain continues at its own LR
-                lr = repo.checkpoint(s, warm_checkpoint_id).meta.get("learning_rate")
-                params = {**params, "learning_rate": params.get("learning_rate", lr)}
+            if same_lr and warm_checkpoint_id is not None:  # a retrain continues at the LR its champion ran at
+                champ = repo.checkpoint(s, warm_checkpoint_id)
+                lr = champ.trial.effective_lr or champ.meta.get("learning_rate") or params.get("learning_rate")
+                params = {**params, "learning_rate": lr}
             t = Trial(stage_id=stage_id, optuna_number=number, kind=kind, params=params, reward_variant=cfg.reward,
                       seed=seed, steps=steps, status="queued", deadline_s=deadline,
                       warm_start_checkpoint_id=warm_checkpoint_id)

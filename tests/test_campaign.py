@@ -162,3 +162,24 @@ def test_the_initial_checkpoint_stays_champion_when_fine_tuning_ruins_it(tmp_pat
         assert reeval["external"][0] > reeval["search"][0]  # the walker reaches a centre 2 m away; the wreck not
         champion = repo.checkpoint(s, st.champion_checkpoint_id)
         assert champion.trial.kind == "external" and st.status == "promoted"
+
+
+def test_a_retrain_continues_at_the_learning_rate_its_champion_ran_at(tmp_path):
+    """A warm-started stage's champion trained at (its LR × the stage's multiplier); retraining it
+    with more steps must go on at that effective LR, not at the searched value before the multiplier."""
+    plan = load_plan("smoke")
+    flat, bumps = plan.stages
+    never = bumps.promotion.model_copy(update={"threshold": 1e9, "patience": 1})
+    plan = plan.model_copy(update={"stages": (flat.model_copy(update={"trials": 1, "top_k": 1}),
+                                              bumps.model_copy(update={"trials": 1, "promotion": never}))})
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "full", 0.2, "again", tmp_path / "runs")
+    assert Scheduler(store, "again").run() == "stopped"
+    with store.session() as s:
+        st = repo.campaign(s, "again").stages[1]
+        (search,), (retrain,) = ([t for t in st.trials if t.kind == k] for k in ("search", "retrain"))
+        assert search.effective_lr == pytest.approx(search.params["learning_rate"] * 0.5)
+        assert retrain.status == "complete" and retrain.steps == 2 * search.steps
+        assert retrain.effective_lr == pytest.approx(search.effective_lr)
+        assert repo.checkpoint(s, retrain.warm_start_checkpoint_id).trial_id == search.id
+        assert "patience (1)" in st.decision
