@@ -5,17 +5,15 @@ from __future__ import annotations
 from pathlib import Path
 
 from starter_kit_schedule.db import repo
-from starter_kit_schedule.db.models import Trial
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.decisions import metric_value
 from starter_kit_schedule.plan import plan_from_json
-from starter_kit_schedule.scheduler import REEVAL_SEED_OFFSET, CampaignError
+from starter_kit_schedule.scheduler import REEVAL_SEED_OFFSET, CampaignError, record_external
 
 
 def pin_champion(store: Store, campaign_id: str, stage_name: str, trial_id: int | None,
                  checkpoint_path: Path | None) -> str:
     """Evaluate the chosen checkpoint on the stage's env (fresh seeds), then make it the champion."""
-    from starter_kit_schedule.trainer.checkpoint import load_checkpoint
     from starter_kit_schedule.trainer.evaluate import evaluate
 
     with store.session() as s:
@@ -35,14 +33,7 @@ def pin_champion(store: Store, campaign_id: str, stage_name: str, trial_id: int 
             ck_id, path = ck.id, Path(ck.path)
         else:
             path = Path(checkpoint_path)
-            meta, _ = load_checkpoint(path)
-            t = Trial(stage_id=st.id, kind="external", params={}, reward_variant=meta.reward_id.split("@")[0],
-                      reward_id=meta.reward_id, seed=meta.seed, steps=meta.env_steps, status="complete",
-                      run_dir=str(path.parent), env_steps=meta.env_steps)
-            s.add(t)
-            s.flush()
-            ck_id = repo.add_checkpoint(s, t.id, str(path), meta.iteration, meta.env_steps, "final",
-                                        meta.model_dump(mode="json")).id
+            ck_id = record_external(s, st.id, path).id
     result = evaluate(path, cfg.env_id, episodes=cfg.reeval_episodes, seed=REEVAL_SEED_OFFSET + ck_id,
                       env_overrides=plan.stage_env_overrides(cfg))
     data = result.model_dump(mode="json")

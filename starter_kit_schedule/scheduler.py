@@ -88,21 +88,27 @@ def configured_lr(meta) -> float:
     return float(json.loads(meta.train_config_json)["ppo"]["learning_rate"])
 
 
-def _register_external_champion(store: Store, campaign_id: str, stage_index: int, path: Path) -> None:
-    """A checkpoint from outside the campaign (e.g. the pretrained walker), recorded as the champion
-    of the stage before `stage_index`, so that warm starts and lineage stay in the database."""
+def record_external(s, stage_id: int, path: Path):
+    """A checkpoint from outside the campaign (the shipped walker, a --warm-from or pinned file) as a
+    complete "external" trial of the stage with its final checkpoint; its params carry the LR its run
+    was configured with, which a warm start or retrain from it goes on from."""
     from starter_kit_schedule.trainer.checkpoint import load_checkpoint
 
     meta, _ = load_checkpoint(path)
+    t = Trial(stage_id=stage_id, kind="external", params={"learning_rate": configured_lr(meta)},
+              reward_variant=meta.reward_id.split("@")[0], reward_id=meta.reward_id, seed=meta.seed,
+              steps=meta.env_steps, status="complete", run_dir=str(path.parent), env_steps=meta.env_steps)
+    s.add(t)
+    s.flush()
+    return repo.add_checkpoint(s, t.id, str(path), meta.iteration, meta.env_steps, "final", meta.model_dump(mode="json"))
+
+
+def _register_external_champion(store: Store, campaign_id: str, stage_index: int, path: Path) -> None:
+    """--warm-from: the checkpoint is recorded as the champion of the stage before `stage_index`, so
+    that warm starts and lineage stay in the database."""
     with store.session() as s:
         prev = next(st for st in repo.campaign(s, campaign_id).stages if st.index == stage_index - 1)
-        t = Trial(stage_id=prev.id, kind="external", params={"learning_rate": configured_lr(meta)}, reward_variant=meta.reward_id.split("@")[0],
-                  reward_id=meta.reward_id, seed=meta.seed, steps=meta.env_steps, status="complete",
-                  run_dir=str(path.parent), env_steps=meta.env_steps)
-        s.add(t)
-        s.flush()
-        ck = repo.add_checkpoint(s, t.id, str(path), meta.iteration, meta.env_steps, "final", meta.model_dump(mode="json"))
-        prev.champion_checkpoint_id = ck.id
+        prev.champion_checkpoint_id = record_external(s, prev.id, path).id
         prev.decision = f"external champion {path}"
 
 
@@ -231,7 +237,9 @@ class Scheduler:
                 st = s.get(Stage, stage_id)
                 st.rounds += 1
                 best = repo.checkpoint(s, champion).trial
-                params, steps_more = dict(best.params), best.steps * 2
+                # twice the best's steps; an external champion's steps are its whole history, not a trial's
+                steps_more = 2 * (cfg.steps_per_trial if best.kind == "external" else best.steps)
+                params = dict(best.params)
             trial_id = self._new_trial(stage_id, cfg, params, None, "retrain", steps_more, champion,
                                        trial_deadline(left, 1), same_lr=True)
             self._run_trial(trial_id, None, None)
@@ -245,7 +253,7 @@ class Scheduler:
 
         with self.store.session() as s:
             trials = repo.stage_trials(s, stage_id)
-            done = [t for t in trials if t.status == "complete" and t.score is not None and t.kind != "external"]
+            done = [t for t in trials if t.status == "complete" and t.score is not None]  # externals have none
             top = sorted(done, key=lambda t: t.score, reverse=True)[:cfg.top_k]
             top += [t for t in trials if t.kind == "external"]
             candidates = []
@@ -291,9 +299,8 @@ class Scheduler:
             n = len(repo.stage_trials(s, stage_id))
             seed = (self.plan.seed * 1_000 + st.index * 100 + n) % (2**31 - 1)
             if same_lr and warm_checkpoint_id is not None:  # a retrain continues at the LR its champion ran at
-                champ = repo.checkpoint(s, warm_checkpoint_id)
-                lr = champ.trial.effective_lr or champ.meta.get("learning_rate") or params.get("learning_rate")
-                params = {**params, "learning_rate": lr}
+                champ = repo.checkpoint(s, warm_checkpoint_id).trial  # an external one: its configured LR
+                params = {**params, "learning_rate": champ.effective_lr or champ.params["learning_rate"]}
             t = Trial(stage_id=stage_id, optuna_number=number, kind=kind, params=params, reward_variant=cfg.reward,
                       seed=seed, steps=steps, status="queued", deadline_s=deadline,
                       warm_start_checkpoint_id=warm_checkpoint_id)
@@ -411,20 +418,11 @@ class Scheduler:
     def _initial_checkpoint(self, s, st: Stage, cfg) -> int:
         """The plan's initial checkpoint, recorded once as an external trial of this stage."""
         from starter_kit_schedule.plan import resolve_checkpoint
-        from starter_kit_schedule.trainer.checkpoint import load_checkpoint
 
         for t in st.trials:
             if t.kind == "external" and t.checkpoints:
                 return t.checkpoints[0].id
-        path = resolve_checkpoint(cfg.initial_checkpoint)
-        meta, _ = load_checkpoint(path)
-        t = Trial(stage_id=st.id, kind="external", params={"learning_rate": configured_lr(meta)},
-                  reward_variant=meta.reward_id.split("@")[0], reward_id=meta.reward_id, seed=meta.seed,
-                  steps=meta.env_steps, status="complete", run_dir=str(path.parent), env_steps=meta.env_steps)
-        s.add(t)
-        s.flush()
-        return repo.add_checkpoint(s, t.id, str(path), meta.iteration, meta.env_steps, "final",
-                                   meta.model_dump(mode="json")).id
+        return record_external(s, st.id, resolve_checkpoint(cfg.initial_checkpoint)).id
 
     def _study(self, st: Stage):
         cfg = self.plan.stage(st.name)

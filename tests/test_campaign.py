@@ -138,17 +138,26 @@ def test_a_failing_stage_stops_with_a_clear_message(tmp_path):
         assert [e.kind for e in repo.events(s, "broken", level="error")].count("trial_failed") == 2
 
 
-def test_the_initial_checkpoint_stays_champion_when_fine_tuning_ruins_it(tmp_path):
-    """A stage that starts from the shipped walker re-evaluates it beside its trials: a trial wrecked
-    by an absurd learning rate must not replace it."""
+WALKER = "starter_kit_schedule/pretrained/flat_walker.pt"
+
+
+def walker_stage_plan(**stage_updates):
+    """One flat stage that starts from the shipped walker, with trials wrecked by an absurd LR and an
+    evaluation (a centre 2 m away, 6 s) that the walker passes and a wreck does not."""
     plan = load_plan("smoke")
     short = {"task": {"spawn_radius": [1.5, 2.5]}, "termination": {"episode_seconds": 6.0},
              "observation": {"height_scan": True}}
     stage = plan.stages[0].model_copy(update={
-        "reward": "flat_nav_v4", "initial_checkpoint": "starter_kit_schedule/pretrained/flat_walker.pt",
-        "warm_start": plan.stages[1].warm_start, "trials": 1, "top_k": 1, "env_overrides": short,
-        "train_overrides": {}, "search": {"learning_rate": Param(kind="fixed", value=2.0)}})
-    ruin = plan.model_copy(update={"stages": (stage,), "ppo": {"num_steps_per_env": 8, "num_learning_epochs": 4}})
+        "reward": "flat_nav_v4", "initial_checkpoint": WALKER, "warm_start": plan.stages[1].warm_start,
+        "trials": 1, "top_k": 1, "env_overrides": short, "train_overrides": {},
+        "search": {"learning_rate": Param(kind="fixed", value=2.0)}, **stage_updates})
+    return plan.model_copy(update={"stages": (stage,), "ppo": {"num_steps_per_env": 8, "num_learning_epochs": 4}})
+
+
+def test_the_initial_checkpoint_stays_champion_when_fine_tuning_ruins_it(tmp_path):
+    """A stage that starts from the shipped walker re-evaluates it beside its trials: a trial wrecked
+    by an absurd learning rate must not replace it."""
+    ruin = walker_stage_plan()
     store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
     create_campaign(store, ruin, "stage", 0.1, "ruin", tmp_path / "runs")
     assert Scheduler(store, "ruin").run() == "completed"
@@ -183,3 +192,35 @@ def test_a_retrain_continues_at_the_learning_rate_its_champion_ran_at(tmp_path):
         assert retrain.effective_lr == pytest.approx(search.effective_lr)
         assert repo.checkpoint(s, retrain.warm_start_checkpoint_id).trial_id == search.id
         assert "patience (1)" in st.decision
+
+
+def test_retraining_an_external_champion_uses_its_configured_lr_and_a_trials_steps(tmp_path):
+    """When the walker itself is the best and misses the bar, the retrain goes on from it at the LR
+    its run was configured with, for twice a trial's steps (not twice the walker's whole history)."""
+    plan = walker_stage_plan(promotion=load_plan("smoke").stages[0].promotion.model_copy(
+        update={"threshold": 2.0, "patience": 1}))  # reach rate 2.0: never met
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "stage", 0.1, "again", tmp_path / "runs")
+    assert Scheduler(store, "again").run() == "stopped"
+    with store.session() as s:
+        st = repo.campaign(s, "again").stages[0]
+        (external,), (retrain,) = ([t for t in st.trials if t.kind == k] for k in ("external", "retrain"))
+        assert repo.checkpoint(s, retrain.warm_start_checkpoint_id).trial_id == external.id
+        assert retrain.effective_lr == pytest.approx(3e-4) == external.params["learning_rate"]
+        assert retrain.steps == 2 * plan.stages[0].steps_per_trial
+
+
+def test_promote_pins_a_checkpoint_file_after_evaluating_it(tmp_path):
+    db = f"sqlite:///{tmp_path / 'db.sqlite'}"
+    store = Store(db)
+    create_campaign(store, walker_stage_plan(), "stage", 0.1, "pin", tmp_path / "runs")
+    res = CliRunner().invoke(app, ["promote", "pin", "--stage", "flat", "--checkpoint", str(ROOT / WALKER),
+                                   "--db", db])
+    assert res.exit_code == 0, res.output
+    with store.session() as s:
+        st = repo.campaign(s, "pin").stages[0]
+        champion = repo.checkpoint(s, st.champion_checkpoint_id)
+        assert st.status == "promoted" and champion.trial.kind == "external"
+        assert champion.trial.params == {"learning_rate": pytest.approx(3e-4)}  # what a warm start goes on from
+        manual = [e for e in champion.evaluations if e.kind == "manual"]
+        assert len(manual) == 1 and manual[0].score > 0.5  # the walker reaches a centre 2 m away

@@ -157,10 +157,10 @@ def test_warm_start_can_add_an_observation_group_without_changing_the_policy(tmp
 
 def test_noise_floor_lifts_collapsed_dimensions_of_a_warm_start(tmp_path):
     source = train(tiny(tmp_path, "source"))
-    _, state = load_checkpoint(source.checkpoint)
+    meta, state = load_checkpoint(source.checkpoint)
     std = state["actor_state_dict"]["distribution.std_param"]
     std[:3] = 1e-3  # as the shipped walker's collapsed joints
-    save_checkpoint(tmp_path / "collapsed.pt", load_checkpoint(source.checkpoint)[0], state)
+    save_checkpoint(tmp_path / "collapsed.pt", meta, state)
     floor = TINY_PPO.model_copy(update={"min_noise_std": 0.05})
     trainer = Trainer(tiny(tmp_path, "warm", ppo=floor,
                            warm_start=WarmStart(checkpoint=tmp_path / "collapsed.pt", learning_rate=1e-4)))
