@@ -1,12 +1,15 @@
 name: flat_nav_v7
 based_on: flat_nav_v6
 content_hash: fddb1f12c3c4f159
-status: candidate
+status: rejected
 hypothesis: The v6 walker (from scratch) got faster (16.7 s to centre at 3.7 M steps, 13.1 at 8.1 M, 11.4
   at 12.9 M) but slows its gains; pay speed twice as much (progress 10 to 20) for the finishing leg, and
   a fall twice as much (termination -10 to -20) because 40 s episodes add standing time in which the 20
   s-trained walker fell.
-notes: Finishing leg of the fast walker (issue 3 speed target).
+notes: 'Finishing leg of the fast walker (issue 3 speed target).
+
+  rejected: Finishing leg from the v6 walker (model_001350): falls rose from 22.5% to 36-40% (50 held-out
+  episodes, seed 3) with no speed gain (10.8 s)'
 tags:
 - flat
 - navigation
