@@ -8,8 +8,8 @@ hypothesis: The v6 walker (from scratch) got faster (16.7 s to centre at 3.7 M s
   s-trained walker fell.
 notes: 'Finishing leg of the fast walker (issue 3 speed target).
 
-  rejected: Finishing leg from the v6 walker (model_001350): falls rose from 22.5% to 36-40% (50 held-out
-  episodes, seed 3) with no speed gain (10.8 s)'
+  rejected: Finishing leg from the v6 walker (model_001350, 22.5% falls in 200 held-out episodes, seed 3):
+  falls rose to 36-40% (50 held-out episodes, seed 3) with no speed gain (10.8 s)'
 tags:
 - flat
 - navigation
