@@ -87,3 +87,18 @@ def decide_promotion(champion_score: float | None, champion_fall_rate: float | N
     if not retrain_allowed:
         return Decision("stop", f"{why}; hp-search mode does not retrain")
     return Decision("stop", f"{why}; patience ({patience}) or budget used up")
+
+
+def checkpoint_rank_key(fall_rate: float, reach_rate: float, time_to_target: float | None) -> tuple:
+    """Sort key for checkpoints of one run on the same held-out episodes (smaller is better):
+    fewer falls first (a fall voids a dog's points), then more dogs at the target, then faster."""
+    return (round(fall_rate, 6), -round(reach_rate, 6), float("inf") if time_to_target is None else time_to_target)
+
+
+def pick_checkpoints(iterations: Sequence[int], last: int, every: int) -> list[int]:
+    """Which of a run's saved iterations to evaluate: every `every`-th counted back from the newest,
+    at most `last` of them, oldest first."""
+    if last < 1 or every < 1:
+        raise ValueError(f"last ({last}) and every ({every}) must be ≥ 1")
+    newest_first = sorted(set(iterations), reverse=True)[::every][:last]
+    return sorted(newest_first)

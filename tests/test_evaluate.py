@@ -82,3 +82,25 @@ def test_cli_train_bad_input(tmp_path):
     res = runner.invoke(app, ["train", "--warm-start", str(tmp_path / "x.pt")])
     assert res.exit_code == 2 and "--lr" in res.stderr
     assert not (tmp_path / "r").exists()  # nothing half-written
+
+
+def test_cli_rank_evaluates_a_runs_checkpoints_on_the_same_episodes(checkpoint, tmp_path):
+    import shutil
+
+    folder = tmp_path / "run" / "checkpoints"
+    folder.mkdir(parents=True)
+    for it in (50, 100, 150):
+        shutil.copy(checkpoint, folder / f"model_{it:06d}.pt")
+    shutil.copy(checkpoint, folder / "latest.pt")  # not one of the numbered checkpoints: ignored
+    runner = CliRunner()
+    res = runner.invoke(app, ["rank", "--run-dir", str(tmp_path / "run"), "--last", "2", "--episodes", "1", "--json"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    names = sorted(r["checkpoint"].rsplit("/", 1)[1] for r in data["ranked"])
+    assert names == ["model_000100.pt", "model_000150.pt"]  # the newest two
+    assert data["ranked"][0]["fall_rate"] == data["ranked"][1]["fall_rate"]  # same weights, same episodes
+    assert data["best"] == data["ranked"][0]["checkpoint"]
+    assert all(r["trained_env_steps"] > 0 for r in data["ranked"])
+    res = runner.invoke(app, ["rank", "--run-dir", str(tmp_path)])
+    assert res.exit_code == 2 and "no model_<iteration>.pt" in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1

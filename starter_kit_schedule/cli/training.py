@@ -1,7 +1,9 @@
-"""`automl train`, `automl eval`, `automl play`: one training run, held-out evaluation, a video."""
+"""`automl train`, `automl eval`, `automl rank`, `automl play`: one training run, held-out evaluation,
+ranking a run's checkpoints, a video."""
 
 from __future__ import annotations
 
+import contextlib
 import json
 import time
 from pathlib import Path
@@ -155,6 +157,67 @@ def eval_cmd(
         result = evaluate(checkpoint, env, episodes=episodes, seed=seed,
                           progress=lambda n: bar.update(task, completed=n))
     console.print(_eval_table(result))
+
+
+def _saved_iterations(run_dir: Path) -> dict[int, Path]:
+    folder = run_dir / "checkpoints"
+    found = {}
+    for path in folder.glob("model_*.pt"):
+        try:
+            found[int(path.stem.split("_", 1)[1])] = path
+        except ValueError:
+            continue  # a hand-named copy, not one of the trainer's
+    if not found:
+        raise UserError(f"--run-dir {run_dir}: no model_<iteration>.pt in {folder} (not a training run folder?)")
+    return found
+
+
+@app.command()
+@user_errors
+def rank(
+    run_dir: Path = typer.Option(..., help="training run folder (holds checkpoints/model_*.pt)"),
+    last: int = typer.Option(6, min=1, help="how many checkpoints to evaluate, counted back from the newest"),
+    every: int = typer.Option(1, min=1, help="take every n-th saved checkpoint"),
+    env: Optional[str] = typer.Option(None, help="env id (default: the one each was trained on)"),
+    episodes: int = typer.Option(200, min=1),
+    seed: int = typer.Option(0, min=0, help="held-out evaluation seed, the same for every checkpoint"),
+    as_json: bool = typer.Option(False, "--json", help="print the ranking as one JSON object"),
+) -> None:
+    """Evaluate a run's checkpoints on the same held-out episodes and rank them (fewest falls, then
+    most dogs at the target, then fastest): the training curve is no guide to the best one."""
+    from starter_kit_schedule.decisions import checkpoint_rank_key, pick_checkpoints
+    from starter_kit_schedule.trainer.checkpoint import load_checkpoint
+    from starter_kit_schedule.trainer.evaluate import evaluate
+
+    saved = _saved_iterations(run_dir)
+    chosen = pick_checkpoints(list(saved), last, every)
+    results = []
+    with contextlib.nullcontext() if as_json else _progress() as bar:  # --json keeps stdout to the JSON
+        task = None if bar is None else bar.add_task("rank", total=len(chosen) * episodes, rate="episodes", extra="")
+        for k, it in enumerate(chosen):
+            show = None if bar is None else (lambda n, d=k * episodes: bar.update(task, completed=d + n))
+            results.append(evaluate(saved[it], env, episodes=episodes, seed=seed, progress=show))
+    trained_steps = {r.checkpoint: load_checkpoint(Path(r.checkpoint))[0].env_steps for r in results}
+
+    def key(r):
+        reach = r.course.finish_rate if r.course else r.reach_centre_rate
+        return checkpoint_rank_key(r.fall_rate, reach, r.time_to_centre_mean)
+
+    ranked = sorted(results, key=key)
+    if as_json:
+        typer.echo(json.dumps({"best": ranked[0].checkpoint, "ranked": [
+            {**r.model_dump(mode="json"), "trained_env_steps": trained_steps[r.checkpoint]} for r in ranked]}))
+        return
+    t = Table(title=f"{run_dir}: {len(results)} checkpoints × {episodes} held-out episodes (seed {seed}), best first")
+    for col in ("checkpoint", "trained env steps", "reached", "fell", "time to centre", "official mean / worst"):
+        t.add_column(col, justify="left" if col == "checkpoint" else "right")
+    for r in ranked:
+        reach = r.course.finish_rate if r.course else r.reach_centre_rate
+        t.add_row(Path(r.checkpoint).name, f"{trained_steps[r.checkpoint]:,}", f"{reach:.1%}", f"{r.fall_rate:.1%}",
+                  "—" if r.time_to_centre_mean is None else f"{r.time_to_centre_mean:.2f} s",
+                  "—" if r.official is None else f"{r.official.mean:.2f} / {r.official.worst}")
+    console.print(t)
+    console.print(f"best: {ranked[0].checkpoint}")
 
 
 @app.command()

@@ -1,0 +1,58 @@
+"""The campaign's decisions are pure functions: same recorded data, same decision."""
+
+import pytest
+
+from starter_kit_schedule.decisions import (
+    checkpoint_rank_key, decide_promotion, metric_value, pick_checkpoints, stage_budget, trial_deadline, trial_score,
+)
+
+
+def test_stage_budget_passes_unused_time_to_later_stages():
+    assert stage_budget(100.0, 0.0, [1, 1, 2], 0) == pytest.approx(25.0)
+    # stage 0 used only 10 s: the 90 s left are split over stages 1 and 2 by their shares
+    assert stage_budget(100.0, 10.0, [1, 1, 2], 1) == pytest.approx(30.0)
+    assert stage_budget(100.0, 150.0, [1, 1], 1) == 0.0
+    assert trial_deadline(100.0, 4) == pytest.approx(25.0 * 0.85)
+
+
+def test_trial_score_uses_the_final_window_and_flags_peak_then_decline():
+    s = trial_score([1.0, 10.0, 4.0, 4.0])
+    assert s.score == 4.0 and s.peak == 10.0 and s.peak_then_decline
+    assert not trial_score([1.0, 2.0, 3.0]).peak_then_decline
+    with pytest.raises(ValueError):
+        trial_score([])
+
+
+def test_promotion_needs_score_fall_rate_and_steps():
+    args = dict(threshold=19.0, max_fall_rate=0.01, min_steps=1000, rounds_used=0, patience=2,
+                budget_left_s=60.0, retrain_allowed=True)
+    assert decide_promotion(19.5, 0.0, 5000, **args).action == "promote"
+    falls = decide_promotion(19.5, 0.05, 5000, **args)
+    assert falls.action == "continue" and "fall rate" in falls.reason
+    assert decide_promotion(19.5, 0.05, 5000, **{**args, "rounds_used": 2}).action == "stop"
+    assert decide_promotion(None, None, 0, **args).action == "stop"
+
+
+def test_metric_value_reads_official_and_course_metrics():
+    m = {"official": {"mean": 19.5, "worst": 18}, "course": None, "reach_centre_rate": 0.9}
+    assert metric_value(m, "official_worst") == 18.0 and metric_value(m, "reach_rate") == 0.9
+    with pytest.raises(ValueError, match="known"):
+        metric_value(m, "speed")
+
+
+def test_checkpoints_rank_by_falls_then_reach_then_time():
+    fast_but_falls = checkpoint_rank_key(0.05, 1.0, 8.0)
+    safe_slow = checkpoint_rank_key(0.0, 0.97, 12.0)
+    safe_faster = checkpoint_rank_key(0.0, 0.97, 11.0)
+    safe_more_reach = checkpoint_rank_key(0.0, 0.99, 13.0)
+    never_arrives = checkpoint_rank_key(0.0, 0.0, None)
+    assert sorted([fast_but_falls, safe_slow, never_arrives, safe_faster, safe_more_reach]) == [
+        safe_more_reach, safe_faster, safe_slow, never_arrives, fast_but_falls]
+
+
+def test_pick_checkpoints_counts_back_from_the_newest():
+    saved = [50, 100, 150, 200, 250]
+    assert pick_checkpoints(saved, last=2, every=1) == [200, 250]
+    assert pick_checkpoints(saved, last=10, every=2) == [50, 150, 250]
+    with pytest.raises(ValueError):
+        pick_checkpoints(saved, last=0, every=1)
