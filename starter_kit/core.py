@@ -233,7 +233,8 @@ class VBotEnv:
     # ---------------------------------------------------------------- step
 
     def step(self, actions: np.ndarray) -> StepResult:
-        actions = self._check_actions(actions)
+        raw = self._check_actions(actions)
+        actions = np.clip(raw, -1.0, 1.0)  # the control law's action range
         c = self.cfg.control
         prev_filtered = self.filtered.copy()
         self.filtered = c.action_filter_new * actions + (1.0 - c.action_filter_new) * self.filtered
@@ -242,7 +243,7 @@ class VBotEnv:
         torques = self._physics(target_q)
         self.episode_step += 1
         diverged = self._diverged()
-        state = self._state(actions, prev_filtered, torques, diverged)
+        state = self._state(raw, prev_filtered, torques, diverged)
         reward, terms = self.reward_fn(state)
         if diverged.any():  # a blown-up world's numbers must not reach the learner
             reward = np.where(diverged, 0.0, reward)
@@ -267,7 +268,7 @@ class VBotEnv:
         if not finite.all():
             bad = np.flatnonzero(~finite.all(axis=1))
             raise ValueError(f"actions contain NaN/inf in worlds {bad[:10].tolist()} (of {len(bad)})")
-        return np.clip(a, -1.0, 1.0)
+        return a
 
     def _pd(self, target_q: np.ndarray) -> np.ndarray:
         c = self.cfg.control

@@ -40,7 +40,7 @@ class StepState:
     joint_limits: np.ndarray  # (12, 2)
     torques: np.ndarray  # (N, 12) applied (clipped) torques
     torque_limits: np.ndarray  # (12,)
-    action: np.ndarray  # (N, 12) raw policy action
+    action: np.ndarray  # (N, 12) raw policy action, before the control law clips it to ±1
     filtered_action: np.ndarray  # (N, 12) after the 0.3/0.7 filter
     prev_filtered_action: np.ndarray  # (N, 12) the filtered action of the previous step
 

@@ -69,6 +69,10 @@ def test_observation_tracks_motion_and_actions(flat_env):
     assert obs[5] > 0.05  # yaw gyro × 0.25
     r = env.step(a)
     np.testing.assert_allclose(r.obs["policy"][0, 33], 0.3 + 0.7 * 0.3)
+    a[0, 0] = 4.0  # beyond the control law's range: applied as 1, but the reward sees what was asked
+    r = env.step(a)
+    np.testing.assert_allclose(r.obs["policy"][0, 33], 0.3 + 0.7 * (0.3 + 0.7 * 0.3))
+    assert r.state.action[0, 0] == 4.0
 
 
 def test_reached_and_stop_ready_flags(flat_env):

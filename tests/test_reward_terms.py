@@ -54,6 +54,9 @@ def test_effort_terms():
     assert term("joint_vel", s)[0] == pytest.approx(12.0)
     assert term("joint_acc", s)[0] == pytest.approx(1200.0)
     assert term("action_rate", s)[0] == pytest.approx(12 * 0.0625)
+    raw = np.zeros((2, 12))
+    raw[0, :3] = [1.5, -3.0, 0.9]  # only what lies beyond the ±1 clip costs
+    np.testing.assert_allclose(term("action_excess", state(action=raw)), [0.25 + 4.0, 0.0])
 
 
 def test_feet_air_time_pays_swings_while_walking_only():
@@ -103,11 +106,11 @@ def test_penalty_terms_are_never_negative():
     s = state(8, projected_gravity=rng.normal(size=(8, 3)), lin_vel_world=rng.normal(size=(8, 3)),
               ang_vel_body=rng.normal(size=(8, 3)), torques=rng.normal(size=(8, 12)) * 10,
               joint_vel=rng.normal(size=(8, 12)), joint_acc=rng.normal(size=(8, 12)),
-              filtered_action=rng.normal(size=(8, 12)), foot_vel=rng.normal(size=(8, 4, 3)),
+              filtered_action=rng.normal(size=(8, 12)), action=rng.normal(size=(8, 12)) * 2, foot_vel=rng.normal(size=(8, 4, 3)),
               foot_height=rng.normal(size=(8, 4)), joint_pos=rng.normal(size=(8, 12)) * 2,
               base_height=rng.uniform(0, 0.5, 8), leg_contact=rng.random((8, 8)) > 0.5,
               reached=rng.random(8) > 0.5, fell=rng.random(8) > 0.5)
     for name in ("orientation", "lin_vel_z", "ang_vel_xy", "base_height", "torques", "joint_vel", "joint_acc",
-                 "action_rate", "foot_slip", "foot_clearance", "termination", "leg_collision", "joint_limits",
+                 "action_rate", "action_excess", "foot_slip", "foot_clearance", "termination", "leg_collision", "joint_limits",
                  "pose_at_target", "stagnation"):
         assert (term(name, s) >= 0).all(), name
