@@ -1,12 +1,16 @@
 name: flat_nav_v8
 based_on: flat_nav_v6
 content_hash: 68aaa08eed2935ee
-status: candidate
+status: rejected
 hypothesis: 'The fast walker''s action means sit far outside the ±1 clip (median |a| 2.1, 22% above 3,
   noise std 0.35): there Gaussian noise explores nothing, and the drift of those means is KL that keeps
   the adaptive LR at its 1e-5 floor. Penalising only the part beyond ±1 brings the means back where noise
   acts, so PPO can refine balance and reduce falls.'
-notes: Warm start from the v6 fast walker; action_excess costs nothing for actions inside ±1.
+notes: 'Warm start from the v6 fast walker; action_excess costs nothing for actions inside ±1.
+
+  rejected: Warm-started from the v6 fast walker (seed 16, 5.5 M steps): action_excess per episode fell
+  23 → 10 but the adaptive LR stayed near its 1e-5 floor and held-out falls were 17% (100 eps) vs 7.5%
+  before; no speed gain (10.7 s).'
 tags:
 - flat
 - navigation
