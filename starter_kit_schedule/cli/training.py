@@ -199,11 +199,8 @@ def rank(
             results.append(evaluate(saved[it], env, episodes=episodes, seed=seed, progress=show))
     trained_steps = {r.checkpoint: load_checkpoint(Path(r.checkpoint))[0].env_steps for r in results}
 
-    def key(r):
-        reach = r.course.finish_rate if r.course else r.reach_centre_rate
-        return checkpoint_rank_key(r.fall_rate, reach, r.time_to_centre_mean)
-
-    ranked = sorted(results, key=key)
+    reach = lambda r: r.course.finish_rate if r.course else r.reach_centre_rate  # noqa: E731  (course: finished)
+    ranked = sorted(results, key=lambda r: checkpoint_rank_key(r.fall_rate, reach(r), r.time_to_centre_mean))
     if as_json:
         typer.echo(json.dumps({"best": ranked[0].checkpoint, "ranked": [
             {**r.model_dump(mode="json"), "trained_env_steps": trained_steps[r.checkpoint]} for r in ranked]}))
@@ -212,8 +209,7 @@ def rank(
     for col in ("checkpoint", "trained env steps", "reached", "fell", "time to centre", "official mean / worst"):
         t.add_column(col, justify="left" if col == "checkpoint" else "right")
     for r in ranked:
-        reach = r.course.finish_rate if r.course else r.reach_centre_rate
-        t.add_row(Path(r.checkpoint).name, f"{trained_steps[r.checkpoint]:,}", f"{reach:.1%}", f"{r.fall_rate:.1%}",
+        t.add_row(Path(r.checkpoint).name, f"{trained_steps[r.checkpoint]:,}", f"{reach(r):.1%}", f"{r.fall_rate:.1%}",
                   "—" if r.time_to_centre_mean is None else f"{r.time_to_centre_mean:.2f} s",
                   "—" if r.official is None else f"{r.official.mean:.2f} / {r.official.worst}")
     console.print(t)
