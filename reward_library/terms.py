@@ -164,8 +164,7 @@ def action_excess(s: StepState) -> np.ndarray:
     """Σ (|raw action| − 1)² beyond the control law's ±1 clip. Why: a policy mean far outside ±1
     acts like ±1, so Gaussian noise there explores nothing, and its drift still counts as KL,
     which drives rsl-rl's adaptive learning rate to its floor. This keeps means where noise acts."""
-    excess = np.maximum(np.abs(s.action) - 1.0, 0.0)
-    return np.einsum("ni,ni->n", excess, excess)
+    return _sq(np.maximum(np.abs(s.action) - 1.0, 0.0))
 
 
 # ------------------------------------------------------------------ gait

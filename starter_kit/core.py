@@ -261,7 +261,7 @@ class VBotEnv:
         )
 
     def _check_actions(self, actions: np.ndarray) -> np.ndarray:
-        a = np.asarray(actions, dtype=float)
+        a = np.array(actions, dtype=float)  # a copy: the step's state must not alias the caller's buffer
         if a.shape != (self.num_envs, NUM_ACTIONS):
             raise ValueError(f"actions must have shape ({self.num_envs}, {NUM_ACTIONS}), got {a.shape}")
         finite = np.isfinite(a)

@@ -92,7 +92,7 @@ def decide_promotion(champion_score: float | None, champion_fall_rate: float | N
 def checkpoint_rank_key(fall_rate: float, reach_rate: float, time_to_target: float | None) -> tuple:
     """Sort key for checkpoints of one run on the same held-out episodes (smaller is better):
     fewer falls first (a fall voids a dog's points), then more dogs at the target, then faster."""
-    return (round(fall_rate, 6), -round(reach_rate, 6), float("inf") if time_to_target is None else time_to_target)
+    return fall_rate, -reach_rate, float("inf") if time_to_target is None else time_to_target
 
 
 def pick_checkpoints(iterations: Sequence[int], last: int, every: int) -> list[int]:

@@ -186,7 +186,6 @@ def rank(
     """Evaluate a run's checkpoints on the same held-out episodes and rank them (fewest falls, then
     most dogs at the target, then fastest): the training curve is no guide to the best one."""
     from starter_kit_schedule.decisions import checkpoint_rank_key, pick_checkpoints
-    from starter_kit_schedule.trainer.checkpoint import load_checkpoint
     from starter_kit_schedule.trainer.evaluate import evaluate
 
     saved = _saved_iterations(run_dir)
@@ -197,19 +196,16 @@ def rank(
         for k, it in enumerate(chosen):
             show = None if bar is None else (lambda n, d=k * episodes: bar.update(task, completed=d + n))
             results.append(evaluate(saved[it], env, episodes=episodes, seed=seed, progress=show))
-    trained_steps = {r.checkpoint: load_checkpoint(Path(r.checkpoint))[0].env_steps for r in results}
-
     reach = lambda r: r.course.finish_rate if r.course else r.reach_centre_rate  # noqa: E731  (course: finished)
     ranked = sorted(results, key=lambda r: checkpoint_rank_key(r.fall_rate, reach(r), r.time_to_centre_mean))
     if as_json:
-        typer.echo(json.dumps({"best": ranked[0].checkpoint, "ranked": [
-            {**r.model_dump(mode="json"), "trained_env_steps": trained_steps[r.checkpoint]} for r in ranked]}))
+        typer.echo(json.dumps({"best": ranked[0].checkpoint, "ranked": [r.model_dump(mode="json") for r in ranked]}))
         return
     t = Table(title=f"{run_dir}: {len(results)} checkpoints × {episodes} held-out episodes (seed {seed}), best first")
     for col in ("checkpoint", "trained env steps", "reached", "fell", "time to centre", "official mean / worst"):
         t.add_column(col, justify="left" if col == "checkpoint" else "right")
     for r in ranked:
-        t.add_row(Path(r.checkpoint).name, f"{trained_steps[r.checkpoint]:,}", f"{reach(r):.1%}", f"{r.fall_rate:.1%}",
+        t.add_row(Path(r.checkpoint).name, f"{r.trained_env_steps:,}", f"{reach(r):.1%}", f"{r.fall_rate:.1%}",
                   "—" if r.time_to_centre_mean is None else f"{r.time_to_centre_mean:.2f} s",
                   "—" if r.official is None else f"{r.official.mean:.2f} / {r.official.worst}")
     console.print(t)

@@ -79,8 +79,9 @@ class EvalResult(BaseModel):
     term_sums: dict[str, float]
     official: OfficialScore | None
     course: CourseResult | None = None
-    env_steps: int
+    env_steps: int  # of this evaluation
     wall_s: float
+    trained_env_steps: int | None = None  # of the checkpoint's training (None in evaluations stored before it)
 
 
 def _merge(records: list[EpisodeRecords]) -> EpisodeRecords:
@@ -201,5 +202,6 @@ def evaluate(checkpoint: Path, env_id: str | None = None, episodes: int = 1000, 
     course = course_summary(ep, env.dt, env.cfg.task.sections) if env.cfg.task.kind == "route" else None
     return EvalResult(
         checkpoint=str(checkpoint), env_id=env_id, trained_on=meta.env_id, reward_id=meta.reward_id, seed=seed,
-        env_steps=int(ep.length.sum()), wall_s=time.monotonic() - start, course=course, **summarize(ep, env.dt),
+        env_steps=int(ep.length.sum()), wall_s=time.monotonic() - start, trained_env_steps=meta.env_steps,
+        course=course, **summarize(ep, env.dt),
     )
