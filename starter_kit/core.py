@@ -14,6 +14,7 @@ import mujoco.batch as mjb
 import numpy as np
 
 from starter_kit import observation as obs_mod
+from starter_kit import symmetry
 from starter_kit.config import EnvConfig
 from starter_kit.rotations import quat_to_mat, world_to_body, yaw_of, yaw_quat
 from starter_kit.scene import (
@@ -174,6 +175,10 @@ class VBotEnv:
                 raise ValueError(f"{self.cfg.env_id}: observation.ball_obs needs rolling balls (section 3 with balls)")
             dims["balls"] = 6 * self.arena.ball_count
         return dims
+
+    def mirror_maps(self) -> dict[str, symmetry.Map]:
+        """Left-right mirror of every observation group (see `starter_kit.symmetry`)."""
+        return symmetry.observation_maps(self.observation_dims(), self.cfg.observation)
 
     # ---------------------------------------------------------------- reset
 

@@ -1,6 +1,7 @@
 """The trainer: run folders, checkpoints, determinism, warm start vs resume, deadline, NaN."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -168,3 +169,50 @@ def test_noise_floor_lifts_collapsed_dimensions_of_a_warm_start(tmp_path):
     dist.update(torch.zeros(1, 12))  # what rsl-rl samples actions with
     out = dist.std.detach()[0]
     assert out[:3].tolist() == pytest.approx([0.05] * 3) and torch.all(out[3:] == std[3:].clamp(min=0.05))
+
+
+def test_mirror_augmentation_appends_the_mirrored_batch():
+    from tensordict import TensorDict
+
+    from starter_kit import symmetry
+    from starter_kit_schedule.trainer.mirror import mirror_augmentation
+    maps = {"policy": symmetry.policy_map(), "critic": symmetry.critic_map()}
+    obs = TensorDict({"policy": torch.randn(5, 54), "critic": torch.randn(5, 58)}, batch_size=[5])
+    actions = torch.randn(5, 12)
+    aug_obs, aug_actions = mirror_augmentation(maps)(env=None, obs=obs, actions=actions)
+    assert aug_obs.batch_size[0] == 10 and aug_actions.shape == (10, 12)
+    assert torch.equal(aug_obs["policy"][:5], obs["policy"])
+    np.testing.assert_allclose(aug_obs["critic"][5:].numpy(), symmetry.mirror(obs["critic"].numpy(), maps["critic"]))
+    np.testing.assert_allclose(aug_actions[5:].numpy(), symmetry.mirror(actions.numpy(), symmetry.action_map()))
+
+
+def test_symmetry_augmentation_trains_on_every_batch_and_its_mirror(tmp_path):
+    ppo = PPOConfig(**{**TINY_PPO.model_dump(), "symmetry_augmentation": True})
+    cfg = tiny(tmp_path, ppo=ppo, env_overrides={"observation": {"height_scan": True}})
+    trainer = Trainer(cfg)
+    augment, sizes = trainer.alg.symmetry.data_augmentation_func, []
+
+    def spy(**kw):
+        out = augment(**kw)
+        if kw["obs"] is not None:  # (the mirror-loss logging call mirrors action means only)
+            sizes.append((kw["obs"].batch_size[0], out[0].batch_size[0], out[1].shape[0]))
+        return out
+
+    trainer.alg.symmetry.data_augmentation_func = spy
+    trainer.learn()
+    assert len(sizes) == 2 * 2 and all(after == 2 * before == acts for before, after, acts in sizes)
+    assert [step for step, _ in metrics.read_scalars(cfg.run_dir)["Loss/symmetry"]] == [1, 2]
+    plain = Trainer(tiny(tmp_path, "plain"))
+    assert plain.alg.symmetry is None
+
+
+@pytest.mark.parametrize("path", sorted((Path(__file__).parents[1] / "starter_kit_schedule" / "configs").glob("*.yaml")),
+                         ids=lambda p: p.stem)
+def test_shipped_train_configs_load_with_their_env_and_reward(path):
+    from reward_library.library import load_variant
+    from starter_kit import env_config
+    from starter_kit_schedule.cli.training import _load_train_config
+
+    cfg = _load_train_config(path, {})
+    env_config(cfg.env_id, **cfg.env_overrides)
+    assert load_variant(cfg.reward).name == cfg.reward

@@ -41,6 +41,8 @@ class PPOConfig(_Frozen):
     min_noise_std: float = Field(1e-6, gt=0, description="floor of the action noise (rsl-rl's std_range); a few "
                                  "collapsed dimensions otherwise drive the adaptive LR to its minimum")
     obs_normalization: bool = True
+    symmetry_augmentation: bool = Field(False, description="train on every mini-batch and its left-right mirror "
+                                        "(rsl-rl's Symmetry extension; starter_kit.symmetry has the maps)")
 
 
 class WarmStart(_Frozen):

@@ -33,6 +33,7 @@ from starter_kit_schedule.trainer.checkpoint import (
     save_checkpoint,
 )
 from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig
+from starter_kit_schedule.trainer.mirror import mirror_augmentation
 
 def obs_groups_for(dims: dict[str, int]) -> dict[str, list[str]]:
     """The actor sees the official 54 numbers plus any extra groups (height scan, balls); the
@@ -43,8 +44,12 @@ def obs_groups_for(dims: dict[str, int]) -> dict[str, list[str]]:
 Stop = Literal["completed", "deadline", "diverged", "callback"]
 
 
-def rsl_train_cfg(ppo: PPOConfig, obs_groups: dict[str, list[str]]) -> dict:
-    """A fresh rsl-rl 5 train_cfg dict (the runner and algorithm pop keys from it)."""
+def rsl_train_cfg(ppo: PPOConfig, obs_groups: dict[str, list[str]], augment: Callable | None = None) -> dict:
+    """A fresh rsl-rl 5 train_cfg dict (the runner and algorithm pop keys from it); `augment` is the
+    symmetry augmentation, used when `ppo.symmetry_augmentation` is on."""
+    symmetry_cfg = None
+    if ppo.symmetry_augmentation:
+        symmetry_cfg = {"use_data_augmentation": True, "use_mirror_loss": False, "data_augmentation_func": augment}
     return {
         "num_steps_per_env": ppo.num_steps_per_env,
         "obs_groups": {k: list(v) for k, v in obs_groups.items()},
@@ -54,7 +59,7 @@ def rsl_train_cfg(ppo: PPOConfig, obs_groups: dict[str, list[str]]) -> dict:
             "num_mini_batches": ppo.num_mini_batches, "clip_param": ppo.clip_param, "gamma": ppo.gamma,
             "lam": ppo.lam, "value_loss_coef": ppo.value_loss_coef, "entropy_coef": ppo.entropy_coef,
             "learning_rate": ppo.learning_rate, "max_grad_norm": ppo.max_grad_norm, "schedule": ppo.schedule,
-            "desired_kl": ppo.desired_kl, "use_clipped_value_loss": True,
+            "desired_kl": ppo.desired_kl, "use_clipped_value_loss": True, "symmetry_cfg": symmetry_cfg,
         },
         "actor": {
             "class_name": "MLPModel", "hidden_dims": list(ppo.actor_hidden_dims), "activation": ppo.activation,
@@ -135,9 +140,10 @@ class Trainer:
                             **cfg.env_overrides)
         self.venv = RslVecEnv(self.env)
         self.obs_groups = obs_groups_for(self.env.observation_dims())
+        augment = mirror_augmentation(self.env.mirror_maps()) if cfg.ppo.symmetry_augmentation else None
         with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints the models
             self.alg: PPO = PPO.construct_algorithm(self.venv.get_observations(), self.venv,
-                                                   rsl_train_cfg(cfg.ppo, self.obs_groups), "cpu")
+                                                   rsl_train_cfg(cfg.ppo, self.obs_groups, augment), "cpu")
         self.iteration = 0
         self.env_steps = 0
         self.checkpoints: list[Path] = []
