@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from starter_kit.config import ObservationConfig
-from starter_kit.observation import POLICY_DIM, PRIVILEGED_EXTRA_DIM
+from starter_kit.observation import POLICY_DIM
 
 Map = tuple[np.ndarray, np.ndarray]
 
@@ -53,7 +53,6 @@ def policy_map() -> Map:
 
 def critic_map() -> Map:
     """Policy numbers + base height and world linear velocity."""
-    assert PRIVILEGED_EXTRA_DIM == 4
     return _join(policy_map(), _signs(POLICY_DIM, (1, 1, -1, 1)))
 
 
@@ -62,9 +61,8 @@ def height_scan_map(cfg: ObservationConfig) -> Map:
     ys = np.asarray(cfg.height_scan_y)
     if not np.allclose(ys, -ys[::-1]):
         raise ValueError(f"observation.height_scan_y {tuple(ys)}: a mirrored scan needs a grid symmetric about y = 0")
-    nx, ny = len(cfg.height_scan_x), len(ys)
-    perm = np.array([i * ny + (ny - 1 - j) for i in range(nx) for j in range(ny)])
-    return perm, np.ones(nx * ny)
+    perm = np.arange(len(cfg.height_scan_x) * len(ys)).reshape(-1, len(ys))[:, ::-1].ravel()
+    return perm, np.ones(perm.size)
 
 
 def balls_map(count: int) -> Map:
@@ -80,7 +78,7 @@ def observation_maps(dims: dict[str, int], cfg: ObservationConfig) -> dict[str, 
     if unknown:
         raise ValueError(f"no mirror for observation groups {unknown}; known: {sorted(makers)}")
     maps = {group: makers[group]() for group in dims}
-    for group, (perm, _) in maps.items():
+    for group, (perm, _) in maps.items():  # e.g. a layout constant changed without its map
         assert len(perm) == dims[group], f"{group}: mirror has {len(perm)} entries, group has {dims[group]}"
     return maps
 

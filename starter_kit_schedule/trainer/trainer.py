@@ -45,11 +45,10 @@ Stop = Literal["completed", "deadline", "diverged", "callback"]
 
 
 def rsl_train_cfg(ppo: PPOConfig, obs_groups: dict[str, list[str]], augment: Callable | None = None) -> dict:
-    """A fresh rsl-rl 5 train_cfg dict (the runner and algorithm pop keys from it); `augment` is the
-    symmetry augmentation, used when `ppo.symmetry_augmentation` is on."""
-    symmetry_cfg = None
-    if ppo.symmetry_augmentation:
-        symmetry_cfg = {"use_data_augmentation": True, "use_mirror_loss": False, "data_augmentation_func": augment}
+    """A fresh rsl-rl 5 train_cfg dict (the runner and algorithm pop keys from it); `augment`, when
+    given, is rsl-rl's symmetry data-augmentation function."""
+    symmetry_cfg = None if augment is None else {
+        "use_data_augmentation": True, "use_mirror_loss": False, "data_augmentation_func": augment}
     return {
         "num_steps_per_env": ppo.num_steps_per_env,
         "obs_groups": {k: list(v) for k, v in obs_groups.items()},
