@@ -66,14 +66,21 @@ class ApproachParams(Params):
     max_speed: float = Field(1.5, gt=0, description="desired speed far from the target, m/s")
     gain: float = Field(1.0, gt=0, description="desired speed per metre of distance near the target")
     sigma: float = Field(0.5, gt=0, description="kernel width, (m/s)²")
+    align_exponent: float = Field(
+        0.0, ge=0, description="desired speed and pay × max(cos heading error, 0)^this; 0: ungated"
+    )
 
 
 @term("tracking", params=ApproachParams)
-def approach_velocity(s: StepState, max_speed: float, gain: float, sigma: float) -> np.ndarray:
-    """exp(−|v_xy − v_desired|²/σ) with v_desired toward the target; not paid once reached."""
+def approach_velocity(s: StepState, max_speed: float, gain: float, sigma: float, align_exponent: float) -> np.ndarray:
+    """exp(−|v_xy − v_desired|²/σ) with v_desired toward the target; not paid once reached.
+    With align_exponent > 0 both the desired speed and the pay scale with g = max(cos heading
+    error, 0)^align_exponent: turn first, then run (asking for full speed sideways or backwards made
+    fast walkers roll over in the start-up turn), and standing while facing away earns nothing."""
     direction = s.target_error / np.maximum(s.distance, 1e-6)[:, None]
-    desired = direction * np.minimum(max_speed, gain * s.distance)[:, None]
-    return np.exp(-_sq(s.lin_vel_world[:, :2] - desired) / sigma) * ~s.reached
+    align = np.maximum(np.cos(s.heading_error), 0.0) ** align_exponent if align_exponent > 0 else 1.0
+    desired = direction * (np.minimum(max_speed, gain * s.distance) * align)[:, None]
+    return np.exp(-_sq(s.lin_vel_world[:, :2] - desired) / sigma) * align * ~s.reached
 
 
 class KernelParams(Params):

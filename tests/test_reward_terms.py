@@ -25,6 +25,16 @@ def test_approach_velocity_and_its_gate():
     assert not term("approach_velocity", state(reached=np.array([True, True]))).any()
 
 
+def test_approach_velocity_asks_for_less_speed_while_facing_away():
+    # Three dogs stand still 5 m out: one faces the target, one is turned 60° (g = cos² = 0.25: a
+    # quarter of the speed asked, a quarter of the pay), one faces away and earns nothing.
+    s = state(n=3, heading_error=np.array([0.0, np.pi / 3, 2.5]), distance=np.full(3, 5.0))
+    v = term("approach_velocity", s, max_speed=2.0, gain=5.0, sigma=0.5, align_exponent=2.0)
+    np.testing.assert_allclose(v, [np.exp(-4.0 / 0.5), 0.25 * np.exp(-0.25 / 0.5), 0.0], atol=1e-12)
+    ungated = term("approach_velocity", s, max_speed=2.0, gain=5.0, sigma=0.5)
+    np.testing.assert_allclose(ungated, np.exp(-4.0 / 0.5))
+
+
 def test_fine_position_pays_only_once_reached():
     s = state(distance=np.array([0.35, 0.1]), reached=np.array([False, True]))
     v = term("fine_position", s, sigma=0.05)
