@@ -69,16 +69,22 @@ class ApproachParams(Params):
     align_exponent: float = Field(
         0.0, ge=0, description="desired speed and pay × max(cos heading error, 0)^this; 0: ungated"
     )
+    align_min_distance: float = Field(0.0, ge=0, description="m; closer than this the alignment gate is off")
 
 
 @term("tracking", params=ApproachParams)
-def approach_velocity(s: StepState, max_speed: float, gain: float, sigma: float, align_exponent: float) -> np.ndarray:
+def approach_velocity(
+    s: StepState, max_speed: float, gain: float, sigma: float, align_exponent: float, align_min_distance: float
+) -> np.ndarray:
     """exp(−|v_xy − v_desired|²/σ) with v_desired toward the target; not paid once reached.
     With align_exponent > 0 both the desired speed and the pay scale with g = max(cos heading
     error, 0)^align_exponent: turn first, then run (asking for full speed sideways or backwards made
-    fast walkers roll over in the start-up turn), and standing while facing away earns nothing."""
+    fast walkers roll over in the start-up turn), and standing while facing away earns nothing.
+    Closer than align_min_distance the gate is off: there the bearing swings as the dog nears the
+    target, and a gate that follows it asks for sharp turns on arrival (a gated walker rolled over so)."""
     direction = s.target_error / np.maximum(s.distance, 1e-6)[:, None]
-    align = np.maximum(np.cos(s.heading_error), 0.0) ** align_exponent if align_exponent > 0 else 1.0
+    align = np.maximum(np.cos(s.heading_error), 0.0) ** align_exponent if align_exponent > 0 else np.ones(s.num_envs)
+    align = np.where(s.distance < align_min_distance, 1.0, align)
     desired = direction * (np.minimum(max_speed, gain * s.distance) * align)[:, None]
     return np.exp(-_sq(s.lin_vel_world[:, :2] - desired) / sigma) * align * ~s.reached
 

@@ -104,3 +104,35 @@ def test_cli_rank_evaluates_a_runs_checkpoints_on_the_same_episodes(checkpoint, 
     res = runner.invoke(app, ["rank", "--run-dir", str(tmp_path)])
     assert res.exit_code == 2 and "no model_<iteration>.pt" in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1
+
+
+def test_cli_train_saves_and_exits_on_sigterm(tmp_path):
+    # A kill between checkpoints used to lose up to save_every iterations: now the run stops at its
+    # next callback, saves the iteration it reached and says how to resume.
+    import os
+    import signal
+    import subprocess
+    import sys
+
+    cfg = tmp_path / "tiny.yaml"
+    cfg.write_text("num_envs: 8\nppo: {num_steps_per_env: 8, num_learning_epochs: 1, num_mini_batches: 2, "
+                   "actor_hidden_dims: [16], critic_hidden_dims: [16]}\ntorch_threads: 1\ncallback_every: 1\n"
+                   "save_every: 1000\n")
+    run = tmp_path / "run"
+    cmd = [sys.executable, "-c", "from starter_kit_schedule.cli import app; app()", "train", "--config", str(cfg),
+           "--steps", "100000000", "--seed", "3", "--run-dir", str(run)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            env={**os.environ, "COLUMNS": "200"})
+    lines = []
+    for line in proc.stdout:  # the plain per-callback lines of a non-terminal stdout
+        lines.append(line)
+        if line.startswith("it 3/"):
+            proc.send_signal(signal.SIGTERM)
+            break
+    out = "".join(lines) + proc.stdout.read()
+    assert proc.wait(timeout=120) == 128 + signal.SIGTERM, out
+    assert "interrupted" in out and f"--resume {run}" in out
+    from starter_kit_schedule.trainer.checkpoint import load_checkpoint
+
+    meta, _ = load_checkpoint(run / "checkpoints" / "latest.pt")
+    assert 3 <= meta.iteration < 1000  # saved where it stopped, not at a periodic checkpoint

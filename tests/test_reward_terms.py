@@ -33,6 +33,11 @@ def test_approach_velocity_asks_for_less_speed_while_facing_away():
     np.testing.assert_allclose(v, [np.exp(-4.0 / 0.5), 0.25 * np.exp(-0.25 / 0.5), 0.0], atol=1e-12)
     ungated = term("approach_velocity", s, max_speed=2.0, gain=5.0, sigma=0.5)
     np.testing.assert_allclose(ungated, np.exp(-4.0 / 0.5))
+    # Near the target the bearing swings as the dog arrives: the gate is off there.
+    near = state(n=2, heading_error=np.array([2.5, 2.5]), distance=np.array([0.6, 1.5]),
+                 target_error=np.array([[0.6, 0.0], [1.5, 0.0]]))
+    v = term("approach_velocity", near, max_speed=2.0, gain=1.0, sigma=0.5, align_exponent=2.0, align_min_distance=1.0)
+    np.testing.assert_allclose(v, [np.exp(-0.36 / 0.5), 0.0], atol=1e-12)
 
 
 def test_fine_position_pays_only_once_reached():

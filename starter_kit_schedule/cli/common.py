@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import contextlib
 import functools
+import signal
 import sys
+import threading
 from typing import Callable
 
 import typer
@@ -37,3 +40,41 @@ def user_errors(fn: Callable) -> Callable:
             raise typer.Exit(2)
 
     return wrapper
+
+
+class StopRequest:
+    """Set by the first SIGINT or SIGTERM while a long command runs; see stop_on_signals."""
+
+    def __init__(self) -> None:
+        self.signum: int | None = None
+
+    @property
+    def requested(self) -> bool:
+        return self.signum is not None
+
+
+@contextlib.contextmanager
+def stop_on_signals():
+    """Turn the first Ctrl-C or SIGTERM into a stop request that the command answers at its next
+    callback (it saves and exits 128 + signal); a second one acts as usual. Why: a kill between
+    checkpoints used to lose up to save_every iterations of training."""
+    stop = StopRequest()
+    if threading.current_thread() is not threading.main_thread():  # signals reach the main thread only
+        yield stop
+        return
+    previous = {sig: signal.getsignal(sig) for sig in (signal.SIGINT, signal.SIGTERM)}
+
+    def request(signum, frame):
+        stop.signum = signum
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
+        typer.echo(f"{signal.Signals(signum).name}: stopping at the next callback, saving a checkpoint "
+                   "(send it again to stop at once)", err=True)
+
+    for sig in previous:
+        signal.signal(sig, request)
+    try:
+        yield stop
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)

@@ -15,7 +15,7 @@ from pydantic import ValidationError
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 from rich.table import Table
 
-from starter_kit_schedule.cli.common import UserError, app, console, user_errors
+from starter_kit_schedule.cli.common import UserError, app, console, stop_on_signals, user_errors
 
 
 def _load_train_config(path: Path | None, overrides: dict):
@@ -107,10 +107,16 @@ def train(
             if not console.is_terminal:  # a log file gets a plain line per callback instead of a live bar
                 print(f"it {p.iteration}/{p.total_iterations} steps {p.env_steps:,} {p.steps_per_s:,.0f}/s "
                       f"lr {p.learning_rate:.2e} {extra} wall {p.wall_s:.0f}s", flush=True)
+            return stop.requested
 
-        result = trainer.learn(on_progress)
-    console.print(f"{result.stopped}: {result.iterations} iterations, {result.env_steps:,} env steps in "
+        with stop_on_signals() as stop:
+            result = trainer.learn(on_progress)
+    ended = "interrupted" if stop.requested else result.stopped
+    console.print(f"{ended}: {result.iterations} iterations, {result.env_steps:,} env steps in "
                   f"{result.wall_s / 60:.1f} min; checkpoint {result.checkpoint}")
+    if stop.requested:
+        console.print(f"continue with: automl train --resume {cfg.run_dir}")
+        raise typer.Exit(128 + stop.signum)
     if result.stopped == "diverged":
         console.print("[red]training diverged (NaN loss or weights); the last good checkpoint is kept[/red]")
         raise typer.Exit(1)
