@@ -6,7 +6,10 @@ hypothesis: 'The v9 walker (flat_walker_aligned, model_001000) no longer falls i
   4 of its 5 falls in 100 held-out episodes came on arrival (0.24-0.30 m from the centre, 22-25° of roll
   and 1-1.7 rad/s of yaw rate 0.3 s before): the alignment gate follows a bearing that swings as the dog
   nears the target and asks for sharp turns there. Switch the gate off inside 1 m.'
-notes: Warm start from the v9 walker (runs/walker_aligned).
+notes: 'Warm start from the v9 walker (runs/walker_aligned). Result (leg warm-started from model_001050,
+  runs/walker_aligned_arrival, 31.2 M steps): arrival falls gone, start-up falls back; best by rank model_001000
+  98.5% / 2.0% / 11.44 s on 200 eps (seed 3), 95.8% / 4.7% / 11.36 s on 1000 (seed 0). Candidate: the
+  best of the aligned line, not shipped.'
 tags:
 - flat
 - navigation

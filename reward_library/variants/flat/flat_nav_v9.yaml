@@ -1,14 +1,18 @@
 name: flat_nav_v9
 based_on: flat_nav_v8
 content_hash: 434ca52eb1da429d
-status: candidate
+status: rejected
 hypothesis: The fast walkers fall rolling over in turns, and the symmetric one in the start-up turn, because
   approach_velocity asks for full speed toward the target whatever the heading (run sideways or backwards
   while turning) and its wide kernel (sigma 2) pays little for more speed. Gate speed and pay by cos²
   of the heading error (turn, then run; standing while facing away earns nothing), tighten the kernel
   to sigma 1 so 1.5 m/s pays clearly more than 1, and double the fall penalty.
 notes: 'From scratch with kicks (configs/flat_walker_aligned.yaml). gain 5 -> 3: slow down from 0.7 m
-  out instead of 0.4 (7 of 22 falls of the v6 fast walker were while stopping).'
+  out instead of 0.4 (7 of 22 falls of the v6 fast walker were while stopping).
+
+  rejected: From scratch (configs/flat_walker_aligned.yaml, seed 31, 26.3 M steps): no start-up-turn falls
+  in 100 held-out episodes, but 4 of 5 falls on arrival, where the gate follows a swinging bearing; 97.5%
+  centre / 4.5% falls / 11.70 s (200 eps). Superseded by flat_nav_v10 (no gate inside 1 m).'
 tags:
 - flat
 - navigation
