@@ -83,8 +83,8 @@ def approach_velocity(
     Closer than align_min_distance the gate is off: there the bearing swings as the dog nears the
     target, and a gate that follows it asks for sharp turns on arrival (a gated walker rolled over so)."""
     direction = s.target_error / np.maximum(s.distance, 1e-6)[:, None]
-    align = np.maximum(np.cos(s.heading_error), 0.0) ** align_exponent if align_exponent > 0 else np.ones(s.num_envs)
-    align = np.where(s.distance < align_min_distance, 1.0, align)
+    # exponent 0 gives 1 everywhere (numpy's 0.0 ** 0 is 1): the ungated term, no special case
+    align = np.where(s.distance < align_min_distance, 1.0, np.maximum(np.cos(s.heading_error), 0.0) ** align_exponent)
     desired = direction * (np.minimum(max_speed, gain * s.distance) * align)[:, None]
     return np.exp(-_sq(s.lin_vel_world[:, :2] - desired) / sigma) * align * ~s.reached
 

@@ -120,7 +120,8 @@ def test_cli_train_saves_and_exits_on_sigterm(tmp_path):
                    "save_every: 1000\n")
     run = tmp_path / "run"
     cmd = [sys.executable, "-c", "from starter_kit_schedule.cli import app; app()", "train", "--config", str(cfg),
-           "--steps", "100000000", "--seed", "3", "--run-dir", str(run)]
+           "--steps", "100000000", "--seed", "3", "--run-dir", str(run),
+           "--deadline-minutes", "3"]  # ends on its own (rc 0, failing below) if the signal is never sent
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                             env={**os.environ, "COLUMNS": "200"})
     lines = []
