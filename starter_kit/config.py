@@ -31,6 +31,11 @@ class ControlConfig(Frozen):
 
     action_filter_new: float = Field(0.3, gt=0, le=1, description="weight of the new action")
     action_scale: float = Field(0.25, gt=0)
+    # The spec gives actions in [-1, 1] and so do we by default. The organisers' kit never clips
+    # (its env feeds the raw policy output through the filter, its skrl model has
+    # clip_actions=False), so a kit-trained policy may drive targets beyond ±0.25 rad:
+    # None reproduces that, a number clips at ±that.
+    action_clip: float | None = Field(1.0, gt=0)
     kp: float = Field(80.0, gt=0)
     kv: float = Field(6.0, ge=0)
     default_pose: tuple[float, float, float] = (0.0, 0.9, -1.8)  # hip, thigh, calf, every leg

@@ -239,8 +239,8 @@ class VBotEnv:
 
     def step(self, actions: np.ndarray) -> StepResult:
         raw = self._check_actions(actions)
-        actions = np.clip(raw, -1.0, 1.0)  # the control law's action range
         c = self.cfg.control
+        actions = raw if c.action_clip is None else np.clip(raw, -c.action_clip, c.action_clip)
         prev_filtered = self.filtered.copy()
         self.filtered = c.action_filter_new * actions + (1.0 - c.action_filter_new) * self.filtered
         target_q = self.default_q + c.action_scale * self.filtered

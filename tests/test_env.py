@@ -75,6 +75,17 @@ def test_observation_tracks_motion_and_actions(flat_env):
     assert r.state.action[0, 0] == 4.0
 
 
+@pytest.mark.parametrize("clip, applied", [(None, 4.0), (2.0, 2.0)])
+def test_action_clip_is_configurable(clip, applied):
+    """The organisers' kit never clips: action_clip None passes the raw output into the filter."""
+    env = make_env(FLAT, num_envs=2, seed=0, control={"action_clip": clip})
+    a = np.zeros((2, 12))
+    a[0, 1] = 4.0
+    r = env.step(a)
+    np.testing.assert_allclose(r.obs["policy"][0, 33 + 1], 0.3 * applied)
+    np.testing.assert_allclose(env.filtered[0, 1], 0.3 * applied)
+
+
 def test_reached_and_stop_ready_flags(flat_env):
     env = flat_env
     teleport(env, 3, xy=[0.1, 0.0])

@@ -8,7 +8,8 @@ import pytest
 import torch
 
 from starter_kit_schedule.trainer import metrics
-from starter_kit_schedule.trainer.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+from starter_kit import make_env
+from starter_kit_schedule.trainer.checkpoint import CheckpointError, load_checkpoint, policy_overrides, save_checkpoint
 from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig, WarmStart
 from starter_kit_schedule.trainer.trainer import Trainer, load_policy, train
 
@@ -154,6 +155,20 @@ def test_warm_start_can_add_an_observation_group_without_changing_the_policy(tmp
     np.testing.assert_allclose(widened.policy()(obs), old_policy(obs), atol=1e-5)  # same actions as before
     obs["height_scan"] += 0.3  # the new inputs start with zero weights
     np.testing.assert_allclose(widened.policy()(obs), old_policy(obs), atol=1e-5)
+
+
+def test_a_checkpoint_carries_its_control_law_to_evaluation(tmp_path):
+    """A policy trained without the action clip must be evaluated and played without it too; the
+    training-only overrides (here the spawn ring) must not follow it."""
+    result = train(tiny(tmp_path, env_overrides={"control": {"action_clip": None},
+                                                 "task": {"spawn_radius": [1.0, 2.0]}}))
+    meta, _ = load_checkpoint(result.checkpoint)
+    overrides = policy_overrides(meta)
+    assert overrides == {"control": {"action_clip": None}}
+    env = make_env(meta.env_id, num_envs=1, seed=0, **overrides)
+    assert env.cfg.control.action_clip is None and env.cfg.task.spawn_radius != (1.0, 2.0)
+    plain, _ = load_checkpoint(train(tiny(tmp_path, "plain")).checkpoint)
+    assert policy_overrides(plain) == {}
 
 
 def test_noise_floor_lifts_collapsed_dimensions_of_a_warm_start(tmp_path):

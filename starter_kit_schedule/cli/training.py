@@ -230,12 +230,12 @@ def play(
     """Render a checkpoint's policy to an MP4 (deterministic actions, robot-following camera)."""
     from starter_kit import make_env
     from starter_kit.render import record_episode
-    from starter_kit_schedule.trainer.checkpoint import check_compatible, observation_overrides
+    from starter_kit_schedule.trainer.checkpoint import check_compatible, policy_overrides
     from starter_kit_schedule.trainer.evaluate import eval_env_seed
     from starter_kit_schedule.trainer.trainer import load_policy
 
     meta, policy = load_policy(checkpoint)
-    sim = make_env(env or meta.env_id, num_envs=1, seed=eval_env_seed(seed), **observation_overrides(meta))
+    sim = make_env(env or meta.env_id, num_envs=1, seed=eval_env_seed(seed), **policy_overrides(meta))
     check_compatible(meta, sim.observation_dims(), 12, sim.cfg.env_id, checkpoint)
     summary = record_episode(sim, policy, video, seconds=seconds)
     console.print(f"wrote {summary['path']} ({summary['frames']} frames); events: {summary['events']}; "

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import subprocess
 from pathlib import Path
 from typing import Any
@@ -103,12 +104,18 @@ def check_compatible(meta: CheckpointMeta, obs_dims: dict[str, int], num_actions
 GROUP_SWITCHES = {"height_scan": "height_scan", "balls": "ball_obs"}  # obs group → ObservationConfig flag
 
 
-def observation_overrides(meta: CheckpointMeta) -> dict:
-    """Env overrides that switch on the extra observation groups a checkpoint's networks read, so it
-    can be evaluated or played on an env id whose default leaves them off."""
+def policy_overrides(meta: CheckpointMeta) -> dict:
+    """Env overrides a checkpoint's policy needs wherever it runs: the extra observation groups its
+    networks read (an env id may leave them off) and the control law it was trained under (an
+    action clip other than the spec's changes what its outputs mean). Training-only overrides such
+    as spawn rings or pushes are not carried: evaluation runs the official env."""
     needed = {g for groups in meta.obs_groups.values() for g in groups}
     flags = {flag: True for group, flag in GROUP_SWITCHES.items() if group in needed}
-    return {"observation": flags} if flags else {}
+    out: dict[str, Any] = {"observation": flags} if flags else {}
+    control = json.loads(meta.train_config_json).get("env_overrides", {}).get("control")
+    if control:
+        out["control"] = control
+    return out
 
 
 def expand_inputs(old: dict, new: dict, old_groups: list[str], new_groups: list[str],

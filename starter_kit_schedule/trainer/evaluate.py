@@ -16,7 +16,7 @@ from starter_kit import make_env
 from starter_kit.registry import merge_overrides
 from starter_kit.core import EpisodeRecords
 from starter_kit.scoring import runs_from_episodes, score_rounds
-from starter_kit_schedule.trainer.checkpoint import check_compatible, observation_overrides
+from starter_kit_schedule.trainer.checkpoint import check_compatible, policy_overrides
 from starter_kit_schedule.trainer.config import MAX_TRAIN_SEED
 from starter_kit_schedule.trainer.trainer import load_policy
 
@@ -193,7 +193,7 @@ def evaluate(checkpoint: Path, env_id: str | None = None, episodes: int = 1000, 
     meta, policy = load_policy(Path(checkpoint))
     env_id = env_id or meta.env_id
     reward_name = meta.reward_id.split("@")[0]
-    overrides = merge_overrides(observation_overrides(meta), env_overrides or {})
+    overrides = merge_overrides(policy_overrides(meta), env_overrides or {})
     env = make_env(env_id, num_envs=min(num_envs, episodes), seed=eval_env_seed(seed),
                    reward_fn=CompositeReward(load_variant(reward_name)), **overrides)
     check_compatible(meta, env.observation_dims(), 12, env_id, checkpoint)
