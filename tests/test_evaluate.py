@@ -137,3 +137,15 @@ def test_cli_train_saves_and_exits_on_sigterm(tmp_path):
 
     meta, _ = load_checkpoint(run / "checkpoints" / "latest.pt")
     assert 3 <= meta.iteration < 1000  # saved where it stopped, not at a periodic checkpoint
+
+
+def test_the_kit_action_walker_is_evaluated_under_its_own_control_law():
+    """The shipped fast walker was trained without the action clip (the organisers' kit): evaluated
+    as trained it reaches the centre in well under 8 s; forced back under the ±1 clip it is slower."""
+    from pathlib import Path
+
+    walker = Path(__file__).resolve().parents[1] / "starter_kit_schedule" / "pretrained" / "flat_walker_kit_fast.pt"
+    kit = evaluate(walker, episodes=8, seed=5)
+    clipped = evaluate(walker, episodes=8, seed=5, env_overrides={"control": {"action_clip": 1.0}})
+    assert kit.reach_centre_rate >= 0.75 and kit.time_to_centre_mean < 7.0
+    assert clipped.time_to_centre_mean > kit.time_to_centre_mean + 3.0  # measured: 5.4 s as trained, 13.5 s clipped

@@ -7,7 +7,11 @@ hypothesis: 'Under the kit''s unclipped actions the v10 walker (runs/walker_kit_
   (0.1-0.8 m out, 0.5-0.9 m/s, 20-25 deg of roll 0.3 s before) and 4 in the start-up turn. Ask for a gentler
   arrival (desired speed 1.5 m/s per metre of distance instead of 3: full speed until 1.33 m, 0.45 m/s
   at the centre) and make a fall cost twice as much.'
-notes: gain 3 -> 1.5, termination -20 -> -40
+notes: 'gain 3 -> 1.5, termination -20 -> -40. Result (configs/flat_walker_kit_actions.yaml, leg warm-started
+  from runs/walker_kit_actions/checkpoints/model_000650.pt, runs/walker_kit_gentle, 36.4 M steps in 70 min):
+  falls in 100 held-out episodes 13 -> 3-6; automl rank (200 eps, seed 3) best model_001481 98.0% centre
+  / 2.0% falls / 5.39 s; on 1000 eps (seed 0) 98.3% / 3.6% / 5.37 s, official 19.26 / worst 14. Shipped as
+  pretrained/flat_walker_kit_fast.pt (not the default walker: it still falls).'
 tags:
 - flat
 - navigation
