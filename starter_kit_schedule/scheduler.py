@@ -83,9 +83,7 @@ def create_campaign(store: Store, plan: Plan, mode: str, budget_hours: float, ca
 def configured_lr(meta) -> float:
     """The learning rate a checkpoint's run was configured with (its optimizer's last LR may be any
     point of the adaptive schedule's sawtooth)."""
-    import json
-
-    return float(json.loads(meta.train_config_json)["ppo"]["learning_rate"])
+    return float(meta.train_config()["ppo"]["learning_rate"])
 
 
 def record_external(s, stage_id: int, path: Path):

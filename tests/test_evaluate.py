@@ -145,7 +145,8 @@ def test_the_kit_action_walker_is_evaluated_under_its_own_control_law():
     from pathlib import Path
 
     walker = Path(__file__).resolve().parents[1] / "starter_kit_schedule" / "pretrained" / "flat_walker_kit_fast.pt"
-    kit = evaluate(walker, episodes=8, seed=5)
-    clipped = evaluate(walker, episodes=8, seed=5, env_overrides={"control": {"action_clip": 1.0}})
+    short = {"termination": {"episode_seconds": 20.0}}  # every dog arrives by 14 s: the rest is standing
+    kit = evaluate(walker, episodes=8, seed=5, env_overrides=short)
+    clipped = evaluate(walker, episodes=8, seed=5, env_overrides={**short, "control": {"action_clip": 1.0}})
     assert kit.reach_centre_rate >= 0.75 and kit.time_to_centre_mean < 7.0
     assert clipped.time_to_centre_mean > kit.time_to_centre_mean + 3.0  # measured: 5.4 s as trained, 13.5 s clipped

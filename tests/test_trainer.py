@@ -167,7 +167,7 @@ def test_a_checkpoint_carries_its_control_law_to_evaluation(tmp_path):
     assert overrides == {"control": {"action_clip": None}}
     env = make_env(meta.env_id, num_envs=1, seed=0, **overrides)
     assert env.cfg.control.action_clip is None and env.cfg.task.spawn_radius != (1.0, 2.0)
-    plain, _ = load_checkpoint(train(tiny(tmp_path, "plain")).checkpoint)
+    plain = meta.model_copy(update={"train_config_json": tiny(tmp_path, "plain").model_dump_json()})
     assert policy_overrides(plain) == {}
 
 

@@ -42,6 +42,10 @@ class CheckpointMeta(BaseModel):
     learning_rate: float
     train_config_json: str
 
+    def train_config(self) -> dict[str, Any]:
+        """The resolved training config the checkpoint's run was made with, as plain data."""
+        return json.loads(self.train_config_json)
+
 
 def git_revision(cwd: Path | None = None) -> str:
     try:
@@ -112,7 +116,7 @@ def policy_overrides(meta: CheckpointMeta) -> dict:
     needed = {g for groups in meta.obs_groups.values() for g in groups}
     flags = {flag: True for group, flag in GROUP_SWITCHES.items() if group in needed}
     out: dict[str, Any] = {"observation": flags} if flags else {}
-    control = json.loads(meta.train_config_json).get("env_overrides", {}).get("control")
+    control = meta.train_config().get("env_overrides", {}).get("control")
     if control:
         out["control"] = control
     return out
