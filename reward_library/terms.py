@@ -136,6 +136,17 @@ def ang_vel_xy(s: StepState) -> np.ndarray:
     return _sq(s.ang_vel_body[:, :2])
 
 
+class YawRateParams(Params):
+    max_rate: float = Field(1.5, ge=0, description="rad/s turned freely; only the excess costs")
+
+
+@term("stability", params=YawRateParams)
+def yaw_rate_excess(s: StepState, max_rate: float) -> np.ndarray:
+    """(|yaw rate| − max_rate)² beyond max_rate. Why: fast walkers whip round at 3-4 rad/s in the
+    start-up turn and on arrival, and that is where they roll over; a slower turn costs ~0.1 s."""
+    return np.maximum(np.abs(s.yaw_rate) - max_rate, 0.0) ** 2
+
+
 class HeightParams(Params):
     target: float = Field(0.26, gt=0, description="m above the terrain")
 

@@ -60,6 +60,8 @@ def test_stability_terms():
     np.testing.assert_allclose(term("lin_vel_z", s), [0.25, 0.0])
     np.testing.assert_allclose(term("ang_vel_xy", s), [5.0, 0.0])  # yaw rate is not penalised
     np.testing.assert_allclose(term("base_height", s, target=0.26), [0.01, 0.0])
+    spin = state(3, yaw_rate=np.array([1.0, -2.5, 4.0]))
+    np.testing.assert_allclose(term("yaw_rate_excess", spin, max_rate=1.5), [0.0, 1.0, 6.25])
 
 
 def test_effort_terms():
@@ -124,8 +126,8 @@ def test_penalty_terms_are_never_negative():
               filtered_action=rng.normal(size=(8, 12)), action=rng.normal(size=(8, 12)) * 2, foot_vel=rng.normal(size=(8, 4, 3)),
               foot_height=rng.normal(size=(8, 4)), joint_pos=rng.normal(size=(8, 12)) * 2,
               base_height=rng.uniform(0, 0.5, 8), leg_contact=rng.random((8, 8)) > 0.5,
-              reached=rng.random(8) > 0.5, fell=rng.random(8) > 0.5)
+              reached=rng.random(8) > 0.5, fell=rng.random(8) > 0.5, yaw_rate=rng.normal(size=8) * 3)
     for name in ("orientation", "lin_vel_z", "ang_vel_xy", "base_height", "torques", "joint_vel", "joint_acc",
                  "action_rate", "action_excess", "foot_slip", "foot_clearance", "termination", "leg_collision", "joint_limits",
-                 "pose_at_target", "stagnation"):
+                 "pose_at_target", "stagnation", "yaw_rate_excess"):
         assert (term(name, s) >= 0).all(), name

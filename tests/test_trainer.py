@@ -171,6 +171,17 @@ def test_a_checkpoint_carries_its_control_law_to_evaluation(tmp_path):
     assert policy_overrides(plain) == {}
 
 
+def test_a_warm_start_that_changes_the_control_law_says_so(tmp_path):
+    source = train(tiny(tmp_path, "unclipped", env_overrides={"control": {"action_clip": None}}))
+    ws = WarmStart(checkpoint=source.checkpoint, learning_rate=1e-4)
+    clipped = Trainer(tiny(tmp_path, "clipped", warm_start=ws))
+    assert clipped.warm_start_control_changes == ["action_clip: None → 1.0"]
+    resolved = json.loads((tmp_path / "clipped" / "resolved_config.json").read_text())
+    assert resolved["warm_start_control_changes"] == ["action_clip: None → 1.0"]
+    same = Trainer(tiny(tmp_path, "same", warm_start=ws, env_overrides={"control": {"action_clip": None}}))
+    assert same.warm_start_control_changes == []
+
+
 def test_noise_floor_lifts_collapsed_dimensions_of_a_warm_start(tmp_path):
     source = train(tiny(tmp_path, "source"))
     meta, state = load_checkpoint(source.checkpoint)

@@ -96,6 +96,9 @@ def train(
             raise UserError(f"run folder {run_dir} already holds a run; use --resume {run_dir} or another --run-dir")
         trainer = Trainer(cfg)
     console.print(f"run folder: {cfg.run_dir}  (tensorboard --logdir {cfg.run_dir})")
+    for change in trainer.warm_start_control_changes:
+        console.print(f"warning: the warm start changes the control law ({change}): the checkpoint's outputs "
+                      "now mean other joint targets")
     with _progress() as bar:
         task = bar.add_task("train", total=cfg.iterations, completed=trainer.iteration, rate="", extra="")
 

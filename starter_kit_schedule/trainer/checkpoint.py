@@ -11,6 +11,7 @@ import torch
 from pydantic import BaseModel, ConfigDict
 
 from starter_kit.atomic import atomic_open
+from starter_kit.registry import env_config
 
 OBS_LAYOUT = "motrix-s1-official-54"  # the first 54 numbers follow spec §3
 
@@ -120,6 +121,15 @@ def policy_overrides(meta: CheckpointMeta) -> dict:
     if control:
         out["control"] = control
     return out
+
+
+def control_law_changes(meta: CheckpointMeta, control: BaseModel) -> list[str]:
+    """'field: old → new' for each control-law setting (action clip, scales, gains) that differs
+    between the checkpoint's run and `control`, the one a warm start will train under. Why: the same
+    outputs then mean other joint targets, so the warm start begins from a different policy."""
+    source = env_config(meta.env_id, **{k: v for k, v in policy_overrides(meta).items() if k == "control"}).control
+    old, new = source.model_dump(), control.model_dump()
+    return [f"{key}: {old[key]} → {new[key]}" for key in new if old.get(key) != new[key]]
 
 
 def expand_inputs(old: dict, new: dict, old_groups: list[str], new_groups: list[str],

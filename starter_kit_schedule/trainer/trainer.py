@@ -29,8 +29,8 @@ from starter_kit import make_env
 from starter_kit.vecenv import RslVecEnv
 from starter_kit_schedule.trainer import metrics
 from starter_kit_schedule.trainer.checkpoint import (
-    OBS_LAYOUT, CheckpointError, CheckpointMeta, check_compatible, expand_inputs, git_revision, load_checkpoint,
-    save_checkpoint,
+    OBS_LAYOUT, CheckpointError, CheckpointMeta, check_compatible, control_law_changes, expand_inputs, git_revision,
+    load_checkpoint, save_checkpoint,
 )
 from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig
 from starter_kit_schedule.trainer.mirror import mirror_augmentation
@@ -147,6 +147,7 @@ class Trainer:
         self.env_steps = 0
         self.checkpoints: list[Path] = []
         self.warm_start_lr: float | None = None
+        self.warm_start_control_changes: list[str] = []
         if resume:
             self._resume()
         elif cfg.warm_start is not None:
@@ -194,6 +195,7 @@ class Trainer:
                     model.obs_normalizer.until = 0  # count ≥ 0: never updates again
         self.warm_start_lr = self.learning_rate
         self.warm_start_from = meta
+        self.warm_start_control_changes = control_law_changes(meta, self.env.cfg.control)
 
     def _resume(self) -> None:
         latest = self.run_dir / "checkpoints" / "latest.pt"
@@ -227,6 +229,7 @@ class Trainer:
             "reward_id": self.reward_fn.reward_id,
             "git_revision": git_revision(),
             "warm_start_effective_lr": self.warm_start_lr,
+            "warm_start_control_changes": self.warm_start_control_changes,
         }
         (self.run_dir / "resolved_config.json").write_text(json.dumps(resolved, indent=2))
 
