@@ -8,7 +8,8 @@ from typer.testing import CliRunner
 
 from starter_kit import make_env
 from starter_kit_schedule.cli import app
-from starter_kit_schedule.trainer.evaluate import EVAL_SEED_BASE, collect_episodes, evaluate
+from starter_kit.core import EpisodeRecords
+from starter_kit_schedule.trainer.evaluate import EVAL_SEED_BASE, collect_episodes, evaluate, fall_phases
 from starter_kit_schedule.trainer.trainer import train
 
 from test_trainer import tiny
@@ -28,6 +29,18 @@ def test_every_world_contributes_its_first_episodes():
     assert len(ep) == 8 and sorted(ep.env_ids.tolist()) == [0, 0, 1, 1, 2, 2, 3, 3]
 
 
+def test_falls_are_told_apart_by_phase():
+    """Start-up (first 2 s), en route, after reaching the centre; diverged episodes are not scored."""
+    b = lambda *v: np.array(v, bool)  # noqa: E731
+    n = 5
+    ep = EpisodeRecords(
+        env_ids=np.arange(n), length=np.array([150, 400, 700, 4000, 100]), returns=np.zeros(n), term_sums={},
+        event_steps={"centre": np.array([-1, -1, 600, 500, -1])}, fell=b(1, 1, 1, 0, 1),
+        out_of_bounds=b(0, 0, 0, 0, 0), timed_out=b(0, 0, 0, 1, 0), diverged=b(0, 0, 0, 0, 1),
+        final_distance=np.zeros(n), min_distance=np.zeros(n), spawn=np.zeros((n, 3)))
+    assert fall_phases(ep, dt=0.01) == {"start_up": 1, "en_route": 1, "after_centre": 1}
+
+
 def test_evaluate_metrics_and_official_score(checkpoint):
     r = evaluate(checkpoint, episodes=20, num_envs=10, env_overrides=SHORT)
     assert r.episodes == 20 and r.diverged_episodes == 0
@@ -35,6 +48,7 @@ def test_evaluate_metrics_and_official_score(checkpoint):
     assert r.reach_centre_rate == 0.0 and r.time_to_centre_mean is None  # 0.2 s from 10 m: nobody arrives
     assert r.official.rounds == 2 and r.official.max_points == 20 and r.official.worst == 0
     assert set(r.term_sums) >= {"progress", "termination"}
+    assert sum(r.falls_by_phase.values()) == round(r.fall_rate * 20)
     again = evaluate(checkpoint, episodes=20, num_envs=10, env_overrides=SHORT)
     assert again.mean_return == r.mean_return  # deterministic actions, same held-out seed
     other = evaluate(checkpoint, episodes=20, num_envs=10, seed=1, env_overrides=SHORT)

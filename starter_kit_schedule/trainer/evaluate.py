@@ -78,6 +78,7 @@ class EvalResult(BaseModel):
     mean_return: float
     term_sums: dict[str, float]
     official: OfficialScore | None
+    falls_by_phase: dict[str, int] = {}  # fall_phases(); empty in evaluations stored before it
     course: CourseResult | None = None
     env_steps: int  # of this evaluation
     wall_s: float
@@ -155,6 +156,19 @@ def course_summary(ep: EpisodeRecords, dt: float, sections: tuple[int, ...]) -> 
     )
 
 
+START_UP_SECONDS = 2.0  # the turn toward the target and the first strides
+
+
+def fall_phases(ep: EpisodeRecords, dt: float) -> dict[str, int]:
+    """Where scored dogs fell: in the start-up (first START_UP_SECONDS, before the centre), en route,
+    or after reaching the centre (arriving and standing). Tells which part of a policy to fix."""
+    fell = ep.fell & ~ep.diverged
+    after = fell & (ep.event_steps.get("centre", np.full(len(ep), -1)) >= 0)
+    start = fell & ~after & (ep.length * dt < START_UP_SECONDS)
+    return {"start_up": int(start.sum()), "en_route": int((fell & ~after & ~start).sum()),
+            "after_centre": int(after.sum())}
+
+
 def summarize(ep: EpisodeRecords, dt: float) -> dict:
     """Rates and times over scored (non-diverged) episodes, plus the official stage-1 score."""
     ok = ~ep.diverged
@@ -180,7 +194,7 @@ def summarize(ep: EpisodeRecords, dt: float) -> dict:
         fall_rate=rate(ep.fell), out_of_bounds_rate=rate(ep.out_of_bounds), time_out_rate=rate(ep.timed_out),
         mean_return=float(ep.returns[ok].mean()) if n else 0.0,
         term_sums={k: float(v[ok].mean()) if n else 0.0 for k, v in ep.term_sums.items()},
-        official=official, **times,
+        official=official, falls_by_phase=fall_phases(ep, dt), **times,
     )
 
 
