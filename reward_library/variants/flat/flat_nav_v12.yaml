@@ -6,7 +6,12 @@ hypothesis: 'The v11 kit walker (model_001481) falls in 3.6% of 1000 held-out ep
   (d<0.8 m, turning at the centre) and in the start-up turn (yaw rates 2.7-3.8 rad/s). Cap the turn (yaw
   rates beyond 1.5 rad/s cost their excess squared), keep the body level (orientation -2 -> -4), arrive
   gentler still (approach gain 1.5 -> 1.0: full speed until 2 m) and make a fall cost -60.'
-notes: v11 + yaw_rate_excess (-1, max 1.5 rad/s), orientation -4, approach gain 1.0, termination -60.
+notes: 'v11 + yaw_rate_excess (-1, max 1.5 rad/s), orientation -4, approach gain 1.0, termination -60.
+  Result (configs/flat_walker_kit_actions.yaml, leg warm-started from runs/walker_kit_gentle/checkpoints/model_001481.pt,
+  runs/walker_kit_steady, 40.6 M steps in 90 min): on 1000 held-out eps (seed 0) falls 3.6% -> 1.7% (model_001653;
+  start-up / en route / after the centre 12/4/20 -> 11/5/1), centre 97.7%, 5.34 s, official 19.52 / worst 16.
+  The arrival falls are gone, the start-up ones are not: the turn cap did not fix them. Shipped as
+  pretrained/flat_walker_kit_fast.pt.'
 tags:
 - flat
 - navigation
