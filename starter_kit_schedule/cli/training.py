@@ -133,7 +133,7 @@ def _eval_table(r) -> Table:
     sec = lambda v: "—" if v is None else f"{v:.2f} s"  # noqa: E731
     rows = [("reached inner fence", pct(r.reach_inner_fence_rate)), ("reached centre", pct(r.reach_centre_rate)),
             ("fell", pct(r.fall_rate)),
-            ("  start-up / en route / after the centre", " / ".join(str(r.falls_by_phase.get(k, 0)) for k in
+            ("  dogs: start-up / en route / after centre", " / ".join(str(r.falls_by_phase.get(k, 0)) for k in
                                                                   ("start_up", "en_route", "after_centre"))),
             ("out of bounds", pct(r.out_of_bounds_rate)),
             ("time to centre: mean", sec(r.time_to_centre_mean)), ("  median", sec(r.time_to_centre_p50)),
