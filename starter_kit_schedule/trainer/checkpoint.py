@@ -127,7 +127,7 @@ def control_law_changes(meta: CheckpointMeta, control: BaseModel) -> list[str]:
     """'field: old → new' for each control-law setting (action clip, scales, gains) that differs
     between the checkpoint's run and `control`, the one a warm start will train under. Why: the same
     outputs then mean other joint targets, so the warm start begins from a different policy."""
-    source = env_config(meta.env_id, **{k: v for k, v in policy_overrides(meta).items() if k == "control"}).control
+    source = env_config(meta.env_id, control=policy_overrides(meta).get("control", {})).control
     old, new = source.model_dump(), control.model_dump()
     return [f"{key}: {old[key]} → {new[key]}" for key in new if old.get(key) != new[key]]
 
