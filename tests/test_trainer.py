@@ -157,12 +157,17 @@ def test_warm_start_can_add_an_observation_group_without_changing_the_policy(tmp
     np.testing.assert_allclose(widened.policy()(obs), old_policy(obs), atol=1e-5)
 
 
-def test_a_checkpoint_carries_its_control_law_to_evaluation(tmp_path):
+@pytest.fixture(scope="module")
+def unclipped_checkpoint(tmp_path_factory):
+    """A tiny run without the action clip (the organisers' kit) and with a training-only spawn ring."""
+    return train(tiny(tmp_path_factory.mktemp("unclipped"), env_overrides={
+        "control": {"action_clip": None}, "task": {"spawn_radius": [1.0, 2.0]}})).checkpoint
+
+
+def test_a_checkpoint_carries_its_control_law_to_evaluation(unclipped_checkpoint, tmp_path):
     """A policy trained without the action clip must be evaluated and played without it too; the
     training-only overrides (here the spawn ring) must not follow it."""
-    result = train(tiny(tmp_path, env_overrides={"control": {"action_clip": None},
-                                                 "task": {"spawn_radius": [1.0, 2.0]}}))
-    meta, _ = load_checkpoint(result.checkpoint)
+    meta, _ = load_checkpoint(unclipped_checkpoint)
     overrides = policy_overrides(meta)
     assert overrides == {"control": {"action_clip": None}}
     env = make_env(meta.env_id, num_envs=1, seed=0, **overrides)
@@ -171,9 +176,8 @@ def test_a_checkpoint_carries_its_control_law_to_evaluation(tmp_path):
     assert policy_overrides(plain) == {}
 
 
-def test_a_warm_start_that_changes_the_control_law_says_so(tmp_path):
-    source = train(tiny(tmp_path, "unclipped", env_overrides={"control": {"action_clip": None}}))
-    ws = WarmStart(checkpoint=source.checkpoint, learning_rate=1e-4)
+def test_a_warm_start_that_changes_the_control_law_says_so(unclipped_checkpoint, tmp_path):
+    ws = WarmStart(checkpoint=unclipped_checkpoint, learning_rate=1e-4)
     clipped = Trainer(tiny(tmp_path, "clipped", warm_start=ws))
     assert clipped.warm_start_control_changes == ["action_clip: None → 1.0"]
     resolved = json.loads((tmp_path / "clipped" / "resolved_config.json").read_text())

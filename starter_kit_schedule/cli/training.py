@@ -126,6 +126,8 @@ def train(
 
 
 def _eval_table(r) -> Table:
+    from starter_kit_schedule.trainer.evaluate import FALL_PHASES
+
     t = Table(title=f"{r.env_id}: {r.episodes} held-out episodes (seed {r.seed}) of {r.checkpoint}")
     t.add_column("metric")
     t.add_column("value", justify="right")
@@ -133,8 +135,8 @@ def _eval_table(r) -> Table:
     sec = lambda v: "—" if v is None else f"{v:.2f} s"  # noqa: E731
     rows = [("reached inner fence", pct(r.reach_inner_fence_rate)), ("reached centre", pct(r.reach_centre_rate)),
             ("fell", pct(r.fall_rate)),
-            ("  dogs: start-up / en route / after centre", " / ".join(str(r.falls_by_phase.get(k, 0)) for k in
-                                                                  ("start_up", "en_route", "after_centre"))),
+            ("  dogs: start-up / en route / after centre",
+             " / ".join(str(r.falls_by_phase.get(k, 0)) for k in FALL_PHASES)),
             ("out of bounds", pct(r.out_of_bounds_rate)),
             ("time to centre: mean", sec(r.time_to_centre_mean)), ("  median", sec(r.time_to_centre_p50)),
             ("  90th percentile", sec(r.time_to_centre_p90)), ("  max", sec(r.time_to_centre_max)),

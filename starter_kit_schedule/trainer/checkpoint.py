@@ -129,7 +129,7 @@ def control_law_changes(meta: CheckpointMeta, control: BaseModel) -> list[str]:
     outputs then mean other joint targets, so the warm start begins from a different policy."""
     source = env_config(meta.env_id, control=policy_overrides(meta).get("control", {})).control
     old, new = source.model_dump(), control.model_dump()
-    return [f"{key}: {old[key]} → {new[key]}" for key in new if old.get(key) != new[key]]
+    return [f"{key}: {old[key]} → {new[key]}" for key in new if old[key] != new[key]]
 
 
 def expand_inputs(old: dict, new: dict, old_groups: list[str], new_groups: list[str],

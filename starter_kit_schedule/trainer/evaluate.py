@@ -157,6 +157,7 @@ def course_summary(ep: EpisodeRecords, dt: float, sections: tuple[int, ...]) -> 
 
 
 START_UP_SECONDS = 2.0  # the turn toward the target and the first strides
+FALL_PHASES = ("start_up", "en_route", "after_centre")  # fall_phases' keys, in the order of an episode
 
 
 def fall_phases(ep: EpisodeRecords, dt: float) -> dict[str, int]:
@@ -165,8 +166,8 @@ def fall_phases(ep: EpisodeRecords, dt: float) -> dict[str, int]:
     fell = ep.fell & ~ep.diverged
     after = fell & (ep.event_steps.get("centre", np.full(len(ep), -1)) >= 0)
     start = fell & ~after & (ep.length * dt < START_UP_SECONDS)
-    return {"start_up": int(start.sum()), "en_route": int((fell & ~after & ~start).sum()),
-            "after_centre": int(after.sum())}
+    counts = (start, fell & ~after & ~start, after)
+    return {phase: int(mask.sum()) for phase, mask in zip(FALL_PHASES, counts)}
 
 
 def summarize(ep: EpisodeRecords, dt: float) -> dict:
