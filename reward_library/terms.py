@@ -147,6 +147,19 @@ def yaw_rate_excess(s: StepState, max_rate: float) -> np.ndarray:
     return np.maximum(np.abs(s.yaw_rate) - max_rate, 0.0) ** 2
 
 
+class TiltParams(Params):
+    max_tilt: float = Field(0.25, ge=0, lt=1, description="|gravity_xy| in the body frame (sin of the tilt) that is free")
+
+
+@term("stability", params=TiltParams)
+def tilt_excess(s: StepState, max_tilt: float) -> np.ndarray:
+    """|gravity_xy| − max_tilt beyond max_tilt (linear: the first degrees past it already cost).
+    Why: fast walkers that fall in the start-up turn dive nose-first, tilted beyond 0.3 (17°) 0.3 s
+    before they fall, where 99% of the tilts of those that don't fall stay under 0.21; the quadratic
+    orientation term barely notices the difference."""
+    return np.maximum(np.sqrt(_sq(s.projected_gravity[:, :2])) - max_tilt, 0.0)
+
+
 class HeightParams(Params):
     target: float = Field(0.26, gt=0, description="m above the terrain")
 

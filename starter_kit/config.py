@@ -133,6 +133,11 @@ class CentreTask(Frozen):
     centre_radius: float = Field(0.3, gt=0)  # *(ours)*
     spawn_height: float = Field(0.30, gt=0, description="base height at spawn, drops onto the feet")
     random_yaw: bool = True
+    facing_away_share: float = Field(
+        0.0, ge=0, le=1,
+        description="training curriculum: share of spawns facing away from the target (heading error"
+        " beyond 120°) on top of the uniform draw; 0 = the official uniform yaw",
+    )
 
     @model_validator(mode="after")
     def _ring_is_ordered(self) -> "CentreTask":

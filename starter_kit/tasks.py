@@ -60,6 +60,9 @@ class CentreTask:
         r = np.sqrt(rng.uniform(lo * lo, hi * hi))
         bearing = rng.uniform(-np.pi, np.pi)
         yaw = rng.uniform(-np.pi, np.pi) if self.cfg.random_yaw else bearing + np.pi
+        # drawn only when asked for, so the official spawn sequence of a seed stays as it was
+        if self.cfg.facing_away_share > 0 and rng.uniform() < self.cfg.facing_away_share:
+            yaw = bearing + rng.uniform(-np.pi / 3, np.pi / 3)  # the target lies behind: bearing + π
         tx, ty = self.cfg.target
         return tx + r * np.cos(bearing), ty + r * np.sin(bearing), yaw
 

@@ -106,6 +106,21 @@ def test_spawn_ring_bearing_and_yaw():
     assert np.histogram(env.spawn_pose[:, 2], bins=4, range=(-np.pi, np.pi))[0].min() > 40
 
 
+def _facing_away_share(env) -> float:
+    """Share of spawns whose heading error to the centre exceeds 120°."""
+    x, y, yaw = env.spawn_pose.T
+    error = np.angle(np.exp(1j * (np.arctan2(-y, -x) - yaw)))
+    return float((np.abs(error) > np.radians(120)).mean())
+
+
+def test_facing_away_share_over_samples_the_hard_start_only_when_asked():
+    uniform = make_env(FLAT, num_envs=512, seed=5)
+    asked = make_env(FLAT, num_envs=512, seed=5, task={"facing_away_share": 0.5})
+    assert abs(_facing_away_share(uniform) - 1 / 3) < 0.07  # uniform yaw: a third face away
+    assert abs(_facing_away_share(asked) - (0.5 + 0.5 / 3)) < 0.07
+    np.testing.assert_array_equal(uniform.spawn_pose, make_env(FLAT, num_envs=512, seed=5).spawn_pose)
+
+
 def test_per_world_seeds_are_independent_of_batch_size():
     a = make_env(FLAT, num_envs=1, seed=11)
     b = make_env(FLAT, num_envs=5, seed=11)

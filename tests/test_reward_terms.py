@@ -62,6 +62,8 @@ def test_stability_terms():
     np.testing.assert_allclose(term("base_height", s, target=0.26), [0.01, 0.0])
     spin = state(3, yaw_rate=np.array([1.0, -2.5, 4.0]))
     np.testing.assert_allclose(term("yaw_rate_excess", spin, max_rate=1.5), [0.0, 1.0, 6.25])
+    dive = state(3, projected_gravity=np.array([[0.2, 0.0, -0.98], [0.3, 0.4, -0.87], [0.0, -0.6, -0.8]]))
+    np.testing.assert_allclose(term("tilt_excess", dive, max_tilt=0.25), [0.0, 0.25, 0.35])
 
 
 def test_effort_terms():
@@ -129,5 +131,5 @@ def test_penalty_terms_are_never_negative():
               reached=rng.random(8) > 0.5, fell=rng.random(8) > 0.5, yaw_rate=rng.normal(size=8) * 3)
     for name in ("orientation", "lin_vel_z", "ang_vel_xy", "base_height", "torques", "joint_vel", "joint_acc",
                  "action_rate", "action_excess", "foot_slip", "foot_clearance", "termination", "leg_collision", "joint_limits",
-                 "pose_at_target", "stagnation", "yaw_rate_excess"):
+                 "pose_at_target", "stagnation", "yaw_rate_excess", "tilt_excess"):
         assert (term(name, s) >= 0).all(), name
