@@ -1,6 +1,7 @@
 # The kit-action fast walker (flat_walker_kit_actions.yaml) trained against its last failure: the
 # v12 walker's start-up falls all began facing away from the centre. Over-sample that start (30% of
-# spawns drawn facing away on top of the uniform draw: ~53% in all) under flat_nav_v13, which makes a nose-down dive cost.
+# spawns drawn facing away on top of the uniform draw: ~53% in all) under flat_nav_v13, which makes
+# a nose-down dive cost. Tried once (README, runs/walker_kit_upright): no better than v12 on 1000 eps.
 env_id: vbot_navigation_section001
 reward: flat_nav_v13
 num_envs: 1024

@@ -1,13 +1,21 @@
 name: flat_nav_v13
 based_on: flat_nav_v12
 content_hash: cd9ea28fde9f377b
-status: candidate
+status: rejected
 hypothesis: 'The v12 fast walker (model_001653) still falls in 1.7% of 1000 held-out episodes, 11 of 17
   in the start-up turn when it began facing away: it dives nose-first, tilted beyond 0.3 (17 deg) 0.3
   s before the fall, where 99% of the tilts of dogs that do not fall stay under 0.21. Make every tilt
-  beyond 0.25 cost linearly (-10 per unit per second), trained with a third of the spawns extra facing
-  away (task.facing_away_share 0.3).'
-notes: v12 + tilt_excess (-10, free up to 0.25).
+  beyond 0.25 cost linearly (-10 per unit per second), trained with 30% of the spawns drawn facing away
+  on top of the uniform draw (task.facing_away_share 0.3: ~53% face away).'
+notes: 'v12 + tilt_excess (-10, free up to 0.25). Result (configs/flat_walker_kit_facing_away.yaml, leg
+  warm-started from runs/walker_kit_steady/checkpoints/model_001653.pt, runs/walker_kit_upright, 44.2
+  M steps in 90 min): training falls (pushes, 53% facing away) 5.3% -> 3.5-4.7%. On the 1000 held-out
+  eps (seed 0) no checkpoint beats v12 model_001653 (1.7%; start-up / en route / after 11/5/1): model_001200
+  2.4% (15/7/2), model_001650 2.8% (5/19/4). Late in the leg the start-up falls halved but en-route ones
+  rose fourfold. Rejected.
+
+  rejected: no checkpoint of runs/walker_kit_upright beats v12 model_001653 on 1000 held-out eps: 2.4%
+  and 2.8% falls against 1.7%'
 tags:
 - flat
 - navigation
