@@ -13,6 +13,7 @@ import numpy as np
 from starter_kit.config import CentreTask as CentreTaskConfig
 from starter_kit.config import EnvConfigError
 from starter_kit.config import RouteTask as RouteTaskConfig
+from starter_kit.rotations import wrap_angle
 
 
 @dataclass
@@ -62,7 +63,7 @@ class CentreTask:
         yaw = rng.uniform(-np.pi, np.pi) if self.cfg.random_yaw else bearing + np.pi
         # drawn only when asked for, so the official spawn sequence of a seed stays as it was
         if self.cfg.facing_away_share > 0 and rng.uniform() < self.cfg.facing_away_share:
-            yaw = bearing + rng.uniform(-np.pi / 3, np.pi / 3)  # the target lies behind: bearing + π
+            yaw = float(wrap_angle(bearing + rng.uniform(-np.pi / 3, np.pi / 3)))  # the target lies at bearing + π
         tx, ty = self.cfg.target
         return tx + r * np.cos(bearing), ty + r * np.sin(bearing), yaw
 

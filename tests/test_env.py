@@ -7,7 +7,7 @@ from starter_kit import env_config, make_env
 from starter_kit.config import ObservationConfig
 from starter_kit.observation import SLICES, navigation
 from starter_kit.registry import EnvConfigError, UnknownEnvError
-from starter_kit.rotations import yaw_quat
+from starter_kit.rotations import wrap_angle, yaw_quat
 
 from conftest import FLAT, zeros
 
@@ -109,7 +109,7 @@ def test_spawn_ring_bearing_and_yaw():
 def _facing_away_share(env) -> float:
     """Share of spawns whose heading error to the centre exceeds 120°."""
     x, y, yaw = env.spawn_pose.T
-    error = np.angle(np.exp(1j * (np.arctan2(-y, -x) - yaw)))
+    error = wrap_angle(np.arctan2(-y, -x) - yaw)
     return float((np.abs(error) > np.radians(120)).mean())
 
 
@@ -118,6 +118,7 @@ def test_facing_away_share_over_samples_the_hard_start_only_when_asked():
     asked = make_env(FLAT, num_envs=512, seed=5, task={"facing_away_share": 0.5})
     assert abs(_facing_away_share(uniform) - 1 / 3) < 0.07  # uniform yaw: a third face away
     assert abs(_facing_away_share(asked) - (0.5 + 0.5 / 3)) < 0.07
+    assert np.abs(asked.spawn_pose[:, 2]).max() <= np.pi  # wrapped like the uniform draw
     np.testing.assert_array_equal(uniform.spawn_pose, make_env(FLAT, num_envs=512, seed=5).spawn_pose)
 
 
