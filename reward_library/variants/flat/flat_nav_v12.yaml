@@ -11,7 +11,7 @@ notes: 'v11 + yaw_rate_excess (-1, max 1.5 rad/s), orientation -4, approach gain
   runs/walker_kit_steady, 40.6 M steps in 90 min): on 1000 held-out eps (seed 0) falls 3.6% -> 1.7% (model_001653;
   start-up / en route / after the centre 12/4/20 -> 11/5/1), centre 97.7%, 5.34 s, official 19.52 / worst 16.
   The arrival falls are gone, the start-up ones are not: the turn cap did not fix them. Shipped as
-  pretrained/flat_walker_kit_fast.pt.'
+  pretrained/flat_walker_kit_fast.pt until flat_nav_v14''s model_001850 replaced it.'
 tags:
 - flat
 - navigation
