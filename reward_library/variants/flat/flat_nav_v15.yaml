@@ -1,13 +1,20 @@
 name: flat_nav_v15
 based_on: flat_nav_v14
 content_hash: ea5597167bd34b7b
-status: candidate
+status: rejected
 hypothesis: 'v14 model_001850 falls in 0.5% of 1000 held-out eps, 4 of 5 in the acceleration from standing
   (0.8-1.8 s in): a trace of 2000 spawns shows the fallers pitch beyond 0.26-0.3 and dive within 0.3 s,
   where 99% of the survivors stay under 0.26 in the first 1.5 s. v13''s tilt term (linear beyond 0.25)
   halved v12''s start-up falls but came with more en-route dives at 2 m/s; v14''s slower cruise has none,
   so the two may add up.'
-notes: v14 + tilt_excess (-10, free up to 0.25), as v13 added to v12.
+notes: 'v14 + tilt_excess (-10, free up to 0.25), as v13 added to v12.
+
+  rejected: Leg from v14 model_001850 (configs/flat_walker_kit_cruise.yaml --reward flat_nav_v15, seed
+  47, runs/walker_kit_level, 17.2 M steps in 28 min): training falls 3.2-4.8%, no better than v14''s 2.9-3.8%
+  late in its leg; automl rank (last 4, every 3, 200 eps, seed 3) best model_000550 0/200 falls, but on
+  the 1000 held-out eps (seed 0) it fell in 0.7% (start-up / en route / after the centre 3/3/1; 1 out
+  of bounds), 98.3% centre, 6.70 s, official 19.64 / worst 16 vs v14 model_001850 0.5% (4/0/1), 99.2%,
+  6.67 s, 19.82 / 18. The tilt term moved falls from the start to en route again, as in v13.'
 tags:
 - flat
 - navigation
