@@ -10,7 +10,7 @@ hypothesis: 'The v12 fast walker (model_001653) falls in 1.7% of 1000 held-out e
   relatively heavier. stand_still 1 -> 4 keeps the centre worth more than hovering outside it (audit: walk+stop
   188 vs hover 146; without it progress 3 gave 140 vs 146, flagged).'
 notes: 'v12 + progress 10 -> 4, approach max_speed 2.0 -> 1.6 and sigma 1.0 -> 0.5, stand_still 1 -> 4.
-  Result (configs/flat_walker_kit_cruise.yaml, leg warm-started from v12 model_001653, runs/walker_kit_cruise,
+  Result (configs/flat_walker_kit_actions.yaml --reward flat_nav_v14, leg warm-started from v12 model_001653, runs/walker_kit_cruise,
   50.6 M steps in 85 min): on 1000 held-out eps (seed 0) falls 1.7% -> 0.5% (model_001850; start-up / en route /
   after the centre 11/5/1 -> 4/0/1), centre 97.7% -> 99.2%, time to centre 5.34 -> 6.67 s, official 19.52 -> 19.82,
   worst 16 -> 18. The en-route dives are gone, the start-up falls are not. Shipped as pretrained/flat_walker_kit_fast.pt.'

@@ -9,7 +9,7 @@ hypothesis: 'v14 model_001850 falls in 0.5% of 1000 held-out eps, 4 of 5 in the 
   so the two may add up.'
 notes: 'v14 + tilt_excess (-10, free up to 0.25), as v13 added to v12.
 
-  rejected: Leg from v14 model_001850 (configs/flat_walker_kit_cruise.yaml --reward flat_nav_v15, seed
+  rejected: Leg from v14 model_001850 (configs/flat_walker_kit_actions.yaml --reward flat_nav_v15, seed
   47, runs/walker_kit_level, 17.2 M steps in 28 min): training falls 3.2-4.8%, no better than v14''s 2.9-3.8%
   late in its leg; automl rank (last 4, every 3, 200 eps, seed 3) best model_000550 0/200 falls, but on
   the 1000 held-out eps (seed 0) it fell in 0.7% (start-up / en route / after the centre 3/3/1; 1 out
