@@ -70,22 +70,28 @@ class ApproachParams(Params):
         0.0, ge=0, description="desired speed and pay × max(cos heading error, 0)^this; 0: ungated"
     )
     align_min_distance: float = Field(0.0, ge=0, description="m; closer than this the alignment gate is off")
+    ramp_time: float = Field(
+        0.0, ge=0, description="s; the desired speed rises linearly from 0 over the episode's first this-many seconds"
+    )
 
 
 @term("tracking", params=ApproachParams)
 def approach_velocity(
-    s: StepState, max_speed: float, gain: float, sigma: float, align_exponent: float, align_min_distance: float
+    s: StepState, max_speed: float, gain: float, sigma: float, align_exponent: float, align_min_distance: float,
+    ramp_time: float,
 ) -> np.ndarray:
     """exp(−|v_xy − v_desired|²/σ) with v_desired toward the target; not paid once reached.
     With align_exponent > 0 both the desired speed and the pay scale with g = max(cos heading
     error, 0)^align_exponent: turn first, then run (asking for full speed sideways or backwards made
     fast walkers roll over in the start-up turn), and standing while facing away earns nothing.
     Closer than align_min_distance the gate is off: there the bearing swings as the dog nears the
-    target, and a gate that follows it asks for sharp turns on arrival (a gated walker rolled over so)."""
+    target, and a gate that follows it asks for sharp turns on arrival (a gated walker rolled over so).
+    ramp_time > 0 asks for a gentle launch: fast walkers that sprinted from standing nose-dived 1.4–1.8 s in."""
     direction = s.target_error / np.maximum(s.distance, 1e-6)[:, None]
     # exponent 0 gives 1 everywhere (numpy's 0.0 ** 0 is 1): the ungated term, no special case
     align = np.where(s.distance < align_min_distance, 1.0, np.maximum(np.cos(s.heading_error), 0.0) ** align_exponent)
-    desired = direction * (np.minimum(max_speed, gain * s.distance) * align)[:, None]
+    speed_cap = max_speed * np.minimum(1.0, s.episode_step * s.dt / ramp_time) if ramp_time > 0 else max_speed
+    desired = direction * (np.minimum(speed_cap, gain * s.distance) * align)[:, None]
     return np.exp(-_sq(s.lin_vel_world[:, :2] - desired) / sigma) * align * ~s.reached
 
 

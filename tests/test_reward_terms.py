@@ -25,6 +25,14 @@ def test_approach_velocity_and_its_gate():
     assert not term("approach_velocity", state(reached=np.array([True, True]))).any()
 
 
+def test_approach_velocity_ramps_its_desired_speed_at_launch():
+    # Both dogs run at 1.5 m/s toward the target; 0.5 s and 3 s into the episode with a 1.5 s ramp the
+    # desired speeds are 0.5 and 1.5 m/s: the early sprint is off the kernel's peak, the later cruise on it.
+    s = state(lin_vel_world=np.array([[1.5, 0, 0], [1.5, 0, 0]]), episode_step=np.array([50, 300]))
+    v = term("approach_velocity", s, max_speed=1.5, gain=5.0, sigma=0.5, ramp_time=1.5)
+    np.testing.assert_allclose(v, [np.exp(-1.0 / 0.5), 1.0])
+
+
 def test_approach_velocity_asks_for_less_speed_while_facing_away():
     # Three dogs stand still 5 m out: one faces the target, one is turned 60° (g = cos² = 0.25: a
     # quarter of the speed asked, a quarter of the pay), one faces away and earns nothing.

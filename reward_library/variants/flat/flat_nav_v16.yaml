@@ -1,0 +1,96 @@
+name: flat_nav_v16
+based_on: flat_nav_v14
+content_hash: a637f480534bddf2
+status: candidate
+hypothesis: 'v14''s shipped walker (model_001850) falls in 0.5% of 1000 held-out eps, 4 of 5 in the launch
+  from standing: 1.4-1.8 s in, 1.0-1.8 m/s, nose-diving from pitch ~0.2 to 0.5-0.77 within 0.3 s; survivors
+  are at a median 1.62 m/s after 1 s. v14 asks for 1.6 m/s from the first step, so the launch is a sprint.
+  A desired speed that ramps over 2 s halves the asked acceleration (0.8 m/s^2); the cost is ~0.5-1 s
+  more to the centre (6.67 s now, target 8 s).'
+notes: 'v14 + approach_velocity ramp_time 2.0 s: the desired speed rises linearly from 0 to 1.6 m/s over
+  the episode''s first 2 s.'
+tags:
+- flat
+- navigation
+envs:
+- vbot_navigation_section001
+scale_by_dt: true
+clip_negative: false
+terms:
+  progress:
+    weight: 4.0
+  approach_velocity:
+    weight: 8.0
+    params:
+      max_speed: 1.6
+      gain: 1.0
+      sigma: 0.5
+      align_exponent: 2.0
+      align_min_distance: 1.0
+      ramp_time: 2.0
+  heading:
+    weight: 0.3
+    params:
+      sigma: 0.5
+      min_distance: 0.5
+  fine_position:
+    weight: 1.0
+    params:
+      sigma: 0.05
+  stand_still:
+    weight: 4.0
+    params:
+      sigma: 0.1
+  pose_at_target:
+    weight: -0.2
+  centre_bonus:
+    weight: 10.0
+    term: task_event
+    params:
+      event: centre
+  fence_bonus:
+    weight: 2.0
+    term: task_event
+    params:
+      event: inner_fence
+  orientation:
+    weight: -4.0
+  lin_vel_z:
+    weight: -1.0
+  ang_vel_xy:
+    weight: -0.02
+  base_height:
+    weight: -50.0
+    params:
+      target: 0.26
+  torques:
+    weight: -2.0e-05
+  joint_acc:
+    weight: -1.0e-08
+  action_rate:
+    weight: -0.1
+  feet_air_time:
+    weight: 0.5
+    params:
+      target: 0.1
+      max_time: 0.5
+      min_speed: 0.3
+  foot_slip:
+    weight: -0.05
+  leg_collision:
+    weight: -1.0
+  joint_limits:
+    weight: -2.0
+    params:
+      soft_fraction: 0.9
+  alive:
+    weight: 1.0
+  termination:
+    weight: -60.0
+  action_excess:
+    weight: -0.1
+  yaw_rate_excess:
+    weight: -1.0
+    params:
+      max_rate: 1.5
+phases: []
