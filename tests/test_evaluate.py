@@ -9,7 +9,7 @@ from typer.testing import CliRunner
 from starter_kit import make_env
 from starter_kit_schedule.cli import app
 from starter_kit.core import EpisodeRecords
-from starter_kit_schedule.trainer.evaluate import EVAL_SEED_BASE, collect_episodes, evaluate, fall_phases
+from starter_kit_schedule.trainer.evaluate import EVAL_SEED_BASE, collect_episodes, evaluate, failures, fall_phases
 from starter_kit_schedule.trainer.trainer import train
 
 from test_trainer import tiny
@@ -41,6 +41,22 @@ def test_falls_are_told_apart_by_phase():
     assert fall_phases(ep, dt=0.01) == {"start_up": 1, "en_route": 1, "after_centre": 1}
 
 
+def test_failures_list_each_scored_fall_and_exit_with_its_spawn():
+    b = lambda *v: np.array(v, bool)  # noqa: E731
+    n = 4
+    ep = EpisodeRecords(
+        env_ids=np.array([3, 3, 7, 9]), length=np.array([150, 900, 2000, 80]), returns=np.zeros(n), term_sums={},
+        event_steps={"centre": np.array([-1, -1, 600, -1])}, fell=b(1, 0, 0, 1),
+        out_of_bounds=b(0, 1, 0, 0), timed_out=b(0, 0, 1, 0), diverged=b(0, 0, 0, 1),
+        final_distance=np.array([9.0, 12.5, 0.1, 5.0]), min_distance=np.array([8.5, 4.0, 0.05, 5.0]),
+        spawn=np.array([[10.0, 1.0, 3.0], [-2.0, 11.0, -1.5], [0.0, 0.0, 0.0], [1.0, 1.0, 1.0]]))
+    got = failures(ep, dt=0.01)
+    assert [(f.episode, f.world, f.kind, f.phase) for f in got] == [(0, 3, "fell", "start_up"),
+                                                                     (1, 3, "out_of_bounds", "en_route")]
+    assert got[0].at_s == pytest.approx(1.5) and (got[0].spawn_x, got[0].spawn_y, got[0].spawn_yaw) == (10.0, 1.0, 3.0)
+    assert got[1].min_distance == 4.0 and got[1].final_distance == 12.5
+
+
 def test_evaluate_metrics_and_official_score(checkpoint):
     r = evaluate(checkpoint, episodes=20, num_envs=10, env_overrides=SHORT)
     assert r.episodes == 20 and r.diverged_episodes == 0
@@ -49,6 +65,7 @@ def test_evaluate_metrics_and_official_score(checkpoint):
     assert r.official.rounds == 2 and r.official.max_points == 20 and r.official.worst == 0
     assert set(r.term_sums) >= {"progress", "termination"}
     assert sum(r.falls_by_phase.values()) == round(r.fall_rate * 20)
+    assert len(r.failures) == round((r.fall_rate + r.out_of_bounds_rate) * 20)
     again = evaluate(checkpoint, episodes=20, num_envs=10, env_overrides=SHORT)
     assert again.mean_return == r.mean_return  # deterministic actions, same held-out seed
     other = evaluate(checkpoint, episodes=20, num_envs=10, seed=1, env_overrides=SHORT)
@@ -164,3 +181,21 @@ def test_the_kit_action_walker_is_evaluated_under_its_own_control_law():
     clipped = evaluate(walker, episodes=8, seed=5, env_overrides={**short, "control": {"action_clip": 1.0}})
     assert kit.reach_centre_rate >= 0.75 and kit.time_to_centre_mean < 7.0
     assert clipped.time_to_centre_mean > kit.time_to_centre_mean + 3.0  # measured: 6.7 s as trained, 16.3 s clipped
+
+
+def test_eval_prints_the_first_failures_and_points_to_json_for_the_rest():
+    from types import SimpleNamespace
+
+    from rich.console import Console
+
+    from starter_kit_schedule.cli.training import SHOWN_FAILURES, _failure_table
+    from starter_kit_schedule.trainer.evaluate import Failure
+
+    fail = lambda k: Failure(episode=k, world=k, kind="fell", phase="start_up", at_s=1.5, spawn_x=10.0,  # noqa: E731
+                             spawn_y=1.0, spawn_yaw=3.0, min_distance=8.5, final_distance=9.0)
+    assert _failure_table(SimpleNamespace(failures=[])) is None
+    console = Console(width=150, record=True)
+    console.print(_failure_table(SimpleNamespace(failures=[fail(k) for k in range(SHOWN_FAILURES + 2)])))
+    text = console.export_text()
+    assert "2 more in --json" in text and "10.00, 1.00, 3.00" in text and "start up" in text
+    assert f" {SHOWN_FAILURES - 1} " in text and f" {SHOWN_FAILURES} " not in text

@@ -150,6 +150,25 @@ def _eval_table(r) -> Table:
     return t
 
 
+SHOWN_FAILURES = 10
+
+
+def _failure_table(r) -> Table | None:
+    """The first failed episodes, so a fall can be placed without a rerun (--json lists them all)."""
+    if not r.failures:
+        return None
+    more = len(r.failures) - SHOWN_FAILURES
+    t = Table(title="falls and out-of-bounds episodes" + (f" (first {SHOWN_FAILURES}; {more} more in --json)"
+                                                         if more > 0 else ""))
+    for col in ("episode", "world", "ended", "phase", "at", "spawn x, y, yaw", "closest", "final"):
+        t.add_column(col, justify="right")
+    for f in r.failures[:SHOWN_FAILURES]:
+        t.add_row(str(f.episode), str(f.world), f.kind, f.phase.replace("_", " "), f"{f.at_s:.2f} s",
+                  f"{f.spawn_x:.2f}, {f.spawn_y:.2f}, {f.spawn_yaw:.2f}", f"{f.min_distance:.2f} m",
+                  f"{f.final_distance:.2f} m")
+    return t
+
+
 @app.command("eval")
 @user_errors
 def eval_cmd(
@@ -171,6 +190,8 @@ def eval_cmd(
         result = evaluate(checkpoint, env, episodes=episodes, seed=seed,
                           progress=lambda n: bar.update(task, completed=n))
     console.print(_eval_table(result))
+    if (failed := _failure_table(result)) is not None:
+        console.print(failed)
 
 
 def _saved_iterations(run_dir: Path) -> dict[int, Path]:

@@ -54,6 +54,24 @@ class CourseResult(BaseModel):
     section_means: dict[str, float]
 
 
+class Failure(BaseModel):
+    """One scored episode that ended in a fall or out of bounds: where it started and when it ended,
+    so a competitor can tell a start-up stumble from an arrival wobble without rerunning anything."""
+
+    model_config = ConfigDict(frozen=True)
+
+    episode: int  # index in the evaluation's (world-major) episode order
+    world: int
+    kind: str  # "fell" or "out_of_bounds"
+    phase: str  # one of FALL_PHASES
+    at_s: float  # episode time when it ended
+    spawn_x: float
+    spawn_y: float
+    spawn_yaw: float
+    min_distance: float
+    final_distance: float
+
+
 class EvalResult(BaseModel):
     """Plain data, so that the orchestrator can store it."""
 
@@ -79,6 +97,7 @@ class EvalResult(BaseModel):
     term_sums: dict[str, float]
     official: OfficialScore | None
     falls_by_phase: dict[str, int] = {}  # fall_phases(); empty in evaluations stored before it
+    failures: list[Failure] = []  # failures(); empty in evaluations stored before it
     course: CourseResult | None = None
     env_steps: int  # of this evaluation
     wall_s: float
@@ -160,14 +179,31 @@ START_UP_SECONDS = 2.0  # the turn toward the target and the first strides
 FALL_PHASES = ("start_up", "en_route", "after_centre")  # fall_phases' keys, in the order of an episode
 
 
+def _phase_masks(ep: EpisodeRecords, dt: float, ended: np.ndarray) -> tuple[np.ndarray, ...]:
+    """Split scored episodes in `ended` by FALL_PHASES: start-up (first START_UP_SECONDS, before the
+    centre), en route, after reaching the centre (arriving and standing)."""
+    ended = ended & ~ep.diverged
+    after = ended & (ep.event_steps.get("centre", np.full(len(ep), -1)) >= 0)
+    start = ended & ~after & (ep.length * dt < START_UP_SECONDS)
+    return start, ended & ~after & ~start, after
+
+
 def fall_phases(ep: EpisodeRecords, dt: float) -> dict[str, int]:
-    """Where scored dogs fell: in the start-up (first START_UP_SECONDS, before the centre), en route,
-    or after reaching the centre (arriving and standing). Tells which part of a policy to fix."""
-    fell = ep.fell & ~ep.diverged
-    after = fell & (ep.event_steps.get("centre", np.full(len(ep), -1)) >= 0)
-    start = fell & ~after & (ep.length * dt < START_UP_SECONDS)
-    counts = (start, fell & ~after & ~start, after)
-    return {phase: int(mask.sum()) for phase, mask in zip(FALL_PHASES, counts)}
+    """Where scored dogs fell, by phase. Tells which part of a policy to fix."""
+    return {phase: int(mask.sum()) for phase, mask in zip(FALL_PHASES, _phase_masks(ep, dt, ep.fell))}
+
+
+def failures(ep: EpisodeRecords, dt: float) -> list[Failure]:
+    """Every scored fall or out-of-bounds episode, in episode order."""
+    masks = _phase_masks(ep, dt, ep.fell | ep.out_of_bounds)
+    out = []
+    for k in np.flatnonzero(np.logical_or.reduce(masks)):
+        phase = next(p for p, m in zip(FALL_PHASES, masks) if m[k])
+        x, y, yaw = (float(v) for v in ep.spawn[k])
+        out.append(Failure(episode=int(k), world=int(ep.env_ids[k]), kind="fell" if ep.fell[k] else "out_of_bounds",
+                           phase=phase, at_s=float(ep.length[k] * dt), spawn_x=x, spawn_y=y, spawn_yaw=yaw,
+                           min_distance=float(ep.min_distance[k]), final_distance=float(ep.final_distance[k])))
+    return out
 
 
 def summarize(ep: EpisodeRecords, dt: float) -> dict:
@@ -195,7 +231,7 @@ def summarize(ep: EpisodeRecords, dt: float) -> dict:
         fall_rate=rate(ep.fell), out_of_bounds_rate=rate(ep.out_of_bounds), time_out_rate=rate(ep.timed_out),
         mean_return=float(ep.returns[ok].mean()) if n else 0.0,
         term_sums={k: float(v[ok].mean()) if n else 0.0 for k, v in ep.term_sums.items()},
-        official=official, falls_by_phase=fall_phases(ep, dt), **times,
+        official=official, falls_by_phase=fall_phases(ep, dt), failures=failures(ep, dt), **times,
     )
 
 
