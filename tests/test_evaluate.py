@@ -91,9 +91,13 @@ def test_cli_train_then_play(tmp_path):
                    "actor_hidden_dims: [16], critic_hidden_dims: [16]}\ntorch_threads: 1\n")
     runner = CliRunner()
     run = tmp_path / "run"
-    res = runner.invoke(app, ["train", "--config", str(cfg), "--steps", "128", "--seed", "3", "--run-dir", str(run)])
+    res = runner.invoke(app, ["train", "--config", str(cfg), "--steps", "128", "--seed", "3", "--run-dir", str(run),
+                              "--set", "ppo.num_learning_epochs=2", "--set", "env_overrides.termination.episode_seconds=5"])
     assert res.exit_code == 0, res.output
     assert (run / "checkpoints" / "latest.pt").exists()
+    resolved = json.loads((run / "resolved_config.json").read_text())["train"]
+    assert resolved["ppo"]["num_learning_epochs"] == 2 and resolved["ppo"]["num_mini_batches"] == 2  # merged, not replaced
+    assert resolved["env_overrides"]["termination"] == {"episode_seconds": 5}
     res = runner.invoke(app, ["train", "--config", str(cfg), "--steps", "128", "--run-dir", str(run)])
     assert res.exit_code == 2 and "--resume" in res.stderr  # never overwrite a run
     res = runner.invoke(app, ["play", "--checkpoint", str(run / "checkpoints" / "latest.pt"),
@@ -112,6 +116,10 @@ def test_cli_train_bad_input(tmp_path):
     assert res.exit_code == 2 and "unknown reward variant 'nope'" in res.stderr
     res = runner.invoke(app, ["train", "--warm-start", str(tmp_path / "x.pt")])
     assert res.exit_code == 2 and "--lr" in res.stderr
+    res = runner.invoke(app, ["train", "--set", "ppo.min_noise_stdd=0.2", "--run-dir", str(tmp_path / "r")])
+    assert res.exit_code == 2 and "ppo.min_noise_stdd" in res.stderr
+    res = runner.invoke(app, ["train", "--set", "ppo", "--run-dir", str(tmp_path / "r")])
+    assert res.exit_code == 2 and "KEY=VALUE" in res.stderr
     assert not (tmp_path / "r").exists()  # nothing half-written
 
 

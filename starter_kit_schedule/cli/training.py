@@ -18,8 +18,37 @@ from rich.table import Table
 from starter_kit_schedule.cli.common import UserError, app, console, stop_on_signals, user_errors
 
 
-def _load_train_config(path: Path | None, overrides: dict):
-    """TrainConfig from an optional YAML file plus command-line overrides; errors name file and key."""
+def parse_sets(sets: list[str]) -> dict:
+    """`KEY.SUB=VALUE` pairs (values read as YAML) → a nested dict to merge into a config."""
+    out: dict = {}
+    for item in sets:
+        key, sep, raw = item.partition("=")
+        if not sep or not key or any(not part for part in key.split(".")):
+            raise UserError(f"--set {item!r}: expected KEY=VALUE, e.g. ppo.min_noise_std=0.2")
+        try:
+            value = yaml.safe_load(raw)
+        except yaml.YAMLError:
+            raise UserError(f"--set {item!r}: the value is not valid YAML") from None
+        *parents, leaf = key.split(".")
+        node = out
+        for part in parents:
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                raise UserError(f"--set {item!r}: {part!r} was already set to a value")
+        node[leaf] = value
+    return out
+
+
+def _deep_merge(base: dict, extra: dict) -> dict:
+    merged = dict(base)
+    for key, value in extra.items():
+        both_dicts = isinstance(value, dict) and isinstance(merged.get(key), dict)
+        merged[key] = _deep_merge(merged[key], value) if both_dicts else value
+    return merged
+
+
+def _load_train_config(path: Path | None, overrides: dict, sets: dict | None = None):
+    """TrainConfig from an optional YAML file, `--set` keys, then the named flags; errors name file and key."""
     from starter_kit_schedule.trainer.config import TrainConfig
 
     data: dict = {}
@@ -32,6 +61,7 @@ def _load_train_config(path: Path | None, overrides: dict):
             raise UserError(f"{path}: malformed YAML ({getattr(err, 'problem', err)})") from None
         if not isinstance(data, dict):
             raise UserError(f"{path}: expected a mapping of train config keys")
+    data = _deep_merge(data, sets or {})
     data.update({k: v for k, v in overrides.items() if v is not None})
     try:
         return TrainConfig.model_validate(data)
@@ -65,6 +95,8 @@ def train(
     freeze_normalizer: bool = typer.Option(False, help="warm start: keep the observation normaliser fixed"),
     schedule: str = typer.Option("fixed", help="warm start LR schedule: fixed (keeps --lr) or adaptive (KL target)"),
     resume: Optional[Path] = typer.Option(None, help="resume an interrupted run folder (no other flags needed)"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help="KEY=VALUE config override, dotted for nested keys "
+                                             "(ppo.min_noise_std=0.2, env_overrides.termination.episode_seconds=10)"),
 ) -> None:
     """Train a PPO policy; writes checkpoints, TensorBoard logs and the resolved config to a run folder."""
     from starter_kit_schedule.trainer.trainer import Trainer
@@ -88,7 +120,7 @@ def train(
                   "schedule": schedule}
         overrides = {"env_id": env, "total_steps": steps, "seed": seed, "num_envs": num_envs, "reward": reward,
                      "deadline_s": None if deadline_minutes is None else deadline_minutes * 60, "warm_start": ws}
-        cfg = _load_train_config(config, overrides)
+        cfg = _load_train_config(config, overrides, parse_sets(set_ or []))
         if run_dir is None:
             run_dir = Path("runs/train") / f"{cfg.env_id}-{cfg.reward}-s{cfg.seed}-{time.strftime('%Y%m%d-%H%M%S')}"
         cfg = cfg.model_copy(update={"run_dir": run_dir})
