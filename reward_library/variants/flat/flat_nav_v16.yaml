@@ -17,8 +17,9 @@ notes: 'v14 + approach_velocity ramp_time 2.0 s: the desired speed rises linearl
   (the ramp asks 0.4); training falls 4.5% -> 6.4%. The action noise sat at its 0.05 floor (entropy -18.92
   = 12 x ln(0.05 sqrt(2 pi e))), so leg B added --set ppo.min_noise_std=0.2 (seed 49, runs/walker_kit_explore,
   stopped at 340 it / 8.4 M): it 300 7/2000, launch faster, not slower (1.31 m/s at 0.5 s, 1.84 at 1 s;
-  pitch p99 0.35 vs 0.26). The launch is ~1.7% of training''s official-distance samples; the reward there
-  is too small a signal to move it.'
+  pitch p99 0.35 vs 0.26). Only 1.5 m of the config''s 10.5 m spawn range is official (10-11.5 m), with
+  one launch per 20 s episode: too few official launches to learn a 0.4% failure from;
+  runs/walker_kit_launches samples launches instead.'
 tags:
 - flat
 - navigation
