@@ -13,7 +13,12 @@ notes: 'v12 + progress 10 -> 4, approach max_speed 2.0 -> 1.6 and sigma 1.0 -> 0
   Result (configs/flat_walker_kit_actions.yaml --reward flat_nav_v14, leg warm-started from v12 model_001653, runs/walker_kit_cruise,
   50.6 M steps in 85 min): on 1000 held-out eps (seed 0) falls 1.7% -> 0.5% (model_001850; start-up / en route /
   after the centre 11/5/1 -> 4/0/1), centre 97.7% -> 99.2%, time to centre 5.34 -> 6.67 s, official 19.52 -> 19.82,
-  worst 16 -> 18. The en-route dives are gone, the start-up falls are not. Shipped as pretrained/flat_walker_kit_fast.pt.'
+  worst 16 -> 18. The en-route dives are gone, the start-up falls are not. Shipped as pretrained/flat_walker_kit_fast.pt.
+
+  Leg 8, same reward, launches sampled more (--set env_overrides.task.spawn_radius=[10,11.5] --set
+  env_overrides.termination.episode_seconds=10, warm start model_001850, seed 50, runs/walker_kit_launches,
+  41.4 M steps in 65 min): model_000850 falls in 0.1% of the same 1000 eps (0 / 0 / 1), 99.8% centre,
+  6.73 s, official 19.94 / worst 18; seed 3: 0.2% (1 / 0 / 1). Shipped in model_001850''s place.'
 tags:
 - flat
 - navigation
