@@ -39,16 +39,9 @@ def parse_sets(sets: list[str]) -> dict:
     return out
 
 
-def _deep_merge(base: dict, extra: dict) -> dict:
-    merged = dict(base)
-    for key, value in extra.items():
-        both_dicts = isinstance(value, dict) and isinstance(merged.get(key), dict)
-        merged[key] = _deep_merge(merged[key], value) if both_dicts else value
-    return merged
-
-
 def _load_train_config(path: Path | None, overrides: dict, sets: dict | None = None):
     """TrainConfig from an optional YAML file, `--set` keys, then the named flags; errors name file and key."""
+    from starter_kit.registry import merge_overrides
     from starter_kit_schedule.trainer.config import TrainConfig
 
     data: dict = {}
@@ -61,7 +54,7 @@ def _load_train_config(path: Path | None, overrides: dict, sets: dict | None = N
             raise UserError(f"{path}: malformed YAML ({getattr(err, 'problem', err)})") from None
         if not isinstance(data, dict):
             raise UserError(f"{path}: expected a mapping of train config keys")
-    data = _deep_merge(data, sets or {})
+    data = merge_overrides(data, sets or {})
     data.update({k: v for k, v in overrides.items() if v is not None})
     try:
         return TrainConfig.model_validate(data)

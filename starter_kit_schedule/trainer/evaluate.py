@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import time
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Literal, get_args
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict
@@ -54,6 +54,10 @@ class CourseResult(BaseModel):
     section_means: dict[str, float]
 
 
+FallPhase = Literal["start_up", "en_route", "after_centre"]  # in the order of an episode
+FALL_PHASES: tuple[str, ...] = get_args(FallPhase)  # fall_phases' keys
+
+
 class Failure(BaseModel):
     """One scored episode that ended in a fall or out of bounds: where it started and when it ended,
     so a competitor can tell a start-up stumble from an arrival wobble without rerunning anything."""
@@ -62,8 +66,8 @@ class Failure(BaseModel):
 
     episode: int  # index in the evaluation's (world-major) episode order
     world: int
-    kind: str  # "fell" or "out_of_bounds"
-    phase: str  # one of FALL_PHASES
+    kind: Literal["fell", "out_of_bounds"]
+    phase: FallPhase
     at_s: float  # episode time when it ended
     spawn_x: float
     spawn_y: float
@@ -176,7 +180,6 @@ def course_summary(ep: EpisodeRecords, dt: float, sections: tuple[int, ...]) -> 
 
 
 START_UP_SECONDS = 2.0  # the turn toward the target and the first strides
-FALL_PHASES = ("start_up", "en_route", "after_centre")  # fall_phases' keys, in the order of an episode
 
 
 def _phase_masks(ep: EpisodeRecords, dt: float, ended: np.ndarray) -> tuple[np.ndarray, ...]:
