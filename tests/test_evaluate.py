@@ -85,6 +85,20 @@ def test_cli_eval_json_and_bad_checkpoint(checkpoint, tmp_path):
     assert res.exit_code == 2 and "unreadable" in res.stderr and len(res.stderr.strip().splitlines()) == 1
 
 
+def test_cli_eval_set_shortens_the_episodes_and_records_it(checkpoint):
+    runner = CliRunner()
+    res = runner.invoke(app, ["eval", "--checkpoint", str(checkpoint), "--episodes", "2", "--json",
+                              "--set", "termination.episode_seconds=0.1"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    assert data["env_overrides"] == {"termination": {"episode_seconds": 0.1}}
+    assert data["env_steps"] <= 2 * 10  # 0.1 s at 100 Hz: at most 10 steps per episode
+    res = runner.invoke(app, ["eval", "--checkpoint", str(checkpoint), "--episodes", "2",
+                              "--set", "termination.episode_secs=0.1"])
+    assert res.exit_code == 2 and "termination.episode_secs" in res.stderr
+    assert res.stdout == ""  # refused before any episode ran
+
+
 def test_cli_train_then_play(tmp_path):
     cfg = tmp_path / "tiny.yaml"
     cfg.write_text("num_envs: 8\nppo: {num_steps_per_env: 8, num_learning_epochs: 1, num_mini_batches: 2, "
@@ -140,6 +154,10 @@ def test_cli_rank_evaluates_a_runs_checkpoints_on_the_same_episodes(checkpoint, 
     assert data["ranked"][0]["fall_rate"] == data["ranked"][1]["fall_rate"]  # same weights, same episodes
     assert data["best"] == data["ranked"][0]["checkpoint"]
     assert all(r["trained_env_steps"] > 0 for r in data["ranked"])
+    res = runner.invoke(app, ["rank", "--run-dir", str(tmp_path / "run"), "--last", "1", "--episodes", "1", "--json",
+                              "--set", "termination.episode_seconds=0.1"])
+    assert res.exit_code == 0, res.output
+    assert json.loads(res.stdout)["ranked"][0]["env_overrides"] == {"termination": {"episode_seconds": 0.1}}
     res = runner.invoke(app, ["rank", "--run-dir", str(tmp_path)])
     assert res.exit_code == 2 and "no model_<iteration>.pt" in res.stderr
     assert len(res.stderr.strip().splitlines()) == 1

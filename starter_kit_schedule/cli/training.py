@@ -150,10 +150,30 @@ def train(
         raise typer.Exit(1)
 
 
+def _env_overrides(sets: list[str] | None, checkpoint: Path, env: str | None) -> dict:
+    """`--set` env overrides, checked against the env the checkpoint runs in before any work starts."""
+    from starter_kit.registry import env_config, merge_overrides
+    from starter_kit_schedule.trainer.checkpoint import load_checkpoint, policy_overrides
+
+    overrides = parse_sets(sets or [])
+    if overrides:
+        meta, _ = load_checkpoint(checkpoint)
+        env_config(env or meta.env_id, **merge_overrides(policy_overrides(meta), overrides))
+    return overrides
+
+
+def _overrides_note(overrides: dict) -> str:
+    """Title suffix for an evaluation run under --set: its numbers are not the official env's."""
+    if not overrides:
+        return ""
+    return " with " + json.dumps(overrides, separators=(",", ":"))
+
+
 def _eval_table(r) -> Table:
     from starter_kit_schedule.trainer.evaluate import FALL_PHASES
 
-    t = Table(title=f"{r.env_id}: {r.episodes} held-out episodes (seed {r.seed}) of {r.checkpoint}")
+    t = Table(title=f"{r.env_id}: {r.episodes} held-out episodes (seed {r.seed}) of {r.checkpoint}"
+              + _overrides_note(r.env_overrides))
     t.add_column("metric")
     t.add_column("value", justify="right")
     pct = lambda v: f"{v:.1%}"  # noqa: E731
@@ -202,17 +222,20 @@ def eval_cmd(
     episodes: int = typer.Option(1000, min=1),
     seed: int = typer.Option(0, min=0, help="held-out evaluation seed"),
     as_json: bool = typer.Option(False, "--json", help="print the evaluation as one JSON object"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help="KEY=VALUE env override for these episodes, dotted "
+                                             "(termination.episode_seconds=2.5 probes the start-up only)"),
 ) -> None:
     """Evaluate a checkpoint on held-out seeds with deterministic actions."""
     from starter_kit_schedule.trainer.evaluate import evaluate
 
+    overrides = _env_overrides(set_, checkpoint, env)
     if as_json:
-        result = evaluate(checkpoint, env, episodes=episodes, seed=seed)
+        result = evaluate(checkpoint, env, episodes=episodes, seed=seed, env_overrides=overrides)
         typer.echo(result.model_dump_json())
         return
     with _progress() as bar:
         task = bar.add_task("eval", total=episodes, rate="episodes", extra="")
-        result = evaluate(checkpoint, env, episodes=episodes, seed=seed,
+        result = evaluate(checkpoint, env, episodes=episodes, seed=seed, env_overrides=overrides,
                           progress=lambda n: bar.update(task, completed=n))
     console.print(_eval_table(result))
     if (failed := _failure_table(result)) is not None:
@@ -242,6 +265,8 @@ def rank(
     episodes: int = typer.Option(200, min=1),
     seed: int = typer.Option(0, min=0, help="held-out evaluation seed, the same for every checkpoint"),
     as_json: bool = typer.Option(False, "--json", help="print the ranking as one JSON object"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help="KEY=VALUE env override for these episodes, dotted "
+                                             "(termination.episode_seconds=2.5 probes the start-up only)"),
 ) -> None:
     """Evaluate a run's checkpoints on the same held-out episodes and rank them (fewest falls, then
     most dogs at the target, then fastest): the training curve is no guide to the best one."""
@@ -250,18 +275,21 @@ def rank(
 
     saved = _saved_iterations(run_dir)
     chosen = pick_checkpoints(list(saved), last, every)
+    overrides = _env_overrides(set_, saved[chosen[0]], env)
     results = []
     with contextlib.nullcontext() if as_json else _progress() as bar:  # --json keeps stdout to the JSON
         task = None if bar is None else bar.add_task("rank", total=len(chosen) * episodes, rate="episodes", extra="")
         for k, it in enumerate(chosen):
             show = None if bar is None else (lambda n, d=k * episodes: bar.update(task, completed=d + n))
-            results.append(evaluate(saved[it], env, episodes=episodes, seed=seed, progress=show))
+            results.append(evaluate(saved[it], env, episodes=episodes, seed=seed, env_overrides=overrides,
+                                    progress=show))
     reach = lambda r: r.course.finish_rate if r.course else r.reach_centre_rate  # noqa: E731  (course: finished)
     ranked = sorted(results, key=lambda r: checkpoint_rank_key(r.fall_rate, reach(r), r.time_to_centre_mean))
     if as_json:
         typer.echo(json.dumps({"best": ranked[0].checkpoint, "ranked": [r.model_dump(mode="json") for r in ranked]}))
         return
-    t = Table(title=f"{run_dir}: {len(results)} checkpoints × {episodes} held-out episodes (seed {seed}), best first")
+    t = Table(title=f"{run_dir}: {len(results)} checkpoints × {episodes} held-out episodes (seed {seed}), best first"
+              + _overrides_note(overrides))
     for col in ("checkpoint", "trained env steps", "reached", "fell", "time to centre", "official mean / worst"):
         t.add_column(col, justify="left" if col == "checkpoint" else "right")
     for r in ranked:

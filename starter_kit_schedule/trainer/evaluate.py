@@ -102,6 +102,7 @@ class EvalResult(BaseModel):
     official: OfficialScore | None
     falls_by_phase: dict[str, int] = {}  # fall_phases(); empty in evaluations stored before it
     failures: list[Failure] = []  # failures(); empty in evaluations stored before it
+    env_overrides: dict = {}  # what the evaluation changed in the env (e.g. shorter episodes); {} = as trained
     course: CourseResult | None = None
     env_steps: int  # of this evaluation
     wall_s: float
@@ -257,5 +258,5 @@ def evaluate(checkpoint: Path, env_id: str | None = None, episodes: int = 1000, 
     return EvalResult(
         checkpoint=str(checkpoint), env_id=env_id, trained_on=meta.env_id, reward_id=meta.reward_id, seed=seed,
         env_steps=int(ep.length.sum()), wall_s=time.monotonic() - start, trained_env_steps=meta.env_steps,
-        course=course, **summarize(ep, env.dt),
+        course=course, env_overrides=env_overrides or {}, **summarize(ep, env.dt),
     )
