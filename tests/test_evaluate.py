@@ -225,3 +225,37 @@ def test_eval_prints_the_first_failures_and_points_to_json_for_the_rest():
     text = console.export_text()
     assert "2 more in --json" in text and "10.00, 1.00, 3.00" in text and "start up" in text
     assert f" {SHOWN_FAILURES - 1} " in text and f" {SHOWN_FAILURES} " not in text
+
+
+def test_average_weights_is_the_mean_and_refuses_mixed_runs(checkpoint, tmp_path):
+    import torch
+
+    from starter_kit_schedule.trainer.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+
+    meta, state = load_checkpoint(checkpoint)
+    folder = tmp_path / "run" / "checkpoints"
+    folder.mkdir(parents=True)
+    for k, shift in ((1, 0.0), (2, 1.0), (3, 2.0)):  # three checkpoints 0, +1, +2 apart in one weight
+        s = {net: dict(state[net]) for net in ("actor_state_dict", "critic_state_dict")}
+        s["actor_state_dict"]["mlp.0.bias"] = state["actor_state_dict"]["mlp.0.bias"] + shift
+        save_checkpoint(folder / f"model_{k:06d}.pt", meta.model_copy(update={"iteration": k}), s)
+    runner = CliRunner()
+    res = runner.invoke(app, ["average", "--run-dir", str(tmp_path / "run"), "--out", str(tmp_path / "avg.pt"),
+                              "--last", "3"])
+    assert res.exit_code == 0, res.output
+    avg_meta, avg = load_checkpoint(tmp_path / "avg.pt")
+    assert torch.allclose(avg["actor_state_dict"]["mlp.0.bias"], state["actor_state_dict"]["mlp.0.bias"] + 1.0)
+    assert torch.allclose(avg["critic_state_dict"]["mlp.0.weight"], state["critic_state_dict"]["mlp.0.weight"])
+    assert avg_meta.iteration == 3 and len(avg_meta.averaged_from) == 3 and "optimizer_state_dict" not in avg
+    assert evaluate(tmp_path / "avg.pt", episodes=2, num_envs=2, env_overrides=SHORT).episodes == 2  # it runs
+    res = runner.invoke(app, ["average", "--run-dir", str(tmp_path / "run"), "--out", str(tmp_path / "avg.pt")])
+    assert res.exit_code == 2 and "exists" in res.stderr  # never overwrites
+    s = {net: dict(state[net]) for net in ("actor_state_dict", "critic_state_dict")}
+    s["actor_state_dict"]["obs_normalizer._mean"] = state["actor_state_dict"]["obs_normalizer._mean"] + 1.0
+    save_checkpoint(folder / "model_000004.pt", meta.model_copy(update={"iteration": 4}), s)
+    res = runner.invoke(app, ["average", "--run-dir", str(tmp_path / "run"), "--out", str(tmp_path / "b.pt")])
+    assert res.exit_code == 2 and "obs_normalizer._mean" in res.stderr and "--freeze-normalizer" in res.stderr
+    assert not (tmp_path / "b.pt").exists()
+    save_checkpoint(folder / "model_000004.pt", meta.model_copy(update={"iteration": 4, "config_hash": "other"}), state)
+    res = runner.invoke(app, ["average", "--run-dir", str(tmp_path / "run"), "--out", str(tmp_path / "b.pt")])
+    assert res.exit_code == 2 and "model_000004.pt" in res.stderr and "one run" in res.stderr

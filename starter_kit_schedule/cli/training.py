@@ -337,3 +337,24 @@ def export_cmd(
         raise UserError(f"{out} exists; refusing to overwrite it")
     path = export_weights(checkpoint, out)
     console.print(f"wrote {path} ({path.stat().st_size / 1024:.0f} KB)")
+
+
+@app.command()
+@user_errors
+def average(
+    run_dir: Path = typer.Option(..., help="training run folder (holds checkpoints/model_*.pt)"),
+    out: Path = typer.Option(..., help="where to write the averaged weights"),
+    last: int = typer.Option(8, min=2, help="how many checkpoints to average, counted back from the newest"),
+    every: int = typer.Option(1, min=1, help="take every n-th saved checkpoint"),
+) -> None:
+    """Average the weights of a run's last checkpoints into one (SWA-style; the run must have kept its
+    observation normaliser fixed, --freeze-normalizer). Evaluate the result like any checkpoint."""
+    from starter_kit_schedule.decisions import pick_checkpoints
+    from starter_kit_schedule.trainer.checkpoint import average_weights
+
+    if out.exists():
+        raise UserError(f"{out} exists; refusing to overwrite it")
+    saved = _saved_iterations(run_dir)
+    chosen = pick_checkpoints(list(saved), last, every)
+    path = average_weights([saved[it] for it in chosen], out)
+    console.print(f"wrote {path}: the mean of {', '.join(saved[it].name for it in chosen)}")

@@ -42,6 +42,7 @@ class CheckpointMeta(BaseModel):
     obs_groups: dict[str, list[str]]
     learning_rate: float
     train_config_json: str
+    averaged_from: tuple[str, ...] = ()  # average_weights(): the checkpoints whose weights were averaged
 
     def train_config(self) -> dict[str, Any]:
         """The resolved training config the checkpoint's run was made with, as plain data."""
@@ -168,3 +169,37 @@ def export_weights(src: Path, dst: Path) -> Path:
     meta, state = load_checkpoint(src)
     keep = {k: state[k] for k in ("actor_state_dict", "critic_state_dict")}
     return save_checkpoint(Path(dst), meta, keep)
+
+
+NORMALIZER_PREFIX = "obs_normalizer."
+
+
+def average_weights(srcs: list[Path], dst: Path) -> Path:
+    """Uniform average of the actor and critic weights of one run's checkpoints (weight averaging,
+    as in SWA): a low-LR fine-tuning run wanders around one optimum and its average can sit nearer
+    the middle than any single checkpoint. Written like export_weights (no optimizer state).
+
+    The checkpoints must share the run's config and the same observation normaliser (train with
+    --freeze-normalizer): averaging networks that read differently normalised inputs means nothing.
+    """
+    if len(srcs) < 2:
+        raise CheckpointError(f"averaging needs at least 2 checkpoints, got {len(srcs)}")
+    loaded = [load_checkpoint(Path(p)) for p in srcs]
+    meta0, state0 = loaded[0]
+    for path, (meta, state) in zip(srcs[1:], loaded[1:]):
+        if meta.config_hash != meta0.config_hash:
+            raise CheckpointError(f"{path}: config {meta.config_hash} differs from {srcs[0]}'s {meta0.config_hash} "
+                                  "(average checkpoints of one run)")
+        for net in ("actor_state_dict", "critic_state_dict"):
+            for key, value in state[net].items():
+                if key.startswith(NORMALIZER_PREFIX) and not torch.equal(value, state0[net][key]):
+                    raise CheckpointError(f"{path}: {net.split('_')[0]} {key} differs from {srcs[0]}'s "
+                                          "(train with --freeze-normalizer to average checkpoints)")
+    out = {}
+    for net in ("actor_state_dict", "critic_state_dict"):
+        out[net] = {key: value if key.startswith(NORMALIZER_PREFIX)
+                    else torch.stack([s[net][key] for _, s in loaded]).mean(dim=0)
+                    for key, value in state0[net].items()}
+    newest = max((m for m, _ in loaded), key=lambda m: m.iteration)
+    meta = newest.model_copy(update={"averaged_from": tuple(str(p) for p in srcs)})
+    return save_checkpoint(Path(dst), meta, out)
