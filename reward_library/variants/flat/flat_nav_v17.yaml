@@ -1,0 +1,94 @@
+name: flat_nav_v17
+based_on: flat_nav_v14
+content_hash: bd170dbee2d08e4f
+status: candidate
+hypothesis: 'The fast walker''s remaining falls are launches: in the face-away probe (every spawn facing
+  away, 3 s) it turns round at 3-4.5 rad/s peak (median 3.1 rad/s at 0.6 s) while sliding sideways at
+  0.5-1.2 m/s and speeding up to 1.5 m/s within 1 s; the fallers tilt past 0.3-0.5 during that sweep.
+  yaw_rate_excess -1 costs 2.25/s at 3 rad/s against ~15/s of tracking pay for every second saved, so
+  it hardly bites; -4 puts the optimum near 2.3-2.5 rad/s (a ~0.3 s slower turn, inside the 8 s target).'
+notes: v14 + yaw_rate_excess -1 -> -4 (max_rate 1.5 unchanged).
+tags:
+- flat
+- navigation
+envs:
+- vbot_navigation_section001
+scale_by_dt: true
+clip_negative: false
+terms:
+  progress:
+    weight: 4.0
+  approach_velocity:
+    weight: 8.0
+    params:
+      max_speed: 1.6
+      gain: 1.0
+      sigma: 0.5
+      align_exponent: 2.0
+      align_min_distance: 1.0
+  heading:
+    weight: 0.3
+    params:
+      sigma: 0.5
+      min_distance: 0.5
+  fine_position:
+    weight: 1.0
+    params:
+      sigma: 0.05
+  stand_still:
+    weight: 4.0
+    params:
+      sigma: 0.1
+  pose_at_target:
+    weight: -0.2
+  centre_bonus:
+    weight: 10.0
+    term: task_event
+    params:
+      event: centre
+  fence_bonus:
+    weight: 2.0
+    term: task_event
+    params:
+      event: inner_fence
+  orientation:
+    weight: -4.0
+  lin_vel_z:
+    weight: -1.0
+  ang_vel_xy:
+    weight: -0.02
+  base_height:
+    weight: -50.0
+    params:
+      target: 0.26
+  torques:
+    weight: -2.0e-05
+  joint_acc:
+    weight: -1.0e-08
+  action_rate:
+    weight: -0.1
+  feet_air_time:
+    weight: 0.5
+    params:
+      target: 0.1
+      max_time: 0.5
+      min_speed: 0.3
+  foot_slip:
+    weight: -0.05
+  leg_collision:
+    weight: -1.0
+  joint_limits:
+    weight: -2.0
+    params:
+      soft_fraction: 0.9
+  alive:
+    weight: 1.0
+  termination:
+    weight: -60.0
+  action_excess:
+    weight: -0.1
+  yaw_rate_excess:
+    weight: -4.0
+    params:
+      max_rate: 1.5
+phases: []
