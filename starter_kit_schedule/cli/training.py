@@ -150,6 +150,10 @@ def train(
         raise typer.Exit(1)
 
 
+ENV_SET_HELP = ("KEY=VALUE env override for these episodes, dotted (termination.episode_seconds=3 with "
+                "task.facing_away_share=1.0 probes the launch that fails)")
+
+
 def _env_overrides(sets: list[str] | None, checkpoint: Path, env: str | None) -> dict:
     """`--set` env overrides, checked against the env the checkpoint runs in before any work starts."""
     from starter_kit.registry import env_config, merge_overrides
@@ -222,8 +226,7 @@ def eval_cmd(
     episodes: int = typer.Option(1000, min=1),
     seed: int = typer.Option(0, min=0, help="held-out evaluation seed"),
     as_json: bool = typer.Option(False, "--json", help="print the evaluation as one JSON object"),
-    set_: Optional[list[str]] = typer.Option(None, "--set", help="KEY=VALUE env override for these episodes, dotted "
-                                             "(termination.episode_seconds=2.5 probes the start-up only)"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help=ENV_SET_HELP),
 ) -> None:
     """Evaluate a checkpoint on held-out seeds with deterministic actions."""
     from starter_kit_schedule.trainer.evaluate import evaluate
@@ -265,8 +268,7 @@ def rank(
     episodes: int = typer.Option(200, min=1),
     seed: int = typer.Option(0, min=0, help="held-out evaluation seed, the same for every checkpoint"),
     as_json: bool = typer.Option(False, "--json", help="print the ranking as one JSON object"),
-    set_: Optional[list[str]] = typer.Option(None, "--set", help="KEY=VALUE env override for these episodes, dotted "
-                                             "(termination.episode_seconds=2.5 probes the start-up only)"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help=ENV_SET_HELP),
 ) -> None:
     """Evaluate a run's checkpoints on the same held-out episodes and rank them (fewest falls, then
     most dogs at the target, then fastest): the training curve is no guide to the best one."""
