@@ -56,20 +56,29 @@ def _sq(v: np.ndarray) -> np.ndarray:
 
 # ------------------------------------------------------------------ tracking
 
-@term("tracking")
-def progress(s: StepState) -> np.ndarray:
-    """Speed toward the target (m/s from the distance gained this step); bounded per episode."""
-    return (s.prev_distance - s.distance) / s.dt
+class AlignParams(Params):
+    align_exponent: float = Field(0.0, ge=0, description="pay × max(cos heading error, 0)^this; 0: ungated")
+    align_min_distance: float = Field(0.0, ge=0, description="m; closer than this the alignment gate is off")
 
 
-class ApproachParams(Params):
+def _alignment(s: StepState, align_exponent: float, align_min_distance: float) -> np.ndarray:
+    """g = max(cos heading error, 0)^exponent, 1 closer than align_min_distance (there the bearing
+    swings as the dog nears the target). Exponent 0 gives 1 everywhere (numpy's 0.0 ** 0 is 1)."""
+    return np.where(s.distance < align_min_distance, 1.0, np.maximum(np.cos(s.heading_error), 0.0) ** align_exponent)
+
+
+@term("tracking", params=AlignParams)
+def progress(s: StepState, align_exponent: float, align_min_distance: float) -> np.ndarray:
+    """Speed toward the target (m/s from the distance gained this step); bounded per episode.
+    With align_exponent > 0 it is paid × g (see _alignment): a fast walker facing away earned it by
+    sliding sideways at 0.5-1.2 m/s through a 3.9 rad/s turn-round, and fell in 0.6% of such launches."""
+    return (s.prev_distance - s.distance) / s.dt * _alignment(s, align_exponent, align_min_distance)
+
+
+class ApproachParams(AlignParams):
     max_speed: float = Field(1.5, gt=0, description="desired speed far from the target, m/s")
     gain: float = Field(1.0, gt=0, description="desired speed per metre of distance near the target")
     sigma: float = Field(0.5, gt=0, description="kernel width, (m/s)²")
-    align_exponent: float = Field(
-        0.0, ge=0, description="desired speed and pay × max(cos heading error, 0)^this; 0: ungated"
-    )
-    align_min_distance: float = Field(0.0, ge=0, description="m; closer than this the alignment gate is off")
     ramp_time: float = Field(
         0.0, ge=0, description="s; the desired speed rises linearly from 0 over the episode's first this-many seconds"
     )
@@ -88,8 +97,7 @@ def approach_velocity(
     target, and a gate that follows it asks for sharp turns on arrival (a gated walker rolled over so).
     ramp_time > 0 asks for a gentle launch: fast walkers that sprinted from standing nose-dived 1.4–1.8 s in."""
     direction = s.target_error / np.maximum(s.distance, 1e-6)[:, None]
-    # exponent 0 gives 1 everywhere (numpy's 0.0 ** 0 is 1): the ungated term, no special case
-    align = np.where(s.distance < align_min_distance, 1.0, np.maximum(np.cos(s.heading_error), 0.0) ** align_exponent)
+    align = _alignment(s, align_exponent, align_min_distance)
     speed_cap = max_speed * np.minimum(1.0, s.episode_step * s.dt / ramp_time) if ramp_time > 0 else max_speed
     desired = direction * (np.minimum(speed_cap, gain * s.distance) * align)[:, None]
     return np.exp(-_sq(s.lin_vel_world[:, :2] - desired) / sigma) * align * ~s.reached

@@ -18,6 +18,17 @@ def test_progress_is_speed_toward_the_target():
     np.testing.assert_allclose(term("progress", s), [1.0, -1.0])
 
 
+def test_progress_can_be_gated_by_alignment():
+    # Three dogs gain 1 m/s on the target: facing it (paid in full), turned 60° (cos² = 0.25), facing
+    # away (sliding toward it while turning round earns nothing); the gate is off within 1 m.
+    s = state(n=3, heading_error=np.array([0.0, np.pi / 3, 2.5]), prev_distance=np.full(3, 5.0),
+              distance=np.full(3, 4.99))
+    np.testing.assert_allclose(term("progress", s, align_exponent=2.0), [1.0, 0.25, 0.0], atol=1e-9)
+    np.testing.assert_allclose(term("progress", s), [1.0, 1.0, 1.0])  # ungated by default
+    near = state(n=1, heading_error=np.array([2.5]), prev_distance=np.array([0.51]), distance=np.array([0.5]))
+    np.testing.assert_allclose(term("progress", near, align_exponent=2.0, align_min_distance=1.0), [1.0])
+
+
 def test_approach_velocity_and_its_gate():
     s = state(lin_vel_world=np.array([[1.5, 0, 0], [0, 0, 0]]))
     v = term("approach_velocity", s, max_speed=1.5, gain=5.0, sigma=0.5)
