@@ -9,8 +9,12 @@ hypothesis: 'The shipped v14 walker falls in 0.6% of launches that start facing 
   slide, and the tilt it brings, out of the launch. Making yaw turns slower by penalty (v17) made them
   less stable; this removes the pay for sliding instead.'
 notes: 'v14 + progress gated by alignment (align_exponent 2, align_min_distance 1.0, as approach_velocity).
-  Untested: needs a leg of hours from the shipped walker, judged by the face-away launch probe (README)
-  and then 1000 held-out episodes on seeds 0 and 3.'
+  First leg, 24 min (configs/flat_walker_kit_actions.yaml --reward flat_nav_v18, spawns [10, 11.5] m,
+  facing_away_share 0.5, 10 s episodes, warm start pretrained/flat_walker_kit_fast.pt, --lr 1e-4 --schedule
+  adaptive (sat at the 1e-5 floor) --freeze-normalizer, seed 57, runs/walker_kit_turnfirst, 542 it / 13.3 M
+  steps): face-away launch (4000 first episodes, eval seed 9) peak sideways speed 0.76 m/s (shipped 0.75),
+  peak yaw rate 3.84 rad/s (3.89), falls 18/4000 (25/4000), training falls 1.5-2.5%: no change yet, within
+  the noise. Needs a leg of hours, judged by the face-away probe, then 1000 held-out eps on seeds 0 and 3.'
 tags:
 - flat
 - navigation
