@@ -139,15 +139,15 @@ def _write_report(store, r: dict, html_out: Optional[Path], png: Optional[Path],
     if videos:
         from starter_kit import make_env
         from starter_kit.render import record_episode
-        from starter_kit_schedule.trainer.checkpoint import policy_overrides
-        from starter_kit_schedule.trainer.evaluate import eval_env_seed
+        from starter_kit_schedule.trainer.evaluate import eval_env_config, eval_env_seed
         from starter_kit_schedule.trainer.trainer import load_policy
 
         for st in r["stages"]:
             if st["champion"]:
                 path = Path(st["champion"]["checkpoint"])
                 meta, policy = load_policy(path)
-                sim = make_env(st["env_id"], num_envs=1, seed=eval_env_seed(0), **policy_overrides(meta))
+                cfg = eval_env_config(meta, st["env_id"])
+                sim = make_env(cfg.env_id, num_envs=1, seed=eval_env_seed(0), config=cfg)
                 out = (png or Path("runs/videos")) / f"{r['campaign']}_{st['name']}.mp4"
                 clips[st["name"]] = Path(record_episode(sim, policy, out, seconds=8.0, fps=25)["path"])
     page = build(store, r["campaign"], png, clips)

@@ -156,13 +156,12 @@ ENV_SET_HELP = ("KEY=VALUE env override for these episodes, dotted (termination.
 
 def _env_overrides(sets: list[str] | None, checkpoint: Path, env: str | None) -> dict:
     """`--set` env overrides, checked against the env the checkpoint runs in before any work starts."""
-    from starter_kit.registry import env_config, merge_overrides
-    from starter_kit_schedule.trainer.checkpoint import load_checkpoint, policy_overrides
+    from starter_kit_schedule.trainer.checkpoint import load_checkpoint
+    from starter_kit_schedule.trainer.evaluate import eval_env_config
 
     overrides = parse_sets(sets or [])
     if overrides:
-        meta, _ = load_checkpoint(checkpoint)
-        env_config(env or meta.env_id, **merge_overrides(policy_overrides(meta), overrides))
+        eval_env_config(load_checkpoint(checkpoint)[0], env, overrides)
     return overrides
 
 
@@ -314,12 +313,13 @@ def play(
     """Render a checkpoint's policy to an MP4 (deterministic actions, robot-following camera)."""
     from starter_kit import make_env
     from starter_kit.render import record_episode
-    from starter_kit_schedule.trainer.checkpoint import check_compatible, policy_overrides
-    from starter_kit_schedule.trainer.evaluate import eval_env_seed
+    from starter_kit_schedule.trainer.checkpoint import check_compatible
+    from starter_kit_schedule.trainer.evaluate import eval_env_config, eval_env_seed
     from starter_kit_schedule.trainer.trainer import load_policy
 
     meta, policy = load_policy(checkpoint)
-    sim = make_env(env or meta.env_id, num_envs=1, seed=eval_env_seed(seed), **policy_overrides(meta))
+    cfg = eval_env_config(meta, env)
+    sim = make_env(cfg.env_id, num_envs=1, seed=eval_env_seed(seed), config=cfg)
     check_compatible(meta, sim.observation_dims(), 12, sim.cfg.env_id, checkpoint)
     summary = record_episode(sim, policy, video, seconds=seconds)
     console.print(f"wrote {summary['path']} ({summary['frames']} frames); events: {summary['events']}; "

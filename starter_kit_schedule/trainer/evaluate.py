@@ -13,10 +13,11 @@ from pydantic import BaseModel, ConfigDict
 from reward_library.config import CompositeReward
 from reward_library.library import load_variant
 from starter_kit import make_env
-from starter_kit.registry import merge_overrides
+from starter_kit.config import EnvConfig
+from starter_kit.registry import env_config, merge_overrides
 from starter_kit.core import EpisodeRecords
 from starter_kit.scoring import runs_from_episodes, score_rounds
-from starter_kit_schedule.trainer.checkpoint import check_compatible, policy_overrides
+from starter_kit_schedule.trainer.checkpoint import CheckpointMeta, check_compatible, policy_overrides
 from starter_kit_schedule.trainer.config import MAX_TRAIN_SEED
 from starter_kit_schedule.trainer.trainer import load_policy
 
@@ -239,6 +240,13 @@ def summarize(ep: EpisodeRecords, dt: float) -> dict:
     )
 
 
+def eval_env_config(meta: CheckpointMeta, env_id: str | None = None, env_overrides: dict | None = None) -> EnvConfig:
+    """The env a checkpoint is evaluated in: env_id (default: the one it was trained on), the
+    overrides its policy needs, then the evaluation's own (e.g. shorter episodes). Raises
+    EnvConfigError on a bad override key or value, before anything is built."""
+    return env_config(env_id or meta.env_id, **merge_overrides(policy_overrides(meta), env_overrides or {}))
+
+
 def evaluate(checkpoint: Path, env_id: str | None = None, episodes: int = 1000, seed: int = 0,
              num_envs: int = 250, env_overrides: dict | None = None,
              progress: Callable[[int], None] | None = None) -> EvalResult:
@@ -246,11 +254,11 @@ def evaluate(checkpoint: Path, env_id: str | None = None, episodes: int = 1000, 
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
     meta, policy = load_policy(Path(checkpoint))
-    env_id = env_id or meta.env_id
+    cfg = eval_env_config(meta, env_id, env_overrides)
+    env_id = cfg.env_id
     reward_name = meta.reward_id.split("@")[0]
-    overrides = merge_overrides(policy_overrides(meta), env_overrides or {})
     env = make_env(env_id, num_envs=min(num_envs, episodes), seed=eval_env_seed(seed),
-                   reward_fn=CompositeReward(load_variant(reward_name)), **overrides)
+                   reward_fn=CompositeReward(load_variant(reward_name)), config=cfg)
     check_compatible(meta, env.observation_dims(), 12, env_id, checkpoint)
     start = time.monotonic()
     ep = collect_episodes(env, policy, episodes, progress)
