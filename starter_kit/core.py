@@ -48,6 +48,9 @@ class EpisodeRecords:
     final_distance: np.ndarray
     min_distance: np.ndarray
     spawn: np.ndarray  # (K, 3) x, y, yaw
+    # (K,) bearing to the first target − yaw at spawn, wrapped: + = target to the left. Which way
+    # the dog had to turn; a policy that falls on one side only is lopsided, not unlucky.
+    spawn_heading_error: np.ndarray
 
     def __len__(self) -> int:
         return len(self.env_ids)
@@ -149,6 +152,7 @@ class VBotEnv:
         self.term_sums: dict[str, np.ndarray] = {}
         self.event_steps = {name: np.full(n, -1, np.int64) for name in self.task.event_names}
         self.spawn_pose = z(3)
+        self.spawn_heading_error = z()
         self.warnings_seen = np.zeros(n, np.int64)
         self.diverged_total = 0
         self.obs = {name: np.zeros((n, dim), np.float32) for name, dim in self.observation_dims().items()}
@@ -220,6 +224,7 @@ class VBotEnv:
         kin = self._kinematics(ids)
         self.prev_distance[ids] = kin["distance"]
         self.min_distance[ids] = kin["distance"]
+        self.spawn_heading_error[ids] = kin["heading_error"]
         self._write_obs(ids, kin, np.zeros(len(ids), bool))
 
     def _randomize(self, ids: np.ndarray) -> None:
@@ -415,7 +420,7 @@ class VBotEnv:
             fell=state.fell[ids], out_of_bounds=state.out_of_bounds[ids],
             timed_out=state.timed_out[ids] & ~state.terminated[ids], diverged=state.diverged[ids],
             final_distance=state.distance[ids], min_distance=self.min_distance[ids].copy(),
-            spawn=self.spawn_pose[ids].copy(),
+            spawn=self.spawn_pose[ids].copy(), spawn_heading_error=self.spawn_heading_error[ids].copy(),
         )
 
     def _write_obs(self, ids, kin: dict[str, np.ndarray], stop_ready: np.ndarray) -> None:

@@ -9,7 +9,8 @@ from typer.testing import CliRunner
 from starter_kit import make_env
 from starter_kit_schedule.cli import app
 from starter_kit.core import EpisodeRecords
-from starter_kit_schedule.trainer.evaluate import EVAL_SEED_BASE, collect_episodes, evaluate, failures, fall_phases
+from starter_kit_schedule.trainer.evaluate import (EVAL_SEED_BASE, collect_episodes, evaluate, failures, fall_phases,
+                                                   fall_turn_sides)
 from starter_kit_schedule.trainer.trainer import train
 
 from test_trainer import tiny
@@ -37,8 +38,11 @@ def test_falls_are_told_apart_by_phase():
         env_ids=np.arange(n), length=np.array([150, 400, 700, 4000, 100]), returns=np.zeros(n), term_sums={},
         event_steps={"centre": np.array([-1, -1, 600, 500, -1])}, fell=b(1, 1, 1, 0, 1),
         out_of_bounds=b(0, 0, 0, 0, 0), timed_out=b(0, 0, 0, 1, 0), diverged=b(0, 0, 0, 0, 1),
-        final_distance=np.zeros(n), min_distance=np.zeros(n), spawn=np.zeros((n, 3)))
+        final_distance=np.zeros(n), min_distance=np.zeros(n), spawn=np.zeros((n, 3)),
+        spawn_heading_error=np.array([2.9, -3.0, 3.1, 1.0, 2.0]))
     assert fall_phases(ep, dt=0.01) == {"start_up": 1, "en_route": 1, "after_centre": 1}
+    # the diverged world 4 is not scored; the timed-out world 3 did not fall
+    assert fall_turn_sides(ep) == {"left": 2, "right": 1}
 
 
 def test_failures_list_each_scored_fall_and_exit_with_its_spawn():
@@ -49,12 +53,29 @@ def test_failures_list_each_scored_fall_and_exit_with_its_spawn():
         event_steps={"centre": np.array([-1, -1, 600, -1])}, fell=b(1, 0, 0, 1),
         out_of_bounds=b(0, 1, 0, 0), timed_out=b(0, 0, 1, 0), diverged=b(0, 0, 0, 1),
         final_distance=np.array([9.0, 12.5, 0.1, 5.0]), min_distance=np.array([8.5, 4.0, 0.05, 5.0]),
-        spawn=np.array([[10.0, 1.0, 3.0], [-2.0, 11.0, -1.5], [0.0, 0.0, 0.0], [1.0, 1.0, 1.0]]))
+        spawn=np.array([[10.0, 1.0, 3.0], [-2.0, 11.0, -1.5], [0.0, 0.0, 0.0], [1.0, 1.0, 1.0]]),
+        spawn_heading_error=np.array([-2.5, 0.5, 0.0, 1.0]))
     got = failures(ep, dt=0.01)
     assert [(f.episode, f.world, f.kind, f.phase) for f in got] == [(0, 3, "fell", "start_up"),
                                                                      (1, 3, "out_of_bounds", "en_route")]
     assert got[0].at_s == pytest.approx(1.5) and (got[0].spawn_x, got[0].spawn_y, got[0].spawn_yaw) == (10.0, 1.0, 3.0)
     assert got[1].min_distance == 4.0 and got[1].final_distance == 12.5
+    assert (got[0].spawn_heading_error, got[1].spawn_heading_error) == (-2.5, 0.5)
+
+
+def test_episodes_keep_the_heading_error_the_dog_spawned_with():
+    """Recorded at reset (the observation's index 50 × π) and carried through collection unchanged."""
+    env = make_env("vbot_navigation_section001", num_envs=3, seed=4, termination={"episode_seconds": 0.05})
+    seen = []
+
+    def policy(obs):
+        seen.append(obs["policy"][:, 50] * np.pi)
+        return np.zeros((3, 12))
+
+    ep = collect_episodes(env, policy, episodes=3)
+    at_spawn = seen[0]
+    assert ep.spawn_heading_error[np.argsort(ep.env_ids)] == pytest.approx(at_spawn, abs=1e-5)
+    assert np.abs(at_spawn).max() > 0.1  # random yaws, not a field left at zero
 
 
 def test_evaluate_metrics_and_official_score(checkpoint):

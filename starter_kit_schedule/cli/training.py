@@ -185,6 +185,8 @@ def _eval_table(r) -> Table:
             ("fell", pct(r.fall_rate)),
             ("  dogs: start-up / en route / after centre",
              " / ".join(str(r.falls_by_phase.get(k, 0)) for k in FALL_PHASES)),
+            ("  dogs: target to their left / right at spawn",
+             " / ".join(str(r.falls_by_turn_side.get(k, 0)) for k in ("left", "right"))),
             ("out of bounds", pct(r.out_of_bounds_rate)),
             ("time to centre: mean", sec(r.time_to_centre_mean)), ("  median", sec(r.time_to_centre_p50)),
             ("  90th percentile", sec(r.time_to_centre_p90)), ("  max", sec(r.time_to_centre_max)),
@@ -208,11 +210,12 @@ def _failure_table(r) -> Table | None:
     more = len(r.failures) - SHOWN_FAILURES
     t = Table(title="falls and out-of-bounds episodes" + (f" (first {SHOWN_FAILURES}; {more} more in --json)"
                                                          if more > 0 else ""))
-    for col in ("episode", "world", "ended", "phase", "at", "spawn x, y, yaw", "closest", "final"):
+    for col in ("episode", "world", "ended", "phase", "at", "spawn x, y, yaw", "target at", "closest", "final"):
         t.add_column(col, justify="right")
     for f in r.failures[:SHOWN_FAILURES]:
         t.add_row(str(f.episode), str(f.world), f.kind, f.phase.replace("_", " "), f"{f.at_s:.2f} s",
-                  f"{f.spawn_x:.2f}, {f.spawn_y:.2f}, {f.spawn_yaw:.2f}", f"{f.min_distance:.2f} m",
+                  f"{f.spawn_x:.2f}, {f.spawn_y:.2f}, {f.spawn_yaw:.2f}", f"{f.spawn_heading_error:+.2f} rad",
+                  f"{f.min_distance:.2f} m",
                   f"{f.final_distance:.2f} m")
     return t
 

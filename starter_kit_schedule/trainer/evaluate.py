@@ -3,6 +3,7 @@ captured before auto-reset, and the official score."""
 
 from __future__ import annotations
 
+import dataclasses
 import time
 from pathlib import Path
 from typing import Callable, Literal, get_args
@@ -73,6 +74,7 @@ class Failure(BaseModel):
     spawn_x: float
     spawn_y: float
     spawn_yaw: float
+    spawn_heading_error: float = 0.0  # bearing to the target − yaw at spawn (+ = target to the left); 0 before it was kept
     min_distance: float
     final_distance: float
 
@@ -103,6 +105,7 @@ class EvalResult(BaseModel):
     official: OfficialScore | None
     falls_by_phase: dict[str, int] = {}  # fall_phases(); empty in evaluations stored before it
     failures: list[Failure] = []  # failures(); empty in evaluations stored before it
+    falls_by_turn_side: dict[str, int] = {}  # fall_turn_sides(); empty in evaluations stored before it
     env_overrides: dict = {}  # what the evaluation changed in the env (e.g. shorter episodes); {} = as trained
     course: CourseResult | None = None
     env_steps: int  # of this evaluation
@@ -111,16 +114,7 @@ class EvalResult(BaseModel):
 
 
 def _merge(records: list[EpisodeRecords]) -> EpisodeRecords:
-    cat = lambda f: np.concatenate([getattr(r, f) for r in records])  # noqa: E731
-    keys_t = records[0].term_sums.keys()
-    keys_e = records[0].event_steps.keys()
-    return EpisodeRecords(
-        env_ids=cat("env_ids"), length=cat("length"), returns=cat("returns"),
-        term_sums={k: np.concatenate([r.term_sums[k] for r in records]) for k in keys_t},
-        event_steps={k: np.concatenate([r.event_steps[k] for r in records]) for k in keys_e},
-        fell=cat("fell"), out_of_bounds=cat("out_of_bounds"), timed_out=cat("timed_out"), diverged=cat("diverged"),
-        final_distance=cat("final_distance"), min_distance=cat("min_distance"), spawn=cat("spawn"),
-    )
+    return _map_fields(lambda parts: np.concatenate(parts), *records)
 
 
 def collect_episodes(env, policy: Callable, episodes: int, progress: Callable[[int], None] | None = None) -> EpisodeRecords:
@@ -152,15 +146,20 @@ def collect_episodes(env, policy: Callable, episodes: int, progress: Callable[[i
 
 
 def _select(ep: EpisodeRecords, idx: np.ndarray) -> EpisodeRecords:
-    pick = lambda a: a[idx]  # noqa: E731
-    return EpisodeRecords(
-        env_ids=pick(ep.env_ids), length=pick(ep.length), returns=pick(ep.returns),
-        term_sums={k: pick(v) for k, v in ep.term_sums.items()},
-        event_steps={k: pick(v) for k, v in ep.event_steps.items()},
-        fell=pick(ep.fell), out_of_bounds=pick(ep.out_of_bounds), timed_out=pick(ep.timed_out),
-        diverged=pick(ep.diverged), final_distance=pick(ep.final_distance), min_distance=pick(ep.min_distance),
-        spawn=pick(ep.spawn),
-    )
+    return _map_fields(lambda parts: parts[0][idx], ep)
+
+
+def _map_fields(fn: Callable[[list[np.ndarray]], np.ndarray], *records: EpisodeRecords) -> EpisodeRecords:
+    """A new EpisodeRecords with fn applied to every per-episode array (the dict fields per key), so a
+    field added to EpisodeRecords is carried through selection and merging without touching them."""
+    out = {}
+    for f in dataclasses.fields(EpisodeRecords):
+        first = getattr(records[0], f.name)
+        if isinstance(first, dict):
+            out[f.name] = {k: fn([getattr(r, f.name)[k] for r in records]) for k in first}
+        else:
+            out[f.name] = fn([getattr(r, f.name) for r in records])
+    return EpisodeRecords(**out)
 
 
 def course_summary(ep: EpisodeRecords, dt: float, sections: tuple[int, ...]) -> CourseResult | None:
@@ -198,6 +197,14 @@ def fall_phases(ep: EpisodeRecords, dt: float) -> dict[str, int]:
     return {phase: int(mask.sum()) for phase, mask in zip(FALL_PHASES, _phase_masks(ep, dt, ep.fell))}
 
 
+def fall_turn_sides(ep: EpisodeRecords) -> dict[str, int]:
+    """Scored falls by where the target lay at spawn: "left" (heading error > 0) or "right". The two
+    sides are mirror images of one task, so a lopsided count is the policy's, not the draw's."""
+    fell = ep.fell & ~ep.diverged
+    return {"left": int((fell & (ep.spawn_heading_error > 0)).sum()),
+            "right": int((fell & (ep.spawn_heading_error <= 0)).sum())}
+
+
 def failures(ep: EpisodeRecords, dt: float) -> list[Failure]:
     """Every scored fall or out-of-bounds episode, in episode order."""
     masks = _phase_masks(ep, dt, ep.fell | ep.out_of_bounds)
@@ -207,6 +214,7 @@ def failures(ep: EpisodeRecords, dt: float) -> list[Failure]:
         x, y, yaw = (float(v) for v in ep.spawn[k])
         out.append(Failure(episode=int(k), world=int(ep.env_ids[k]), kind="fell" if ep.fell[k] else "out_of_bounds",
                            phase=phase, at_s=float(ep.length[k] * dt), spawn_x=x, spawn_y=y, spawn_yaw=yaw,
+                           spawn_heading_error=float(ep.spawn_heading_error[k]),
                            min_distance=float(ep.min_distance[k]), final_distance=float(ep.final_distance[k])))
     return out
 
@@ -236,7 +244,8 @@ def summarize(ep: EpisodeRecords, dt: float) -> dict:
         fall_rate=rate(ep.fell), out_of_bounds_rate=rate(ep.out_of_bounds), time_out_rate=rate(ep.timed_out),
         mean_return=float(ep.returns[ok].mean()) if n else 0.0,
         term_sums={k: float(v[ok].mean()) if n else 0.0 for k, v in ep.term_sums.items()},
-        official=official, falls_by_phase=fall_phases(ep, dt), failures=failures(ep, dt), **times,
+        official=official, falls_by_phase=fall_phases(ep, dt),
+        falls_by_turn_side=fall_turn_sides(ep), failures=failures(ep, dt), **times,
     )
 
 
