@@ -9,9 +9,11 @@ The stage-1 disc is mirror-symmetric about that plane; elsewhere the height scan
 
 from __future__ import annotations
 
+from typing import Callable
+
 import numpy as np
 
-from starter_kit.config import ObservationConfig
+from starter_kit.config import EnvConfigError, ObservationConfig
 from starter_kit.observation import POLICY_DIM
 
 Map = tuple[np.ndarray, np.ndarray]
@@ -60,7 +62,7 @@ def height_scan_map(cfg: ObservationConfig) -> Map:
     """The heading-frame grid (x-major), its y rows reversed; needs a grid symmetric in y."""
     ys = np.asarray(cfg.height_scan_y)
     if not np.allclose(ys, -ys[::-1]):
-        raise ValueError(f"observation.height_scan_y {tuple(ys)}: a mirrored scan needs a grid symmetric about y = 0")
+        raise EnvConfigError(f"observation.height_scan_y {tuple(ys)}: a mirrored scan needs a grid symmetric about y = 0")
     perm = np.arange(len(cfg.height_scan_x) * len(ys)).reshape(-1, len(ys))[:, ::-1].ravel()
     return perm, np.ones(perm.size)
 
@@ -76,7 +78,7 @@ def observation_maps(dims: dict[str, int], cfg: ObservationConfig) -> dict[str, 
               "balls": lambda: balls_map(dims["balls"] // 6)}
     unknown = sorted(set(dims) - set(makers))
     if unknown:
-        raise ValueError(f"no mirror for observation groups {unknown}; known: {sorted(makers)}")
+        raise EnvConfigError(f"no mirror for observation groups {unknown}; known: {sorted(makers)}")
     maps = {group: makers[group]() for group in dims}
     for group, (perm, _) in maps.items():  # e.g. a layout constant changed without its map
         assert len(perm) == dims[group], f"{group}: mirror has {len(perm)} entries, group has {dims[group]}"
@@ -87,3 +89,16 @@ def mirror(x: np.ndarray, m: Map) -> np.ndarray:
     """Apply a map along the last axis."""
     perm, sign = m
     return x[..., perm] * sign
+
+
+def mirrored_policy(policy: Callable[[dict[str, np.ndarray]], np.ndarray],
+                    obs_maps: dict[str, Map]) -> Callable[[dict[str, np.ndarray]], np.ndarray]:
+    """The policy played in the mirror: it sees each state's mirror image and its action is mirrored
+    back. A symmetric policy is unchanged by this; a lopsided one swaps its good and bad sides, which
+    tells a one-sided weakness of the policy from an asymmetry of the physics."""
+    act = action_map()
+
+    def play(obs: dict[str, np.ndarray]) -> np.ndarray:
+        return mirror(policy({k: mirror(v, obs_maps[k]) for k, v in obs.items()}), act)
+
+    return play

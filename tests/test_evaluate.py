@@ -114,6 +114,11 @@ def test_cli_eval_set_shortens_the_episodes_and_records_it(checkpoint):
     data = json.loads(res.stdout)
     assert data["env_overrides"] == {"termination": {"episode_seconds": 0.1}}
     assert data["env_steps"] <= 2 * 10  # 0.1 s at 100 Hz: at most 10 steps per episode
+    assert data["mirrored"] is False
+    res = runner.invoke(app, ["eval", "--checkpoint", str(checkpoint), "--episodes", "2", "--json", "--mirror",
+                              "--set", "termination.episode_seconds=0.1"])
+    assert res.exit_code == 0, res.output
+    assert json.loads(res.stdout)["mirrored"] is True
     res = runner.invoke(app, ["eval", "--checkpoint", str(checkpoint), "--episodes", "2",
                               "--set", "termination.episode_secs=0.1"])
     assert res.exit_code == 2 and "termination.episode_secs" in res.stderr

@@ -70,3 +70,19 @@ def test_mirrored_world_evolves_as_the_mirror_of_the_original():
         for group, m in maps.items():
             np.testing.assert_allclose(r.obs[group][1], symmetry.mirror(r.obs[group][0], m), atol=1e-6, err_msg=group)
     assert np.abs(r.obs["policy"][0, 9:21]).max() > 0.05  # it moved: the check compared real motion
+
+
+def test_a_policy_played_in_the_mirror_drives_the_mirror_world_as_the_policy_drives_the_original():
+    env = make_env(FLAT, num_envs=2, seed=5, observation={"height_scan": True})
+    env.reset()
+    mirror_world(env, 0, 1)
+    w = np.random.default_rng(2).normal(0, 0.3, (54, 12))
+    policy = lambda o: np.tanh(o["policy"] @ w)  # noqa: E731  (lopsided: a random linear map)
+    played = symmetry.mirrored_policy(policy, env.mirror_maps())
+    obs = env.step(np.zeros((2, 12))).obs  # observations of the mirrored pair (reset's predate it)
+    np.testing.assert_allclose(symmetry.mirrored_policy(played, env.mirror_maps())(obs), policy(obs), atol=1e-12)
+    for _ in range(40):
+        r = env.step(np.stack([policy(obs)[0], played(obs)[1]]))
+        obs = r.obs
+        np.testing.assert_allclose(obs["policy"][1], symmetry.mirror(obs["policy"][0], symmetry.policy_map()), atol=1e-5)
+    assert np.abs(obs["policy"][0, 9:21]).max() > 0.05

@@ -176,7 +176,7 @@ def _eval_table(r) -> Table:
     from starter_kit_schedule.trainer.evaluate import FALL_PHASES
 
     t = Table(title=f"{r.env_id}: {r.episodes} held-out episodes (seed {r.seed}) of {r.checkpoint}"
-              + _overrides_note(r.env_overrides))
+              + _overrides_note(r.env_overrides) + (", played in the mirror" if r.mirrored else ""))
     t.add_column("metric")
     t.add_column("value", justify="right")
     pct = lambda v: f"{v:.1%}"  # noqa: E731
@@ -229,18 +229,20 @@ def eval_cmd(
     seed: int = typer.Option(0, min=0, help="held-out evaluation seed"),
     as_json: bool = typer.Option(False, "--json", help="print the evaluation as one JSON object"),
     set_: Optional[list[str]] = typer.Option(None, "--set", help=ENV_SET_HELP),
+    mirror: bool = typer.Option(False, "--mirror", help="play the policy in the left-right mirror: a lopsided "
+                                "policy's falls change side with it, an asymmetry of the physics' do not"),
 ) -> None:
     """Evaluate a checkpoint on held-out seeds with deterministic actions."""
     from starter_kit_schedule.trainer.evaluate import evaluate
 
     overrides = _env_overrides(set_, checkpoint, env)
     if as_json:
-        result = evaluate(checkpoint, env, episodes=episodes, seed=seed, env_overrides=overrides)
+        result = evaluate(checkpoint, env, episodes=episodes, seed=seed, env_overrides=overrides, mirror=mirror)
         typer.echo(result.model_dump_json())
         return
     with _progress() as bar:
         task = bar.add_task("eval", total=episodes, rate="episodes", extra="")
-        result = evaluate(checkpoint, env, episodes=episodes, seed=seed, env_overrides=overrides,
+        result = evaluate(checkpoint, env, episodes=episodes, seed=seed, env_overrides=overrides, mirror=mirror,
                           progress=lambda n: bar.update(task, completed=n))
     console.print(_eval_table(result))
     if (failed := _failure_table(result)) is not None:

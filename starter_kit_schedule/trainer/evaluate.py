@@ -16,6 +16,7 @@ from reward_library.library import load_variant
 from starter_kit import make_env
 from starter_kit.config import EnvConfig
 from starter_kit.registry import env_config, merge_overrides
+from starter_kit.symmetry import mirrored_policy
 from starter_kit.core import EpisodeRecords
 from starter_kit.scoring import runs_from_episodes, score_rounds
 from starter_kit_schedule.trainer.checkpoint import CheckpointMeta, check_compatible, policy_overrides
@@ -107,6 +108,7 @@ class EvalResult(BaseModel):
     failures: list[Failure] = []  # failures(); empty in evaluations stored before it
     falls_by_turn_side: dict[str, int] = {}  # fall_turn_sides(); empty in evaluations stored before it
     env_overrides: dict = {}  # what the evaluation changed in the env (e.g. shorter episodes); {} = as trained
+    mirrored: bool = False  # the policy was played in the left-right mirror (symmetry.mirrored_policy)
     course: CourseResult | None = None
     env_steps: int  # of this evaluation
     wall_s: float
@@ -258,8 +260,9 @@ def eval_env_config(meta: CheckpointMeta, env_id: str | None = None, env_overrid
 
 def evaluate(checkpoint: Path, env_id: str | None = None, episodes: int = 1000, seed: int = 0,
              num_envs: int = 250, env_overrides: dict | None = None,
-             progress: Callable[[int], None] | None = None) -> EvalResult:
-    """Evaluate a checkpoint on held-out seeds (env seed = EVAL_SEED_BASE + seed)."""
+             progress: Callable[[int], None] | None = None, mirror: bool = False) -> EvalResult:
+    """Evaluate a checkpoint on held-out seeds (env seed = EVAL_SEED_BASE + seed); mirror=True plays
+    the policy in the left-right mirror (same episodes, each seen as its mirror image)."""
     if episodes < 1:
         raise ValueError(f"episodes must be >= 1, got {episodes}")
     meta, policy = load_policy(Path(checkpoint))
@@ -269,11 +272,13 @@ def evaluate(checkpoint: Path, env_id: str | None = None, episodes: int = 1000, 
     env = make_env(env_id, num_envs=min(num_envs, episodes), seed=eval_env_seed(seed),
                    reward_fn=CompositeReward(load_variant(reward_name)), config=cfg)
     check_compatible(meta, env.observation_dims(), 12, env_id, checkpoint)
+    if mirror:
+        policy = mirrored_policy(policy, env.mirror_maps())
     start = time.monotonic()
     ep = collect_episodes(env, policy, episodes, progress)
     course = course_summary(ep, env.dt, env.cfg.task.sections) if env.cfg.task.kind == "route" else None
     return EvalResult(
         checkpoint=str(checkpoint), env_id=env_id, trained_on=meta.env_id, reward_id=meta.reward_id, seed=seed,
         env_steps=int(ep.length.sum()), wall_s=time.monotonic() - start, trained_env_steps=meta.env_steps,
-        course=course, env_overrides=env_overrides or {}, **summarize(ep, env.dt),
+        course=course, env_overrides=env_overrides or {}, mirrored=mirror, **summarize(ep, env.dt),
     )
