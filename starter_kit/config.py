@@ -11,6 +11,7 @@ import hashlib
 import json
 from typing import Annotated, Literal, Union
 
+import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from starter_kit.terrain.course_geometry import CourseGeometry
@@ -136,8 +137,13 @@ class CentreTask(Frozen):
     facing_away_share: float = Field(
         0.0, ge=0, le=1,
         description="training curriculum: share of spawns facing away from the target (heading error"
-        " beyond 120°) on top of the uniform draw; 0 = the official uniform yaw",
+        " beyond facing_away_min_error) on top of the uniform draw; 0 = the official uniform yaw",
     )
+    facing_away_min_error: float = Field(
+        2 * np.pi / 3, ge=0, lt=np.pi,
+        description="those spawns' |heading error to the target| lies in [this, π] rad (default 120°)")
+    facing_away_side: Literal["both", "left", "right"] = Field(
+        "both", description="those spawns' target lies to the dog's left (heading error > 0), right, or either")
 
     @model_validator(mode="after")
     def _ring_is_ordered(self) -> "CentreTask":

@@ -63,9 +63,16 @@ class CentreTask:
         yaw = rng.uniform(-np.pi, np.pi) if self.cfg.random_yaw else bearing + np.pi
         # drawn only when asked for, so the official spawn sequence of a seed stays as it was
         if self.cfg.facing_away_share > 0 and rng.uniform() < self.cfg.facing_away_share:
-            yaw = float(wrap_angle(bearing + rng.uniform(-np.pi / 3, np.pi / 3)))  # the target lies at bearing + π
+            yaw = float(wrap_angle(bearing + self._facing_away_offset(rng)))
         tx, ty = self.cfg.target
         return tx + r * np.cos(bearing), ty + r * np.sin(bearing), yaw
+
+    def _facing_away_offset(self, rng: np.random.Generator) -> float:
+        """Yaw − bearing of a facing-away spawn: the target lies at bearing + π, so the heading error is
+        π − offset (> 0, target to the left, for offset > 0). One draw, as before the side was selectable."""
+        spread = np.pi - self.cfg.facing_away_min_error
+        lo, hi = {"both": (-spread, spread), "left": (0.0, spread), "right": (-spread, 0.0)}[self.cfg.facing_away_side]
+        return rng.uniform(lo, hi)
 
     def reset(self, ids: np.ndarray) -> None:
         self.flags.reset(ids)

@@ -242,3 +242,17 @@ def test_domain_randomisation_hooks():
     assert np.abs(env.qvel[:, :2]).max() > 0.1
     default = make_env(FLAT, num_envs=2)
     assert default.batch.expanded("body_mass") is None and default._push_every is None
+
+
+def test_facing_away_spawns_can_be_narrowed_to_one_side_and_the_hardest_angles():
+    both = make_env(FLAT, num_envs=400, seed=6, task={"facing_away_share": 1.0})
+    left = make_env(FLAT, num_envs=400, seed=6, task={"facing_away_share": 1.0, "facing_away_side": "left",
+                                                      "facing_away_min_error": 2.8})
+    right = make_env(FLAT, num_envs=400, seed=6, task={"facing_away_share": 1.0, "facing_away_side": "right"})
+    assert np.abs(both.spawn_heading_error).min() >= 2 * np.pi / 3 - 1e-9
+    assert 0.4 < np.mean(both.spawn_heading_error > 0) < 0.6
+    assert left.spawn_heading_error.min() >= 2.8 - 1e-9 and left.spawn_heading_error.max() <= np.pi
+    assert right.spawn_heading_error.max() <= -2 * np.pi / 3 + 1e-9
+    np.testing.assert_array_equal(both.spawn_pose[:, :2], left.spawn_pose[:, :2])  # same draws, only the yaw moved
+    with pytest.raises(EnvConfigError, match="facing_away_side"):
+        make_env(FLAT, num_envs=1, seed=0, task={"facing_away_share": 1.0, "facing_away_side": "up"})
