@@ -1,0 +1,95 @@
+name: flat_nav_v19
+based_on: flat_nav_v14
+content_hash: 0080f03e3578b8cf
+status: candidate
+hypothesis: 'v14''s optimum accepts the launch falls: at gamma 0.99 and 100 Hz the horizon is ~1 s, so
+  a fall 0.3-1 s after an aggressive turn costs 60 x 0.99^(30..100) = 22-44, times the 2.5% fall chance
+  of a near-pi left launch ~0.5-1 per launch, about what a 0.1 s quicker turn earns in approach_velocity
+  (8/s). Every v14 fine-tuning leg that sampled those launches more left the falls as they were or worse
+  (walker_kit_leftlaunch: 37 vs 25 of 4000). Five times the fall penalty makes a fall cost more than any
+  turn''s gain.'
+notes: v14 + termination -60 -> -300 (nothing else).
+tags:
+- flat
+- navigation
+envs:
+- vbot_navigation_section001
+scale_by_dt: true
+clip_negative: false
+terms:
+  progress:
+    weight: 4.0
+  approach_velocity:
+    weight: 8.0
+    params:
+      max_speed: 1.6
+      gain: 1.0
+      sigma: 0.5
+      align_exponent: 2.0
+      align_min_distance: 1.0
+  heading:
+    weight: 0.3
+    params:
+      sigma: 0.5
+      min_distance: 0.5
+  fine_position:
+    weight: 1.0
+    params:
+      sigma: 0.05
+  stand_still:
+    weight: 4.0
+    params:
+      sigma: 0.1
+  pose_at_target:
+    weight: -0.2
+  centre_bonus:
+    weight: 10.0
+    term: task_event
+    params:
+      event: centre
+  fence_bonus:
+    weight: 2.0
+    term: task_event
+    params:
+      event: inner_fence
+  orientation:
+    weight: -4.0
+  lin_vel_z:
+    weight: -1.0
+  ang_vel_xy:
+    weight: -0.02
+  base_height:
+    weight: -50.0
+    params:
+      target: 0.26
+  torques:
+    weight: -2.0e-05
+  joint_acc:
+    weight: -1.0e-08
+  action_rate:
+    weight: -0.1
+  feet_air_time:
+    weight: 0.5
+    params:
+      target: 0.1
+      max_time: 0.5
+      min_speed: 0.3
+  foot_slip:
+    weight: -0.05
+  leg_collision:
+    weight: -1.0
+  joint_limits:
+    weight: -2.0
+    params:
+      soft_fraction: 0.9
+  alive:
+    weight: 1.0
+  termination:
+    weight: -300.0
+  action_excess:
+    weight: -0.1
+  yaw_rate_excess:
+    weight: -1.0
+    params:
+      max_rate: 1.5
+phases: []
