@@ -8,7 +8,11 @@ hypothesis: 'v14''s optimum accepts the launch falls: at gamma 0.99 and 100 Hz t
   (8/s). Every v14 fine-tuning leg that sampled those launches more left the falls as they were or worse
   (walker_kit_leftlaunch: 37 vs 25 of 4000). Five times the fall penalty makes a fall cost more than any
   turn''s gain.'
-notes: v14 + termination -60 -> -300 (nothing else).
+notes: 'v14 + termination -60 -> -300 (nothing else). Leg (runs/walker_kit_fallcost, warm start from the shipped
+  walker, official ring, 10 s episodes, facing_away_share 0.5 with min_error 2.7, pushes on, adaptive LR at its
+  1e-5 floor, seed 61, 861 it / 21.2 M steps in 45 min): face-away launch falls 25 -> 9 of 4000 (seed 9) and
+  11 -> 3 of 2000 (seed 8), but on 1000 official episodes of seed 0 it fell 6 times (shipped 1): 2 start-up,
+  4 while stopping on the centre (8.3-8.7 s, 0.4-0.5 m off it); seed 3 likewise 6 (shipped 2), 5 after the centre. Not shipped; the stop needs training beside it.'
 tags:
 - flat
 - navigation
