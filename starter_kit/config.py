@@ -9,9 +9,9 @@ from __future__ import annotations
 
 import hashlib
 import json
+import math
 from typing import Annotated, Literal, Union
 
-import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from starter_kit.terrain.course_geometry import CourseGeometry
@@ -140,7 +140,7 @@ class CentreTask(Frozen):
         " beyond facing_away_min_error) on top of the uniform draw; 0 = the official uniform yaw",
     )
     facing_away_min_error: float = Field(
-        2 * np.pi / 3, ge=0, lt=np.pi,
+        2 * math.pi / 3, ge=0, lt=math.pi,
         description="those spawns' |heading error to the target| lies in [this, π] rad (default 120°)")
     facing_away_side: Literal["both", "left", "right"] = Field(
         "both", description="those spawns' target lies to the dog's left (heading error > 0), right, or either")

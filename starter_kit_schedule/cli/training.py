@@ -214,7 +214,8 @@ def _failure_table(r) -> Table | None:
         t.add_column(col, justify="right")
     for f in r.failures[:SHOWN_FAILURES]:
         t.add_row(str(f.episode), str(f.world), f.kind, f.phase.replace("_", " "), f"{f.at_s:.2f} s",
-                  f"{f.spawn_x:.2f}, {f.spawn_y:.2f}, {f.spawn_yaw:.2f}", f"{f.spawn_heading_error:+.2f} rad",
+                  f"{f.spawn_x:.2f}, {f.spawn_y:.2f}, {f.spawn_yaw:.2f}",
+                  "—" if f.spawn_heading_error is None else f"{f.spawn_heading_error:+.2f} rad",
                   f"{f.min_distance:.2f} m",
                   f"{f.final_distance:.2f} m")
     return t

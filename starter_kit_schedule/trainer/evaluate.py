@@ -75,7 +75,7 @@ class Failure(BaseModel):
     spawn_x: float
     spawn_y: float
     spawn_yaw: float
-    spawn_heading_error: float = 0.0  # bearing to the target − yaw at spawn (+ = target to the left); 0 before it was kept
+    spawn_heading_error: float | None = None  # bearing to the target − yaw at spawn (+ = target to the left); None before it was kept
     min_distance: float
     final_distance: float
 
@@ -116,7 +116,7 @@ class EvalResult(BaseModel):
 
 
 def _merge(records: list[EpisodeRecords]) -> EpisodeRecords:
-    return _map_fields(lambda parts: np.concatenate(parts), *records)
+    return _map_fields(np.concatenate, *records)
 
 
 def collect_episodes(env, policy: Callable, episodes: int, progress: Callable[[int], None] | None = None) -> EpisodeRecords:
