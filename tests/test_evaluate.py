@@ -232,7 +232,7 @@ def test_the_kit_action_walker_is_evaluated_under_its_own_control_law():
     kit = evaluate(walker, episodes=8, seed=5, env_overrides=short)
     clipped = evaluate(walker, episodes=8, seed=5, env_overrides={**short, "control": {"action_clip": 1.0}})
     assert kit.reach_centre_rate >= 0.75 and kit.time_to_centre_mean < 7.0
-    assert clipped.time_to_centre_mean > kit.time_to_centre_mean + 3.0  # measured: 6.7 s as trained, 16.3 s clipped
+    assert clipped.time_to_centre_mean > kit.time_to_centre_mean + 3.0  # measured: 6.8 s as trained, 17.7 s clipped
 
 
 def test_eval_prints_the_first_failures_and_points_to_json_for_the_rest():
