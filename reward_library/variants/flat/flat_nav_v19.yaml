@@ -12,7 +12,8 @@ notes: 'v14 + termination -60 -> -300 (nothing else). Leg (runs/walker_kit_fallc
   walker, official ring, 10 s episodes, facing_away_share 0.5 with min_error 2.7, pushes on, adaptive LR at its
   1e-5 floor, seed 61, 861 it / 21.2 M steps in 45 min): face-away launch falls 25 -> 9 of 4000 (seed 9) and
   11 -> 3 of 2000 (seed 8), but on 1000 official episodes of seed 0 it fell 6 times (shipped 1): 2 start-up,
-  4 while stopping on the centre (8.3-8.7 s, 0.4-0.5 m off it); seed 3 likewise 6 (shipped 2), 5 after the centre. Not shipped; the stop needs training beside it. A second leg with 14 s episodes
+  4 while stopping on the centre (8.3-8.7 s, 0.4-0.5 m off it); seed 3 likewise 6 (shipped 2), 5 after the centre.
+  Not shipped; the stop needs training beside it. A second leg with 14 s episodes
   (runs/walker_kit_fallstop, from that leg''s model_000861, seed 62, 1147 it / 28.2 M steps in 50 min): model_000900
   fell 0 of 4000 face-away launches, 2 of 2000 twelve-second episodes (seed 7; shipped 8) and 1 of 1000 official
   episodes on seeds 0 and 3 each, both after the centre, tipping over from a leaning stand (flat_nav_v20 is the

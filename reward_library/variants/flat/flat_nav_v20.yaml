@@ -8,7 +8,7 @@ hypothesis: 'v19''s walker (runs/walker_kit_fallstop model_000900) falls after t
   rad tilt (median, p90 0.19) and 0.1 m/s; over a 40 s episode orientation costs only 2.9 and the stand''s
   pose 11.7 against stand_still''s 84. Three times the level cost and 2.5x the square-stand cost make
   a level, square stand worth keeping.'
-notes: 'v19 + orientation -4 -> -12, pose_at_target -0.2 -> -0.5 (nothing else). Leg (runs/walker_kit_level, warm
+notes: 'v19 + orientation -4 -> -12, pose_at_target -0.2 -> -0.5 (nothing else). Leg (runs/walker_kit_square, warm
   start from runs/walker_kit_fallstop model_000900, official ring, 14 s episodes, facing_away_share 0.5 with
   min_error 2.7, pushes on, adaptive LR at its 1e-5 floor, seed 63, 666 it / 16.4 M steps in 42 min): model_000666
   fell 0 of 1000 official episodes on seeds 0 and 3 each (100% centre, 6.83 s, official 20.00 / worst 20)
