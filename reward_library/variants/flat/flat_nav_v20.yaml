@@ -15,7 +15,9 @@ notes: 'v19 + orientation -4 -> -12, pose_at_target -0.2 -> -0.5 (nothing else).
   and 1 of 1000 on seed 1 (after the centre, 9.58 s);
   2 of 2000 twelve-second episodes (seed 7, both launches, target ~3.1 rad to the left) and 2 of 4000 face-away
   launches; largest drift after reaching the centre 0.16 m (v19: 0.68), standing tilt per dog at most 0.19 rad
-  (v19: 0.50). Shipped as pretrained/flat_walker_kit_fast.pt.'
+  (v19: 0.50). Shipped as pretrained/flat_walker_kit_fast.pt. A longer leg from it (runs/walker_kit_steady,
+  seed 64, 2394 it / 58.8 M steps in 100 min) did not help: its best on the probes, model_001200, fell 2 of 1000 on
+  each of seeds 0, 1 and 3.'
 tags:
 - flat
 - navigation
