@@ -1,5 +1,6 @@
 """Held-out evaluation and the train / eval / play commands."""
 
+import dataclasses
 import json
 
 import numpy as np
@@ -10,7 +11,7 @@ from starter_kit import make_env
 from starter_kit_schedule.cli import app
 from starter_kit.core import EpisodeRecords
 from starter_kit_schedule.trainer.evaluate import (EVAL_SEED_BASE, collect_episodes, evaluate, failures, fall_phases,
-                                                   fall_turn_sides)
+                                                   fall_turn_sides, missed_centre)
 from starter_kit_schedule.trainer.trainer import train
 
 from test_trainer import tiny
@@ -61,6 +62,23 @@ def test_failures_list_each_scored_fall_and_exit_with_its_spawn():
     assert got[0].at_s == pytest.approx(1.5) and (got[0].spawn_x, got[0].spawn_y, got[0].spawn_yaw) == (10.0, 1.0, 3.0)
     assert got[1].min_distance == 4.0 and got[1].final_distance == 12.5
     assert (got[0].spawn_heading_error, got[1].spawn_heading_error) == (-2.5, 0.5)
+
+
+def test_missed_centre_lists_the_dogs_that_timed_out_short_of_it():
+    b = lambda *v: np.array(v, bool)  # noqa: E731
+    n = 4
+    ep = EpisodeRecords(
+        env_ids=np.array([0, 1, 2, 3]), length=np.array([4000, 4000, 300, 4000]), returns=np.zeros(n), term_sums={},
+        event_steps={"centre": np.array([650, -1, -1, -1])}, fell=b(0, 0, 1, 0),
+        out_of_bounds=b(0, 0, 0, 0), timed_out=b(1, 1, 0, 1), diverged=b(0, 0, 0, 1),
+        final_distance=np.array([0.1, 3.2, 9.0, 5.0]), min_distance=np.array([0.05, 3.0, 8.0, 5.0]),
+        spawn=np.array([[10.0, 0.0, 0.0], [0.0, 10.5, 1.0], [-10.0, 0.0, 2.0], [1.0, 1.0, 1.0]]),
+        spawn_heading_error=np.array([0.1, -2.9, 3.0, 1.0]))
+    got = missed_centre(ep, dt=0.01)
+    # world 0 arrived, world 2 fell (a failure, not a miss), world 3 diverged (not scored)
+    assert [(f.episode, f.kind, f.phase, f.at_s, f.final_distance) for f in got] == [(1, "timed_out", "en_route", 40.0, 3.2)]
+    assert [f.episode for f in failures(ep, dt=0.01)] == [2]
+    assert missed_centre(dataclasses.replace(ep, event_steps={}), dt=0.01) == []  # a route task has no centre
 
 
 def test_episodes_keep_the_heading_error_the_dog_spawned_with():

@@ -248,6 +248,10 @@ def eval_cmd(
     console.print(_eval_table(result))
     if (failed := _failure_table(result)) is not None:
         console.print(failed)
+    if result.missed_centre:
+        shown = ", ".join(f"{f.episode} ({f.final_distance:.2f} m off)" for f in result.missed_centre[:SHOWN_FAILURES])
+        console.print(f"timed out short of the centre: episode {shown}" + (" …" if len(result.missed_centre) > SHOWN_FAILURES else "")
+                      + " (--json lists them with their spawns)")
 
 
 def _saved_iterations(run_dir: Path) -> dict[int, Path]:

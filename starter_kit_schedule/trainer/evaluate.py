@@ -62,14 +62,15 @@ FALL_PHASES: tuple[str, ...] = get_args(FallPhase)  # fall_phases' keys
 
 
 class Failure(BaseModel):
-    """One scored episode that ended in a fall or out of bounds: where it started and when it ended,
-    so a competitor can tell a start-up stumble from an arrival wobble without rerunning anything."""
+    """One scored episode that ended in a fall or out of bounds, or timed out short of the centre: where
+    it started and when it ended, so a competitor can tell a start-up stumble from an arrival wobble or a
+    stall without rerunning anything."""
 
     model_config = ConfigDict(frozen=True)
 
     episode: int  # index in the evaluation's (world-major) episode order
     world: int
-    kind: Literal["fell", "out_of_bounds"]
+    kind: Literal["fell", "out_of_bounds", "timed_out"]
     phase: FallPhase
     at_s: float  # episode time when it ended
     spawn_x: float
@@ -106,6 +107,7 @@ class EvalResult(BaseModel):
     official: OfficialScore | None
     falls_by_phase: dict[str, int] = {}  # fall_phases(); empty in evaluations stored before it
     failures: list[Failure] = []  # failures(); empty in evaluations stored before it
+    missed_centre: list[Failure] = []  # missed_centre(); empty in evaluations stored before it
     falls_by_turn_side: dict[str, int] = {}  # fall_turn_sides(); empty in evaluations stored before it
     env_overrides: dict = {}  # what the evaluation changed in the env (e.g. shorter episodes); {} = as trained
     mirrored: bool = False  # the policy was played in the left-right mirror (symmetry.mirrored_policy)
@@ -209,12 +211,24 @@ def fall_turn_sides(ep: EpisodeRecords) -> dict[str, int]:
 
 def failures(ep: EpisodeRecords, dt: float) -> list[Failure]:
     """Every scored fall or out-of-bounds episode, in episode order."""
-    masks = _phase_masks(ep, dt, ep.fell | ep.out_of_bounds)
+    return _failure_rows(ep, dt, ep.fell | ep.out_of_bounds)
+
+
+def missed_centre(ep: EpisodeRecords, dt: float) -> list[Failure]:
+    """Every scored stage-1 episode that timed out without reaching the centre: a stall costs points as a fall does."""
+    if "centre" not in ep.event_steps:
+        return []
+    return _failure_rows(ep, dt, ep.timed_out & (ep.event_steps["centre"] < 0))
+
+
+def _failure_rows(ep: EpisodeRecords, dt: float, ended: np.ndarray) -> list[Failure]:
+    masks = _phase_masks(ep, dt, ended)
+    kinds = np.where(ep.fell, "fell", np.where(ep.out_of_bounds, "out_of_bounds", "timed_out"))
     out = []
     for k in np.flatnonzero(np.logical_or.reduce(masks)):
         phase = next(p for p, m in zip(FALL_PHASES, masks) if m[k])
         x, y, yaw = (float(v) for v in ep.spawn[k])
-        out.append(Failure(episode=int(k), world=int(ep.env_ids[k]), kind="fell" if ep.fell[k] else "out_of_bounds",
+        out.append(Failure(episode=int(k), world=int(ep.env_ids[k]), kind=str(kinds[k]),
                            phase=phase, at_s=float(ep.length[k] * dt), spawn_x=x, spawn_y=y, spawn_yaw=yaw,
                            spawn_heading_error=float(ep.spawn_heading_error[k]),
                            min_distance=float(ep.min_distance[k]), final_distance=float(ep.final_distance[k])))
@@ -247,7 +261,8 @@ def summarize(ep: EpisodeRecords, dt: float) -> dict:
         mean_return=float(ep.returns[ok].mean()) if n else 0.0,
         term_sums={k: float(v[ok].mean()) if n else 0.0 for k, v in ep.term_sums.items()},
         official=official, falls_by_phase=fall_phases(ep, dt),
-        falls_by_turn_side=fall_turn_sides(ep), failures=failures(ep, dt), **times,
+        falls_by_turn_side=fall_turn_sides(ep), failures=failures(ep, dt),
+        missed_centre=missed_centre(ep, dt), **times,
     )
 
 
