@@ -208,7 +208,10 @@ class Range(Frozen):
 class RandomizationConfig(Frozen):
     """Domain randomisation hooks; every one off (None) by default."""
 
-    friction: Range | None = None  # ground-contact friction of the robot's geoms, per world
+    # Per world, multiplies the sliding friction of every geom the robot can touch (ground, terrain,
+    # balls). MuJoCo takes the larger of two geoms' frictions, and the robot's are 0.4 against the
+    # ground's 1.0, so a scale below 0.4 / 1.0 bottoms out at the robot's 0.4.
+    terrain_friction_scale: Range | None = None
     added_base_mass: Range | None = None  # kg added to the base, per world
     push_interval_s: float | None = Field(None, gt=0)
     push_velocity: float = Field(0.5, ge=0, description="max horizontal velocity kick, m/s")

@@ -130,7 +130,11 @@ class VBotEnv:
         self.home_key = m.keyframe("home").id
         self.base_body = m.body("base").id
         self.base_mass0 = float(m.body_mass[self.base_body])
-        self._robot_geoms = np.array([i for i in range(m.ngeom) if m.geom_bodyid[i] != 0 and m.geom_contype[i]])
+        robot_root = m.body_rootid[self.base_body]
+        colliding = [i for i in range(m.ngeom) if m.geom_contype[i] or m.geom_conaffinity[i]]
+        self._robot_geoms = np.array([i for i in colliding if m.body_rootid[m.geom_bodyid[i]] == robot_root])
+        self._world_geoms = np.array([i for i in colliding if m.body_rootid[m.geom_bodyid[i]] != robot_root])
+        self._world_friction0 = m.geom_friction[self._world_geoms, 0].copy()
         assert set(BODY_GEOMS) <= {m.geom(i).name for i in self._robot_geoms}
         self.cos_tilt_limit = float(np.cos(np.deg2rad(cfg.termination.tilt_limit_deg)))
         rz = cfg.randomization
@@ -230,10 +234,11 @@ class VBotEnv:
     def _randomize(self, ids: np.ndarray) -> None:
         """Domain randomisation at reset (each hook off unless configured)."""
         rz, b = self.cfg.randomization, self.batch
-        if rz.friction is not None:
+        if rz.terrain_friction_scale is not None:  # the world's side: the robot's 0.4 is below it (max rule)
             fr = b.expand("geom_friction")
-            mu = np.array([self.rngs[i].uniform(rz.friction.low, rz.friction.high) for i in ids])
-            fr[np.ix_(ids, self._robot_geoms, [0])] = mu[:, None, None]
+            lo, hi = rz.terrain_friction_scale.low, rz.terrain_friction_scale.high
+            scale = np.array([self.rngs[i].uniform(lo, hi) for i in ids])
+            fr[np.ix_(ids, self._world_geoms, [0])] = scale[:, None, None] * self._world_friction0[None, :, None]
         if rz.added_base_mass is not None:
             mass = b.expand("body_mass")
             dm = np.array([self.rngs[i].uniform(rz.added_base_mass.low, rz.added_base_mass.high) for i in ids])

@@ -231,17 +231,36 @@ def test_config_is_frozen_and_hashable():
 
 def test_domain_randomisation_hooks():
     env = make_env(FLAT, num_envs=4, seed=0, randomization={
-        "friction": {"low": 0.5, "high": 0.6}, "added_base_mass": {"low": 1.0, "high": 2.0},
+        "terrain_friction_scale": {"low": 0.5, "high": 0.6}, "added_base_mass": {"low": 1.0, "high": 2.0},
         "push_interval_s": 0.02, "push_velocity": 1.0})
     mass = env.batch.expanded("body_mass")[:, env.base_body]
     assert ((mass >= env.base_mass0 + 1.0) & (mass <= env.base_mass0 + 2.0)).all() and np.ptp(mass) > 0
-    fr = env.batch.expanded("geom_friction")[:, env._robot_geoms, 0]
-    assert ((fr >= 0.5) & (fr <= 0.6)).all()
     assert not env.qvel[:, :2].any()
     env.step(zeros(env))  # step 1 of every 2: the push lands at its end (robot still airborne)
     assert np.abs(env.qvel[:, :2]).max() > 0.1
     default = make_env(FLAT, num_envs=2)
     assert default.batch.expanded("body_mass") is None and default._push_every is None
+
+
+def _foot_contact_frictions(env, world: int) -> list[float]:
+    model, data = env.world(world)
+    feet = {model.geom(g).id for g in ("FR_foot", "FL_foot", "RR_foot", "RL_foot")}
+    return [float(c.friction[0]) for c in data.contact[:data.ncon] if {c.geom1, c.geom2} & feet]
+
+
+def test_terrain_friction_scale_changes_the_friction_the_feet_stand_on():
+    # MuJoCo uses the larger of two geoms' frictions: scaling the robot's 0.4 would change nothing
+    scaled = make_env(FLAT, num_envs=3, seed=1, randomization={"terrain_friction_scale": {"low": 0.5, "high": 0.7}})
+    default = make_env(FLAT, num_envs=1, seed=1)
+    for env in (scaled, default):
+        for _ in range(40):  # dropped from 0.30 m: standing on its feet well within 0.4 s
+            env.step(zeros(env))
+    per_world = [_foot_contact_frictions(scaled, w) for w in range(3)]
+    assert all(per_world) and _foot_contact_frictions(default, 0)
+    assert set(_foot_contact_frictions(default, 0)) == {1.0}
+    for frictions in per_world:
+        assert len(set(frictions)) == 1 and 0.5 <= frictions[0] <= 0.7
+    assert len({f[0] for f in per_world}) == 3  # a draw per world
 
 
 def test_facing_away_spawns_can_be_narrowed_to_one_side_and_the_hardest_angles():
