@@ -51,6 +51,9 @@ class EpisodeRecords:
     # (K,) bearing to the first target − yaw at spawn, wrapped: + = target to the left. Which way
     # the dog had to turn; a policy that falls on one side only is lopsided, not unlucky.
     spawn_heading_error: np.ndarray
+    # (K,) base above the terrain at the end: a dog that timed out lying on a thigh (~0.15 m) is not
+    # the one that stood still (~0.27 m), though neither touched the ground with its body
+    final_base_height: np.ndarray
 
     def __len__(self) -> int:
         return len(self.env_ids)
@@ -426,6 +429,7 @@ class VBotEnv:
             timed_out=state.timed_out[ids] & ~state.terminated[ids], diverged=state.diverged[ids],
             final_distance=state.distance[ids], min_distance=self.min_distance[ids].copy(),
             spawn=self.spawn_pose[ids].copy(), spawn_heading_error=self.spawn_heading_error[ids].copy(),
+            final_base_height=state.base_height[ids].copy(),
         )
 
     def _write_obs(self, ids, kin: dict[str, np.ndarray], stop_ready: np.ndarray) -> None:

@@ -9,6 +9,7 @@ from typer.testing import CliRunner
 
 from starter_kit import make_env
 from starter_kit_schedule.cli import app
+from starter_kit_schedule.cli.training import _lying
 from starter_kit.core import EpisodeRecords
 from starter_kit_schedule.trainer.evaluate import (EVAL_SEED_BASE, collect_episodes, evaluate, failures, fall_phases,
                                                    fall_turn_sides, missed_centre)
@@ -40,7 +41,7 @@ def test_falls_are_told_apart_by_phase():
         event_steps={"centre": np.array([-1, -1, 600, 500, -1])}, fell=b(1, 1, 1, 0, 1),
         out_of_bounds=b(0, 0, 0, 0, 0), timed_out=b(0, 0, 0, 1, 0), diverged=b(0, 0, 0, 0, 1),
         final_distance=np.zeros(n), min_distance=np.zeros(n), spawn=np.zeros((n, 3)),
-        spawn_heading_error=np.array([2.9, -3.0, 3.1, 1.0, 2.0]))
+        spawn_heading_error=np.array([2.9, -3.0, 3.1, 1.0, 2.0]), final_base_height=np.full(n, 0.27))
     assert fall_phases(ep, dt=0.01) == {"start_up": 1, "en_route": 1, "after_centre": 1}
     # the diverged world 4 is not scored; the timed-out world 3 did not fall
     assert fall_turn_sides(ep) == {"left": 2, "right": 1}
@@ -55,7 +56,7 @@ def test_failures_list_each_scored_fall_and_exit_with_its_spawn():
         out_of_bounds=b(0, 1, 0, 0), timed_out=b(0, 0, 1, 0), diverged=b(0, 0, 0, 1),
         final_distance=np.array([9.0, 12.5, 0.1, 5.0]), min_distance=np.array([8.5, 4.0, 0.05, 5.0]),
         spawn=np.array([[10.0, 1.0, 3.0], [-2.0, 11.0, -1.5], [0.0, 0.0, 0.0], [1.0, 1.0, 1.0]]),
-        spawn_heading_error=np.array([-2.5, 0.5, 0.0, 1.0]))
+        spawn_heading_error=np.array([-2.5, 0.5, 0.0, 1.0]), final_base_height=np.array([0.05, 0.27, 0.27, 0.1]))
     got = failures(ep, dt=0.01)
     assert [(f.episode, f.world, f.kind, f.phase) for f in got] == [(0, 3, "fell", "start_up"),
                                                                      (1, 3, "out_of_bounds", "en_route")]
@@ -73,12 +74,17 @@ def test_missed_centre_lists_the_dogs_that_timed_out_short_of_it():
         out_of_bounds=b(0, 0, 0, 0), timed_out=b(1, 1, 0, 1), diverged=b(0, 0, 0, 1),
         final_distance=np.array([0.1, 3.2, 9.0, 5.0]), min_distance=np.array([0.05, 3.0, 8.0, 5.0]),
         spawn=np.array([[10.0, 0.0, 0.0], [0.0, 10.5, 1.0], [-10.0, 0.0, 2.0], [1.0, 1.0, 1.0]]),
-        spawn_heading_error=np.array([0.1, -2.9, 3.0, 1.0]))
+        spawn_heading_error=np.array([0.1, -2.9, 3.0, 1.0]), final_base_height=np.array([0.27, 0.15, 0.05, 0.27]))
     got = missed_centre(ep, dt=0.01)
     # world 0 arrived, world 2 fell (a failure, not a miss), world 3 diverged (not scored)
     assert [(f.episode, f.kind, f.phase, f.at_s, f.final_distance) for f in got] == [(1, "timed_out", "en_route", 40.0, 3.2)]
+    assert got[0].final_base_height == 0.15  # lying on a thigh: down, but no body contact, so no fall
     assert [f.episode for f in failures(ep, dt=0.01)] == [2]
     assert missed_centre(dataclasses.replace(ep, event_steps={}), dt=0.01) == []  # a route task has no centre
+    # the eval command says which stalled dogs are down; an older result without the height says nothing
+    assert _lying(got[0]) == ", lying with its base 0.15 m up"
+    assert _lying(got[0].model_copy(update={"final_base_height": 0.27})) == ""
+    assert _lying(got[0].model_copy(update={"final_base_height": None})) == ""
 
 
 def test_episodes_keep_the_heading_error_the_dog_spawned_with():
@@ -94,6 +100,7 @@ def test_episodes_keep_the_heading_error_the_dog_spawned_with():
     at_spawn = seen[0]
     assert ep.spawn_heading_error[np.argsort(ep.env_ids)] == pytest.approx(at_spawn, abs=1e-5)
     assert np.abs(at_spawn).max() > 0.1  # random yaws, not a field left at zero
+    assert ((ep.final_base_height > 0.2) & (ep.final_base_height < 0.31)).all()  # still dropping from 0.30 m
 
 
 def test_evaluate_metrics_and_official_score(checkpoint):

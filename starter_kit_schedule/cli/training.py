@@ -201,6 +201,7 @@ def _eval_table(r) -> Table:
 
 
 SHOWN_FAILURES = 10
+LYING_BASE_HEIGHT = 0.20  # m; the walkers stand at ~0.27 and dip to ~0.23 at worst when they launch
 
 
 def _failure_table(r) -> Table | None:
@@ -249,9 +250,15 @@ def eval_cmd(
     if (failed := _failure_table(result)) is not None:
         console.print(failed)
     if result.missed_centre:
-        shown = ", ".join(f"{f.episode} ({f.final_distance:.2f} m off)" for f in result.missed_centre[:SHOWN_FAILURES])
+        shown = ", ".join(f"{f.episode} ({f.final_distance:.2f} m off{_lying(f)})" for f in result.missed_centre[:SHOWN_FAILURES])
         console.print(f"timed out short of the centre: episode {shown}" + (" …" if len(result.missed_centre) > SHOWN_FAILURES else "")
                       + " (--json lists them with their spawns)")
+
+
+def _lying(miss) -> str:
+    """A stalled dog's base height, said only when it is down (the walkers stand at ~0.27 m)."""
+    low = miss.final_base_height is not None and miss.final_base_height < LYING_BASE_HEIGHT
+    return f", lying with its base {miss.final_base_height:.2f} m up" if low else ""
 
 
 def _saved_iterations(run_dir: Path) -> dict[int, Path]:

@@ -79,6 +79,7 @@ class Failure(BaseModel):
     spawn_heading_error: float | None = None  # bearing to the target − yaw at spawn (+ = target to the left); None before it was kept
     min_distance: float
     final_distance: float
+    final_base_height: float | None = None  # above the terrain; None before it was kept
 
 
 class EvalResult(BaseModel):
@@ -231,7 +232,8 @@ def _failure_rows(ep: EpisodeRecords, dt: float, ended: np.ndarray) -> list[Fail
         out.append(Failure(episode=int(k), world=int(ep.env_ids[k]), kind=str(kinds[k]),
                            phase=phase, at_s=float(ep.length[k] * dt), spawn_x=x, spawn_y=y, spawn_yaw=yaw,
                            spawn_heading_error=float(ep.spawn_heading_error[k]),
-                           min_distance=float(ep.min_distance[k]), final_distance=float(ep.final_distance[k])))
+                           min_distance=float(ep.min_distance[k]), final_distance=float(ep.final_distance[k]),
+                           final_base_height=float(ep.final_base_height[k])))
     return out
 
 
