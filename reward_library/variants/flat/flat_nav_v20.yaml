@@ -17,7 +17,10 @@ notes: 'v19 + orientation -4 -> -12, pose_at_target -0.2 -> -0.5 (nothing else).
   launches; largest drift after reaching the centre 0.16 m (v19: 0.68), standing tilt per dog at most 0.19 rad
   (v19: 0.50). Shipped as pretrained/flat_walker_kit_fast.pt. A longer leg from it (runs/walker_kit_steady,
   seed 64, 2394 it / 58.8 M steps in 100 min) did not help: its best on the probes, model_001200, fell 2 of 1000 on
-  each of seeds 0, 1 and 3.'
+  each of seeds 0, 1 and 3. A leg with the ground friction randomised (terrain_friction_scale 0.5-1.1,
+  runs/walker_kit_grip, seed 66, 1878 it / 46.2 M steps in 75 min): model_000900 launched better (1 launch
+  failure in 5000 official episodes against 3) but fell after the centre 6 times (against 1): 0 / 5 / 0 of
+  1000 on seeds 0, 1, 3 and 1 each on 2 and 4; not shipped.'
 tags:
 - flat
 - navigation
