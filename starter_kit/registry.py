@@ -64,10 +64,19 @@ def env_config(env_id: str, **overrides: Any) -> EnvConfig:
         return EnvConfig.model_validate(merged)
     except ValidationError as err:
         first = err.errors()[0]
-        where = ".".join(_key_path(merged, first["loc"]))
+        path = _key_path(merged, first["loc"])
+        known = _known_keys(base, path[:-1]) if first["type"] == "extra_forbidden" else ""
         raise EnvConfigError(
-            f"{env_id}: bad config key {where!r}: {first['msg']} (got {first.get('input')!r})"
+            f"{env_id}: bad config key {'.'.join(path)!r}: {first['msg']} (got {first.get('input')!r}){known}"
         ) from None
+
+
+def _known_keys(base: dict, section: list[str]) -> str:
+    """'; known: …' for the section of the registered config an unknown key was written in."""
+    node = base
+    for step in section:
+        node = node.get(step) if isinstance(node, dict) else None
+    return f"; known: {', '.join(sorted(node))}" if isinstance(node, dict) else ""
 
 
 def make_env(

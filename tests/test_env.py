@@ -208,8 +208,10 @@ def test_diverged_world_is_reset_and_counted(flat_env):
 def test_bad_input_messages():
     with pytest.raises(UnknownEnvError, match="known: .*vbot_navigation_section001"):
         make_env("vbot_navigation_sectoin001")
-    with pytest.raises(EnvConfigError, match="task.spawn_radiuss"):
+    with pytest.raises(EnvConfigError, match="task.spawn_radiuss.*known: .*spawn_radius"):
         env_config(FLAT, task={"spawn_radiuss": (1, 2)})
+    with pytest.raises(EnvConfigError, match="randomization.friction.*known: added_base_mass, .*terrain_friction_scale"):
+        env_config(FLAT, randomization={"friction": {"low": 0.5, "high": 1.0}})  # the hook's old name
     with pytest.raises(EnvConfigError, match="termination.episode_seconds"):
         env_config(FLAT, termination={"episode_seconds": -1})
     env = make_env(FLAT, num_envs=2)
