@@ -307,6 +307,24 @@ def test_average_weights_is_the_mean_and_refuses_mixed_runs(checkpoint, tmp_path
     res = runner.invoke(app, ["average", "--run-dir", str(tmp_path / "run"), "--out", str(tmp_path / "b.pt")])
     assert res.exit_code == 2 and "obs_normalizer._mean" in res.stderr and "--freeze-normalizer" in res.stderr
     assert not (tmp_path / "b.pt").exists()
-    save_checkpoint(folder / "model_000004.pt", meta.model_copy(update={"iteration": 4, "config_hash": "other"}), state)
+    # another leg from the same start: training-only settings differ, the policy runs alike -> a soup
+    cfg = meta.train_config()
+    leg = dict(cfg, env_overrides={**cfg.get("env_overrides", {}), "randomization": {"push_interval_s": 4.0}})
+    other_leg = meta.model_copy(update={"iteration": 7, "config_hash": "other", "train_config_json": json.dumps(leg)})
+    s_leg = {net: dict(state[net]) for net in ("actor_state_dict", "critic_state_dict")}
+    s_leg["actor_state_dict"]["mlp.0.bias"] = state["actor_state_dict"]["mlp.0.bias"] + 4.0
+    save_checkpoint(tmp_path / "leg.pt", other_leg, s_leg)
+    res = runner.invoke(app, ["average", "--checkpoint", str(folder / "model_000001.pt"), "--checkpoint",
+                              str(tmp_path / "leg.pt"), "--out", str(tmp_path / "soup.pt")])
+    assert res.exit_code == 0, res.output
+    soup_meta, soup = load_checkpoint(tmp_path / "soup.pt")
+    assert torch.allclose(soup["actor_state_dict"]["mlp.0.bias"], state["actor_state_dict"]["mlp.0.bias"] + 2.0)
+    assert soup_meta.iteration == 7  # the last one given
+    # a different control law means other joint targets for the same outputs: refused
+    clipped = dict(cfg, env_overrides={**cfg.get("env_overrides", {}), "control": {"action_clip": 3.0}})
+    save_checkpoint(folder / "model_000004.pt", meta.model_copy(update={"iteration": 4, "train_config_json": json.dumps(clipped)}), state)
     res = runner.invoke(app, ["average", "--run-dir", str(tmp_path / "run"), "--out", str(tmp_path / "b.pt")])
-    assert res.exit_code == 2 and "model_000004.pt" in res.stderr and "one run" in res.stderr
+    assert res.exit_code == 2 and "model_000004.pt" in res.stderr and "control law" in res.stderr
+    res = runner.invoke(app, ["average", "--run-dir", str(tmp_path / "run"), "--checkpoint", str(tmp_path / "leg.pt"),
+                              "--out", str(tmp_path / "b.pt")])
+    assert res.exit_code == 2 and "not both" in res.stderr and not (tmp_path / "b.pt").exists()

@@ -361,19 +361,27 @@ def export_cmd(
 @app.command()
 @user_errors
 def average(
-    run_dir: Path = typer.Option(..., help="training run folder (holds checkpoints/model_*.pt)"),
     out: Path = typer.Option(..., help="where to write the averaged weights"),
+    run_dir: Optional[Path] = typer.Option(None, help="training run folder (holds checkpoints/model_*.pt)"),
     last: int = typer.Option(8, min=2, help="how many checkpoints to average, counted back from the newest"),
     every: int = typer.Option(1, min=1, help="take every n-th saved checkpoint"),
+    checkpoint: list[Path] = typer.Option([], help="instead of --run-dir: checkpoints to average (repeat; e.g. legs "
+                                                  "warm-started from one checkpoint); the last one's config goes with the mean"),
 ) -> None:
-    """Average the weights of a run's last checkpoints into one (SWA-style; the run must have kept its
-    observation normaliser fixed, --freeze-normalizer). Evaluate the result like any checkpoint."""
+    """Average the weights of a run's last checkpoints, or of the given ones, into one (SWA-style, or a
+    soup of legs; the observation normaliser must be the same, --freeze-normalizer). Evaluate the
+    result like any checkpoint."""
     from starter_kit_schedule.decisions import pick_checkpoints
     from starter_kit_schedule.trainer.checkpoint import average_weights
 
     if out.exists():
         raise UserError(f"{out} exists; refusing to overwrite it")
-    saved = _saved_iterations(run_dir)
-    chosen = pick_checkpoints(list(saved), last, every)
-    path = average_weights([saved[it] for it in chosen], out)
-    console.print(f"wrote {path}: the mean of {', '.join(saved[it].name for it in chosen)}")
+    if (run_dir is None) == (not checkpoint):
+        raise UserError("give --run-dir or --checkpoint (repeated), not both")
+    if checkpoint:
+        paths = checkpoint
+    else:
+        saved = _saved_iterations(run_dir)
+        paths = [saved[it] for it in pick_checkpoints(list(saved), last, every)]
+    path = average_weights(paths, out)
+    console.print(f"wrote {path}: the mean of {', '.join(str(p) if checkpoint else p.name for p in paths)}")

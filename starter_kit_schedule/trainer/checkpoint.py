@@ -174,22 +174,36 @@ def export_weights(src: Path, dst: Path) -> Path:
 NORMALIZER_PREFIX = "obs_normalizer."
 
 
-def average_weights(srcs: list[Path], dst: Path) -> Path:
-    """Uniform average of the actor and critic weights of one run's checkpoints (weight averaging,
-    as in SWA): a low-LR fine-tuning run wanders around one optimum and its average can sit nearer
-    the middle than any single checkpoint. Written like export_weights (no optimizer state).
+def _deployment_difference(a: CheckpointMeta, b: CheckpointMeta) -> str | None:
+    """The first setting that makes b's policy run differently from a's, or None."""
+    for field in ("env_id", "obs_layout", "obs_dims", "num_actions", "obs_groups", "actor_hidden_dims",
+                  "critic_hidden_dims", "activation", "obs_normalization"):
+        if getattr(a, field) != getattr(b, field):
+            return field
+    if policy_overrides(a) != policy_overrides(b):
+        return "the control law"
+    return None
 
-    The checkpoints must share the run's config and the same observation normaliser (train with
-    --freeze-normalizer): averaging networks that read differently normalised inputs means nothing.
+
+def average_weights(srcs: list[Path], dst: Path) -> Path:
+    """Uniform average of the actor and critic weights of checkpoints (weight averaging, as in SWA):
+    a low-LR fine-tuning run wanders around one optimum and its average can sit nearer the middle
+    than any single checkpoint; legs fine-tuned from one checkpoint (a "model soup") can pool what
+    each learned. Written like export_weights (no optimizer state).
+
+    The checkpoints must run alike wherever they run (env, observation layout, networks, control law;
+    training-only settings such as spawns or randomisation may differ) and share one observation
+    normaliser (train with --freeze-normalizer): averaging networks that read differently normalised
+    inputs means nothing.
     """
     if len(srcs) < 2:
         raise CheckpointError(f"averaging needs at least 2 checkpoints, got {len(srcs)}")
     loaded = [load_checkpoint(Path(p)) for p in srcs]
     meta0, state0 = loaded[0]
     for path, (meta, state) in zip(srcs[1:], loaded[1:]):
-        if meta.config_hash != meta0.config_hash:
-            raise CheckpointError(f"{path}: config {meta.config_hash} differs from {srcs[0]}'s {meta0.config_hash} "
-                                  "(average checkpoints of one run)")
+        if (diff := _deployment_difference(meta0, meta)) is not None:
+            raise CheckpointError(f"{path}: {diff} differs from {srcs[0]}'s (its policy runs differently; "
+                                  "average checkpoints of one lineage)")
         for net in ("actor_state_dict", "critic_state_dict"):
             for key, value in state[net].items():
                 if key.startswith(NORMALIZER_PREFIX) and not torch.equal(value, state0[net][key]):
@@ -200,6 +214,6 @@ def average_weights(srcs: list[Path], dst: Path) -> Path:
         out[net] = {key: value if key.startswith(NORMALIZER_PREFIX)
                     else torch.stack([s[net][key] for _, s in loaded]).mean(dim=0)
                     for key, value in state0[net].items()}
-    newest = max((m for m, _ in loaded), key=lambda m: m.iteration)
+    newest = loaded[-1][0]  # the last one given (a run's newest): its env and training config go with the mean
     meta = newest.model_copy(update={"averaged_from": tuple(str(p) for p in srcs)})
     return save_checkpoint(Path(dst), meta, out)
