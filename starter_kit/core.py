@@ -133,10 +133,9 @@ class VBotEnv:
         self.home_key = m.keyframe("home").id
         self.base_body = m.body("base").id
         self.base_mass0 = float(m.body_mass[self.base_body])
-        robot_root = m.body_rootid[self.base_body]
-        colliding = [i for i in range(m.ngeom) if m.geom_contype[i] or m.geom_conaffinity[i]]
-        self._robot_geoms = np.array([i for i in colliding if m.body_rootid[m.geom_bodyid[i]] == robot_root])
-        self._world_geoms = np.array([i for i in colliding if m.body_rootid[m.geom_bodyid[i]] != robot_root])
+        colliding = np.flatnonzero((m.geom_contype != 0) | (m.geom_conaffinity != 0))
+        on_robot = m.body_rootid[m.geom_bodyid[colliding]] == m.body_rootid[self.base_body]
+        self._robot_geoms, self._world_geoms = colliding[on_robot], colliding[~on_robot]
         self._world_friction0 = m.geom_friction[self._world_geoms, 0].copy()
         assert set(BODY_GEOMS) <= {m.geom(i).name for i in self._robot_geoms}
         self.cos_tilt_limit = float(np.cos(np.deg2rad(cfg.termination.tilt_limit_deg)))

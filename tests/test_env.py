@@ -245,8 +245,8 @@ def test_domain_randomisation_hooks():
 
 
 def _foot_contact_frictions(env, world: int) -> list[float]:
-    model, data = env.world(world)
-    feet = {model.geom(g).id for g in ("FR_foot", "FL_foot", "RR_foot", "RL_foot")}
+    _, data = env.world(world)
+    feet = set(env.foot_geom_ids.tolist())
     return [float(c.friction[0]) for c in data.contact[:data.ncon] if {c.geom1, c.geom2} & feet]
 
 

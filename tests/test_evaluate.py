@@ -324,7 +324,8 @@ def test_average_weights_is_the_mean_and_refuses_mixed_runs(checkpoint, tmp_path
     clipped = dict(cfg, env_overrides={**cfg.get("env_overrides", {}), "control": {"action_clip": 3.0}})
     save_checkpoint(folder / "model_000004.pt", meta.model_copy(update={"iteration": 4, "train_config_json": json.dumps(clipped)}), state)
     res = runner.invoke(app, ["average", "--run-dir", str(tmp_path / "run"), "--out", str(tmp_path / "b.pt")])
-    assert res.exit_code == 2 and "model_000004.pt" in res.stderr and "control law" in res.stderr
+    assert res.exit_code == 2 and "model_000004.pt" in res.stderr and "one run" in res.stderr
+    assert "control law" in res.stderr
     res = runner.invoke(app, ["average", "--run-dir", str(tmp_path / "run"), "--checkpoint", str(tmp_path / "leg.pt"),
                               "--out", str(tmp_path / "b.pt")])
     assert res.exit_code == 2 and "not both" in res.stderr and not (tmp_path / "b.pt").exists()

@@ -203,7 +203,7 @@ def average_weights(srcs: list[Path], dst: Path) -> Path:
     for path, (meta, state) in zip(srcs[1:], loaded[1:]):
         if (diff := _deployment_difference(meta0, meta)) is not None:
             raise CheckpointError(f"{path}: {diff} differs from {srcs[0]}'s (its policy runs differently; "
-                                  "average checkpoints of one lineage)")
+                                  "average checkpoints of one run, or legs from one start)")
         for net in ("actor_state_dict", "critic_state_dict"):
             for key, value in state[net].items():
                 if key.startswith(NORMALIZER_PREFIX) and not torch.equal(value, state0[net][key]):
