@@ -124,6 +124,25 @@ class CourseArena(Frozen):
 TerrainConfig = Annotated[Union[DiscArena, CourseArena], Field(discriminator="kind")]
 
 
+class TargetMoves(Frozen):
+    """Training curriculum: once a dog has stood on its target for a while, the target jumps to a new
+    spot nearby, so one episode holds several arrivals and stops (from the policy's own gait) instead
+    of one. The official task never moves its target."""
+
+    after_s: tuple[float, float] = Field((2.0, 5.0), description="time on the target before it moves, s (uniform)")
+    distance: tuple[float, float] = Field((1.5, 6.0), description="how far from the dog the new target lies, m")
+    max_radius: float = Field(9.0, gt=0, description="new targets stay this close to the arena's centre")
+    max_moves: int = Field(4, ge=1, le=16, description="moves per episode at most")
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "TargetMoves":
+        for name in ("after_s", "distance"):
+            lo, hi = getattr(self, name)
+            if not 0 <= lo <= hi:
+                raise ValueError(f"target_moves.{name} must satisfy 0 <= min <= max, got {getattr(self, name)}")
+        return self
+
+
 class CentreTask(Frozen):
     """Stage 1 task: spawn in the outer ring, walk to the centre (spec §4)."""
 
@@ -144,6 +163,8 @@ class CentreTask(Frozen):
         description="those spawns' |heading error to the target| lies in [this, π] rad (default 120°)")
     facing_away_side: Literal["both", "left", "right"] = Field(
         "both", description="those spawns' target lies to the dog's left (heading error > 0), right, or either")
+    target_moves: TargetMoves | None = Field(
+        None, description="training curriculum: move the target after each stop (None = the official fixed centre)")
 
     @model_validator(mode="after")
     def _ring_is_ordered(self) -> "CentreTask":

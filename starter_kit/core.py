@@ -215,7 +215,7 @@ class VBotEnv:
         self.arena.reset_dynamic(self, ids)
         b.forward(ids)
         self.spawn_pose[ids] = spawn
-        self.task.reset(ids)
+        self.task.reset(ids, [self.rngs[i] for i in ids])
         for arr in (self.filtered, self.prev_joint_vel, self.feet_air_time, self.episode_return):
             arr[ids] = 0.0
         self.prev_contact[ids] = True

@@ -48,12 +48,19 @@ class CentreTask:
 
     event_names = ("inner_fence", "centre")
 
-    def __init__(self, cfg: CentreTaskConfig, num_envs: int, arena=None):
+    def __init__(self, cfg: CentreTaskConfig, num_envs: int, arena=None, dt: float = 0.01):
         self.cfg = cfg
         self.num_envs = num_envs
-        self._target = np.tile(np.asarray(cfg.target, dtype=float), (num_envs, 1))
+        self.dt = dt
+        self._home = np.asarray(cfg.target, dtype=float)
+        self._target = np.tile(self._home, (num_envs, 1))
         self._radii = {"inner_fence": cfg.inner_fence_radius, "centre": cfg.centre_radius}
         self.flags = _OnceFlags(self.event_names, num_envs)
+        moves = cfg.target_moves
+        if moves is not None:  # per world and move: steps on the target before it moves, distance, direction
+            self._plan = np.zeros((num_envs, moves.max_moves, 3))
+            self._moves_done = np.zeros(num_envs, np.int64)
+            self._steps_on = np.zeros(num_envs, np.int64)
 
     def spawn(self, rng: np.random.Generator) -> tuple[float, float, float]:
         """One spawn pose (x, y, yaw), uniform over the ring's area."""
@@ -74,17 +81,48 @@ class CentreTask:
         lo, hi = {"both": (-spread, spread), "left": (0.0, spread), "right": (-spread, 0.0)}[self.cfg.facing_away_side]
         return rng.uniform(lo, hi)
 
-    def reset(self, ids: np.ndarray) -> None:
+    def reset(self, ids: np.ndarray, rngs=None) -> None:
+        """New episodes in worlds ids; rngs (one per id) draw the target moves, when there are any."""
         self.flags.reset(ids)
+        self._target[ids] = self._home
+        moves = self.cfg.target_moves
+        if moves is None:
+            return
+        if rngs is None:
+            raise ValueError("target_moves needs each world's random generator at reset")
+        for world, rng in zip(ids, rngs):
+            k = moves.max_moves
+            self._plan[world] = np.stack([np.round(rng.uniform(*moves.after_s, k) / self.dt),
+                                          rng.uniform(*moves.distance, k), rng.uniform(-np.pi, np.pi, k)], axis=1)
+        self._moves_done[ids] = 0
+        self._steps_on[ids] = 0
 
     def target(self) -> np.ndarray:
         return self._target
 
     def update(self, inputs: TaskInputs) -> tuple[dict[str, np.ndarray], np.ndarray]:
-        """First-time events of this step, and which worlds' targets moved (never, here)."""
+        """First-time events of this step, and which worlds' targets moved (only with target_moves)."""
         dist = np.hypot(*(inputs.base_pos[:, :2] - self._target).T)
         events = {name: self.flags.fire(name, dist < r) for name, r in self._radii.items()}
-        return events, np.zeros(self.num_envs, bool)
+        if self.cfg.target_moves is None:
+            return events, np.zeros(self.num_envs, bool)
+        return events, self._move_targets(inputs.base_pos[:, :2], dist)
+
+    def _move_targets(self, xy: np.ndarray, dist: np.ndarray) -> np.ndarray:
+        """Move the target of every world whose dog has stood on it long enough; returns those worlds."""
+        moves = self.cfg.target_moves
+        self._steps_on += dist < self.cfg.centre_radius
+        plan = self._plan[np.arange(self.num_envs), np.minimum(self._moves_done, moves.max_moves - 1)]
+        due = (self._moves_done < moves.max_moves) & (self._steps_on >= plan[:, 0])
+        if due.any():
+            step = plan[due, 1:2] * np.stack([np.cos(plan[due, 2]), np.sin(plan[due, 2])], axis=1)
+            offset = xy[due] + step - self._home
+            far = np.hypot(*offset.T)  # pulled back inside max_radius, so no target lies near the edge
+            offset *= np.minimum(1.0, moves.max_radius / np.maximum(far, 1e-9))[:, None]
+            self._target[due] = self._home + offset
+            self._moves_done[due] += 1
+            self._steps_on[due] = 0
+        return due
 
 
 class CelebrationTracker:
@@ -168,7 +206,7 @@ class RouteTask:
         s = self.cfg.spawn
         return (rng.uniform(*s.x), rng.uniform(*s.y), s.yaw + rng.uniform(-s.yaw_spread, s.yaw_spread))
 
-    def reset(self, ids: np.ndarray) -> None:
+    def reset(self, ids: np.ndarray, rngs=None) -> None:
         self.index[ids] = 0
         self.flags.reset(ids)
         for t in self.trackers.values():
@@ -200,7 +238,7 @@ class RouteTask:
 
 def make_task(cfg, num_envs: int, arena, dt: float = 0.01):
     if cfg.kind == "centre":
-        return CentreTask(cfg, num_envs, arena)
+        return CentreTask(cfg, num_envs, arena, dt)
     if cfg.kind == "route":
         if getattr(arena.cfg, "kind", None) != "course":
             raise ValueError("a route task needs the course terrain (terrain.kind = 'course')")

@@ -214,6 +214,8 @@ def test_bad_input_messages():
         env_config(FLAT, randomization={"friction": {"low": 0.5, "high": 1.0}})  # the hook's old name
     with pytest.raises(EnvConfigError, match="termination.episode_seconds"):
         env_config(FLAT, termination={"episode_seconds": -1})
+    with pytest.raises(EnvConfigError, match=r"target_moves.distance must satisfy 0 <= min <= max, got \(3.0, 1.0\)"):
+        env_config(FLAT, task={"target_moves": {"distance": (3.0, 1.0)}})
     env = make_env(FLAT, num_envs=2)
     with pytest.raises(ValueError, match=r"shape \(2, 12\), got \(12,\)"):
         env.step(np.zeros(12))
@@ -277,3 +279,27 @@ def test_facing_away_spawns_can_be_narrowed_to_one_side_and_the_hardest_angles()
     np.testing.assert_array_equal(both.spawn_pose[:, :2], left.spawn_pose[:, :2])  # same draws, only the yaw moved
     with pytest.raises(EnvConfigError, match="facing_away_side"):
         make_env(FLAT, num_envs=1, seed=0, task={"facing_away_share": 1.0, "facing_away_side": "up"})
+
+
+def test_target_moves_put_a_new_target_in_the_observation_after_a_stop():
+    """A dog standing on its target for after_s sees a target `distance` away; a new episode starts at the centre."""
+    moves = {"after_s": [0.2, 0.2], "distance": [2.0, 2.0], "max_moves": 1}
+    env = make_env(FLAT, num_envs=4, seed=3, task={"spawn_radius": [0.0, 0.0], "target_moves": moves})
+    seen = []
+    for _ in range(40):
+        out = env.step(zeros(env))
+        seen.append(out.obs["policy"][:, SLICES["distance"]][:, 0] * env.cfg.observation.distance_scale)
+    seen = np.array(seen)
+    assert (seen[:15] < 0.3).all()  # standing on the centre
+    moved_at = (seen > 1.0).argmax(axis=0)
+    assert (moved_at == 19).all()  # 0.2 s on the target = 20 steps: the 20th step observes the new target
+    xy = env.qpos[:, :2]
+    np.testing.assert_allclose(np.hypot(*(env.task.target() - xy).T), seen[-1], atol=1e-6)
+    assert (np.abs(seen[-1] - 2.0) < 0.1).all()  # drawn 2 m from where the dog stood (it barely moves)
+    assert len({tuple(t) for t in env.task.target().round(6)}) == 4  # a direction of its own per world
+    env.reset_worlds(np.array([0]))
+    np.testing.assert_array_equal(env.task.target()[0], [0.0, 0.0])
+    fixed = make_env(FLAT, num_envs=4, seed=3, task={"spawn_radius": [0.0, 0.0]})
+    for _ in range(40):
+        fixed.step(zeros(fixed))
+    np.testing.assert_array_equal(fixed.task.target(), np.zeros((4, 2)))  # the official task never moves it
