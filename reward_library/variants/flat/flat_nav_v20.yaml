@@ -20,7 +20,11 @@ notes: 'v19 + orientation -4 -> -12, pose_at_target -0.2 -> -0.5 (nothing else).
   each of seeds 0, 1 and 3. A leg with the ground friction randomised (terrain_friction_scale 0.5-1.1,
   runs/walker_kit_grip, seed 66, 1878 it / 46.2 M steps in 75 min): model_000900 launched better (1 launch
   failure in 5000 official episodes against 3) but fell after the centre 6 times (against 1): 0 / 5 / 0 of
-  1000 on seeds 0, 1, 3 and 1 each on 2 and 4; not shipped.'
+  1000 on seeds 0, 1, 3 and 1 each on 2 and 4; not shipped. Legs with the target moved after each stop
+  (task.target_moves; runs/walker_kit_moves 1.5-6 m, then runs/walker_kit_near 0.3-3 m, seed 69, 1039 it /
+  25.5 M steps in 50 min): re-launches toward a target close behind (mostly on the left) fell 43 -> 24 of 128
+  in a replay, but model_001039 failed 4 / 0 / 0 of 1000 on seeds 0, 1, 3 and 2 each on 2 and 4 (8 in 5000,
+  shipped 4); not shipped.'
 tags:
 - flat
 - navigation
