@@ -27,6 +27,14 @@ class Frozen(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
 
+def _require_ordered(model: BaseModel, *names: str, prefix: str = "") -> None:
+    """Each named (min, max) field must satisfy 0 <= min <= max."""
+    for name in names:
+        lo, hi = getattr(model, name)
+        if not 0 <= lo <= hi:
+            raise ValueError(f"{prefix}{name} must satisfy 0 <= min <= max, got {getattr(model, name)}")
+
+
 class ControlConfig(Frozen):
     """The official control law (spec §1): filter, scale, PD gains, torque clipping."""
 
@@ -136,10 +144,7 @@ class TargetMoves(Frozen):
 
     @model_validator(mode="after")
     def _ordered(self) -> "TargetMoves":
-        for name in ("after_s", "distance"):
-            lo, hi = getattr(self, name)
-            if not 0 <= lo <= hi:
-                raise ValueError(f"target_moves.{name} must satisfy 0 <= min <= max, got {getattr(self, name)}")
+        _require_ordered(self, "after_s", "distance", prefix="target_moves.")
         return self
 
 
@@ -168,9 +173,7 @@ class CentreTask(Frozen):
 
     @model_validator(mode="after")
     def _ring_is_ordered(self) -> "CentreTask":
-        lo, hi = self.spawn_radius
-        if not 0 <= lo <= hi:
-            raise ValueError(f"spawn_radius must satisfy 0 <= min <= max, got {self.spawn_radius}")
+        _require_ordered(self, "spawn_radius")
         return self
 
 

@@ -61,6 +61,7 @@ class CentreTask:
             self._plan = np.zeros((num_envs, moves.max_moves, 3))
             self._moves_done = np.zeros(num_envs, np.int64)
             self._steps_on = np.zeros(num_envs, np.int64)
+            self._worlds = np.arange(num_envs)  # indexes the plan every step: built once
 
     def spawn(self, rng: np.random.Generator) -> tuple[float, float, float]:
         """One spawn pose (x, y, yaw), uniform over the ring's area."""
@@ -90,8 +91,8 @@ class CentreTask:
             return
         if rngs is None:
             raise ValueError("target_moves needs each world's random generator at reset")
+        k = moves.max_moves
         for world, rng in zip(ids, rngs):
-            k = moves.max_moves
             self._plan[world] = np.stack([np.round(rng.uniform(*moves.after_s, k) / self.dt),
                                           rng.uniform(*moves.distance, k), rng.uniform(-np.pi, np.pi, k)], axis=1)
         self._moves_done[ids] = 0
@@ -112,7 +113,7 @@ class CentreTask:
         """Move the target of every world whose dog has stood on it long enough; returns those worlds."""
         moves = self.cfg.target_moves
         self._steps_on += dist < self.cfg.centre_radius
-        plan = self._plan[np.arange(self.num_envs), np.minimum(self._moves_done, moves.max_moves - 1)]
+        plan = self._plan[self._worlds, np.minimum(self._moves_done, moves.max_moves - 1)]
         due = (self._moves_done < moves.max_moves) & (self._steps_on >= plan[:, 0])
         if due.any():
             step = plan[due, 1:2] * np.stack([np.cos(plan[due, 2]), np.sin(plan[due, 2])], axis=1)
