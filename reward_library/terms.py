@@ -103,6 +103,21 @@ def approach_velocity(
     return np.exp(-_sq(s.lin_vel_world[:, :2] - desired) / sigma) * align * ~s.reached
 
 
+class ArrivalParams(Params):
+    decel: float = Field(1.0, gt=0, description="m/s²; the braking the envelope allows")
+    min_speed: float = Field(0.2, ge=0, description="m/s allowed on the target itself")
+
+
+@term("tracking", params=ArrivalParams)
+def arrival_speed_excess(s: StepState, decel: float, min_speed: float) -> np.ndarray:
+    """|v_xy| beyond the braking envelope min_speed + √(2·decel·d) (linear). Why: the fast walker
+    runs into the 0.3 m circle at 1.44 m/s (median; 1.46 at 0.6 m) and brakes entirely inside it,
+    standing at up to 0.31 rad of tilt after it; the stops that fail tip over from such a stand.
+    Far out the envelope is above any walking speed, so only the last metre costs."""
+    envelope = min_speed + np.sqrt(2.0 * decel * s.distance)
+    return np.maximum(np.sqrt(_sq(s.lin_vel_world[:, :2])) - envelope, 0.0)
+
+
 class KernelParams(Params):
     sigma: float = Field(0.25, gt=0)
 

@@ -59,6 +59,14 @@ def test_approach_velocity_asks_for_less_speed_while_facing_away():
     np.testing.assert_allclose(v, [np.exp(-0.36 / 0.5), 0.0], atol=1e-12)
 
 
+def test_arrival_speed_excess_costs_only_speed_beyond_the_braking_envelope():
+    # envelope 0.2 + sqrt(2 * 1.0 * d): 1.2 m/s at 0.5 m, 0.2 on the target, 2.2 at 2 m
+    s = state(3, distance=np.array([0.5, 0.0, 2.0]),
+              lin_vel_world=np.array([[1.0, 1.0, 0.0], [0.0, -0.5, 0.0], [1.5, 0.0, 0.0]]))
+    np.testing.assert_allclose(term("arrival_speed_excess", s, decel=1.0, min_speed=0.2),
+                               [np.sqrt(2.0) - 1.2, 0.3, 0.0])
+
+
 def test_fine_position_pays_only_once_reached():
     s = state(distance=np.array([0.35, 0.1]), reached=np.array([False, True]))
     v = term("fine_position", s, sigma=0.05)
@@ -150,5 +158,5 @@ def test_penalty_terms_are_never_negative():
               reached=rng.random(8) > 0.5, fell=rng.random(8) > 0.5, yaw_rate=rng.normal(size=8) * 3)
     for name in ("orientation", "lin_vel_z", "ang_vel_xy", "base_height", "torques", "joint_vel", "joint_acc",
                  "action_rate", "action_excess", "foot_slip", "foot_clearance", "termination", "leg_collision", "joint_limits",
-                 "pose_at_target", "stagnation", "yaw_rate_excess", "tilt_excess"):
+                 "pose_at_target", "stagnation", "yaw_rate_excess", "tilt_excess", "arrival_speed_excess"):
         assert (term(name, s) >= 0).all(), name
