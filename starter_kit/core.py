@@ -54,6 +54,9 @@ class EpisodeRecords:
     # (K,) base above the terrain at the end: a dog that timed out lying on a thigh (~0.15 m) is not
     # the one that stood still (~0.27 m), though neither touched the ground with its body
     final_base_height: np.ndarray
+    # (K,) horizontal speed on first coming within the target's reach radius, NaN if never: how hard
+    # the stop has to brake (the fast walker ran in at 1.44 m/s and braked entirely inside 0.3 m)
+    arrival_speed: np.ndarray
 
     def __len__(self) -> int:
         return len(self.env_ids)
@@ -153,6 +156,7 @@ class VBotEnv:
         self.prev_distance = z()
         self.min_distance = z()
         self.steps_since_reached = np.zeros(n, np.int64)
+        self.arrival_speed = np.full(n, np.nan)
         self.episode_step = np.zeros(n, np.int64)
         self.episode_return = z()
         self.term_sums: dict[str, np.ndarray] = {}
@@ -221,6 +225,7 @@ class VBotEnv:
         self.prev_contact[ids] = True
         self.episode_step[ids] = 0
         self.steps_since_reached[ids] = 0
+        self.arrival_speed[ids] = np.nan
         for sums in self.term_sums.values():
             sums[ids] = 0.0
         for steps in self.event_steps.values():
@@ -369,6 +374,8 @@ class VBotEnv:
         timed_out = self.episode_step >= self.max_episode_steps
         reached = kin["reached"]
         self.steps_since_reached = np.where(reached, self.steps_since_reached + 1, 0)
+        first_arrival = reached & np.isnan(self.arrival_speed)
+        self.arrival_speed[first_arrival] = np.hypot(qvel[first_arrival, 0], qvel[first_arrival, 1])
         stop_ready = reached & (np.abs(kin["yaw_rate"]) < cfg.observation.stop_yaw_rate)
         body_xy = (np.einsum("nij,kj->nki", kin["rot"], BODY_POINTS) + qpos[:, None, :3])[..., :2]
         ball_touch = (sd[:, self._ball_touch_adr] > 0).any(axis=1) if self._ball_touch_adr.size else \
@@ -428,7 +435,7 @@ class VBotEnv:
             timed_out=state.timed_out[ids] & ~state.terminated[ids], diverged=state.diverged[ids],
             final_distance=state.distance[ids], min_distance=self.min_distance[ids].copy(),
             spawn=self.spawn_pose[ids].copy(), spawn_heading_error=self.spawn_heading_error[ids].copy(),
-            final_base_height=state.base_height[ids].copy(),
+            final_base_height=state.base_height[ids].copy(), arrival_speed=self.arrival_speed[ids].copy(),
         )
 
     def _write_obs(self, ids, kin: dict[str, np.ndarray], stop_ready: np.ndarray) -> None:

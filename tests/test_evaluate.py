@@ -12,7 +12,7 @@ from starter_kit_schedule.cli import app
 from starter_kit_schedule.cli.training import _lying
 from starter_kit.core import EpisodeRecords
 from starter_kit_schedule.trainer.evaluate import (EVAL_SEED_BASE, collect_episodes, evaluate, failures, fall_phases,
-                                                   fall_turn_sides, missed_centre)
+                                                   fall_turn_sides, missed_centre, summarize)
 from starter_kit_schedule.trainer.trainer import train
 
 from test_trainer import tiny
@@ -41,7 +41,8 @@ def test_falls_are_told_apart_by_phase():
         event_steps={"centre": np.array([-1, -1, 600, 500, -1])}, fell=b(1, 1, 1, 0, 1),
         out_of_bounds=b(0, 0, 0, 0, 0), timed_out=b(0, 0, 0, 1, 0), diverged=b(0, 0, 0, 0, 1),
         final_distance=np.zeros(n), min_distance=np.zeros(n), spawn=np.zeros((n, 3)),
-        spawn_heading_error=np.array([2.9, -3.0, 3.1, 1.0, 2.0]), final_base_height=np.full(n, 0.27))
+        spawn_heading_error=np.array([2.9, -3.0, 3.1, 1.0, 2.0]), final_base_height=np.full(n, 0.27),
+        arrival_speed=np.full(n, np.nan))
     assert fall_phases(ep, dt=0.01) == {"start_up": 1, "en_route": 1, "after_centre": 1}
     # the diverged world 4 is not scored; the timed-out world 3 did not fall
     assert fall_turn_sides(ep) == {"left": 2, "right": 1}
@@ -56,7 +57,8 @@ def test_failures_list_each_scored_fall_and_exit_with_its_spawn():
         out_of_bounds=b(0, 1, 0, 0), timed_out=b(0, 0, 1, 0), diverged=b(0, 0, 0, 1),
         final_distance=np.array([9.0, 12.5, 0.1, 5.0]), min_distance=np.array([8.5, 4.0, 0.05, 5.0]),
         spawn=np.array([[10.0, 1.0, 3.0], [-2.0, 11.0, -1.5], [0.0, 0.0, 0.0], [1.0, 1.0, 1.0]]),
-        spawn_heading_error=np.array([-2.5, 0.5, 0.0, 1.0]), final_base_height=np.array([0.05, 0.27, 0.27, 0.1]))
+        spawn_heading_error=np.array([-2.5, 0.5, 0.0, 1.0]), final_base_height=np.array([0.05, 0.27, 0.27, 0.1]),
+        arrival_speed=np.full(n, np.nan))
     got = failures(ep, dt=0.01)
     assert [(f.episode, f.world, f.kind, f.phase) for f in got] == [(0, 3, "fell", "start_up"),
                                                                      (1, 3, "out_of_bounds", "en_route")]
@@ -74,11 +76,13 @@ def test_missed_centre_lists_the_dogs_that_timed_out_short_of_it():
         out_of_bounds=b(0, 0, 0, 0), timed_out=b(1, 1, 0, 1), diverged=b(0, 0, 0, 1),
         final_distance=np.array([0.1, 3.2, 9.0, 5.0]), min_distance=np.array([0.05, 3.0, 8.0, 5.0]),
         spawn=np.array([[10.0, 0.0, 0.0], [0.0, 10.5, 1.0], [-10.0, 0.0, 2.0], [1.0, 1.0, 1.0]]),
-        spawn_heading_error=np.array([0.1, -2.9, 3.0, 1.0]), final_base_height=np.array([0.27, 0.15, 0.05, 0.27]))
+        spawn_heading_error=np.array([0.1, -2.9, 3.0, 1.0]), final_base_height=np.array([0.27, 0.15, 0.05, 0.27]),
+        arrival_speed=np.array([1.2, np.nan, np.nan, np.nan]))
     got = missed_centre(ep, dt=0.01)
     # world 0 arrived, world 2 fell (a failure, not a miss), world 3 diverged (not scored)
     assert [(f.episode, f.kind, f.phase, f.at_s, f.final_distance) for f in got] == [(1, "timed_out", "en_route", 40.0, 3.2)]
     assert got[0].final_base_height == 0.15  # lying on a thigh: down, but no body contact, so no fall
+    assert summarize(ep, dt=0.01)["arrival_speed_p50"] == 1.2  # the one scored arrival
     assert [f.episode for f in failures(ep, dt=0.01)] == [2]
     assert missed_centre(dataclasses.replace(ep, event_steps={}), dt=0.01) == []  # a route task has no centre
     # the eval command says which stalled dogs are down; an older result without the height says nothing
@@ -103,11 +107,32 @@ def test_episodes_keep_the_heading_error_the_dog_spawned_with():
     assert ((ep.final_base_height > 0.2) & (ep.final_base_height < 0.31)).all()  # still dropping from 0.30 m
 
 
+def test_episodes_keep_the_speed_of_the_first_arrival():
+    """The horizontal speed on the step the dog first came within reach of the target; NaN if it never did."""
+    env = make_env("vbot_navigation_section001", num_envs=2, seed=0, termination={"episode_seconds": 0.3})
+    env.reset()
+    env.qpos[0, :2] = (0.45, 0.0)  # world 0 slides into the 0.3 m circle; world 1 stays on the ring
+    env.qvel[0, 0] = -1.5
+    speeds, reached = [], []
+    while True:
+        r = env.step(np.zeros((2, 12)))
+        speeds.append(np.hypot(*r.state.lin_vel_world[:, :2].T))
+        reached.append(r.state.reached.copy())
+        if r.episodes is not None:
+            break
+    first = int(np.argmax(np.array(reached)[:, 0]))
+    assert np.array(reached)[first, 0] and first > 0  # arrived after some sliding, not at once
+    got = r.episodes.arrival_speed[np.argsort(r.episodes.env_ids)]
+    assert got[0] == pytest.approx(speeds[first][0]) and got[0] > 0.3
+    assert np.isnan(got[1])
+
+
 def test_evaluate_metrics_and_official_score(checkpoint):
     r = evaluate(checkpoint, episodes=20, num_envs=10, env_overrides=SHORT)
     assert r.episodes == 20 and r.diverged_episodes == 0
     assert r.time_out_rate + r.fall_rate + r.out_of_bounds_rate == pytest.approx(1.0)
     assert r.reach_centre_rate == 0.0 and r.time_to_centre_mean is None  # 0.2 s from 10 m: nobody arrives
+    assert r.arrival_speed_p50 is None and r.arrival_speed_p90 is None
     assert r.official.rounds == 2 and r.official.max_points == 20 and r.official.worst == 0
     assert set(r.term_sums) >= {"progress", "termination"}
     assert sum(r.falls_by_phase.values()) == round(r.fall_rate * 20)

@@ -190,6 +190,8 @@ def _eval_table(r) -> Table:
             ("out of bounds", pct(r.out_of_bounds_rate)),
             ("time to centre: mean", sec(r.time_to_centre_mean)), ("  median", sec(r.time_to_centre_p50)),
             ("  90th percentile", sec(r.time_to_centre_p90)), ("  max", sec(r.time_to_centre_max)),
+            ("speed on arriving: median / 90th percentile",
+             " / ".join("—" if v is None else f"{v:.2f} m/s" for v in (r.arrival_speed_p50, r.arrival_speed_p90))),
             ("diverged (not scored)", str(r.diverged_episodes)), ("mean return", f"{r.mean_return:.1f}")]
     if r.official is not None:
         o = r.official

@@ -103,6 +103,8 @@ class EvalResult(BaseModel):
     time_to_centre_p50: float | None
     time_to_centre_p90: float | None
     time_to_centre_max: float | None
+    arrival_speed_p50: float | None = None  # m/s on first reaching the target; None: nobody arrived, or stored before it
+    arrival_speed_p90: float | None = None
     mean_return: float
     term_sums: dict[str, float]
     official: OfficialScore | None
@@ -246,6 +248,9 @@ def summarize(ep: EpisodeRecords, dt: float) -> dict:
     fence = ep.event_steps.get("inner_fence", np.full(len(ep), -1))
     t_centre = centre[(centre >= 0) & ok] * dt
     times = {}
+    arrived = ep.arrival_speed[ok & np.isfinite(ep.arrival_speed)]
+    for name, q in (("p50", 50), ("p90", 90)):
+        times[f"arrival_speed_{name}"] = float(np.percentile(arrived, q)) if len(arrived) else None
     for name, fn in (("mean", np.mean), ("p50", np.median), ("p90", lambda x: np.percentile(x, 90)), ("max", np.max)):
         times[f"time_to_centre_{name}"] = float(fn(t_centre)) if len(t_centre) else None
     official = None
