@@ -213,14 +213,14 @@ def _failure_table(r) -> Table | None:
     more = len(r.failures) - SHOWN_FAILURES
     t = Table(title="falls and out-of-bounds episodes" + (f" (first {SHOWN_FAILURES}; {more} more in --json)"
                                                          if more > 0 else ""))
-    for col in ("episode", "world", "ended", "phase", "at", "spawn x, y, yaw", "target at", "closest", "final"):
+    for col in ("episode", "world", "ended", "phase", "at", "spawn x, y, yaw", "target at", "closest", "final", "arrived at"):
         t.add_column(col, justify="right")
     for f in r.failures[:SHOWN_FAILURES]:
         t.add_row(str(f.episode), str(f.world), f.kind, f.phase.replace("_", " "), f"{f.at_s:.2f} s",
                   f"{f.spawn_x:.2f}, {f.spawn_y:.2f}, {f.spawn_yaw:.2f}",
                   "—" if f.spawn_heading_error is None else f"{f.spawn_heading_error:+.2f} rad",
                   f"{f.min_distance:.2f} m",
-                  f"{f.final_distance:.2f} m")
+                  f"{f.final_distance:.2f} m", "—" if f.arrival_speed is None else f"{f.arrival_speed:.2f} m/s")
     return t
 
 

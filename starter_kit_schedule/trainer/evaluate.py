@@ -80,6 +80,7 @@ class Failure(BaseModel):
     min_distance: float
     final_distance: float
     final_base_height: float | None = None  # above the terrain; None before it was kept
+    arrival_speed: float | None = None  # m/s on first reaching the target; None if it never did (or before it was kept)
 
 
 class EvalResult(BaseModel):
@@ -235,7 +236,8 @@ def _failure_rows(ep: EpisodeRecords, dt: float, ended: np.ndarray) -> list[Fail
                            phase=phase, at_s=float(ep.length[k] * dt), spawn_x=x, spawn_y=y, spawn_yaw=yaw,
                            spawn_heading_error=float(ep.spawn_heading_error[k]),
                            min_distance=float(ep.min_distance[k]), final_distance=float(ep.final_distance[k]),
-                           final_base_height=float(ep.final_base_height[k])))
+                           final_base_height=float(ep.final_base_height[k]),
+                           arrival_speed=float(ep.arrival_speed[k]) if np.isfinite(ep.arrival_speed[k]) else None))
     return out
 
 
