@@ -7,7 +7,14 @@ hypothesis: 'The shipped walker (v20) runs into the 0.3 m circle at 1.44 m/s (me
   afterwards; every stop failure left tips over from such a stand 1.5-2.5 s after arriving. Asking for
   speed within 0.2 + sqrt(2 d) m/s (0.97 m/s at the circle, 1.30 at 0.6 m) moves the braking out in front
   of the circle: a gentler stop for ~0.2 s.'
-notes: v20 + arrival_speed_excess (-20, decel 1.0 m/s², min_speed 0.2 m/s; nothing else).
+notes: 'v20 + arrival_speed_excess (-20, decel 1.0 m/s², min_speed 0.2 m/s; nothing else). Leg (runs/walker_kit_brake,
+  warm start from runs/soup_666_grip900.pt, official ring, 14 s episodes, facing_away_share 0.5 with min_error 2.7,
+  pushes on, friction 0.5-1.1, adaptive LR at its 1e-5 floor, seed 71, 1551 it / 38.1 M steps in 75 min): model_001200
+  arrives at 1.24 m/s (median over 7000 official episodes; shipped v20 walker 1.44) and reaches the centre in 7.02 s
+  (6.83); it fell 0 of 1000 on each of seeds 0-4, 2 on seed 5 and 1 on seed 6, and 2 dogs lay down at the launch
+  (seeds 1, 2): 5 failures in 7000, level with the shipped walker (3 falls, 2 lying). Its stop failures arrived no
+  faster than the rest (1.27, 1.38 m/s) and tipped over 0.45 m off the spot 5-6 s later: hard braking is not the
+  cause. Not shipped.'
 tags:
 - flat
 - navigation
