@@ -54,6 +54,11 @@ def _sq(v: np.ndarray) -> np.ndarray:
     return np.einsum("n...i,n...i->n...", v, v)
 
 
+def _norm_xy(v: np.ndarray) -> np.ndarray:
+    """Length of the horizontal (x, y) part of the last axis: speeds over the ground, tilt from gravity."""
+    return np.sqrt(_sq(v[..., :2]))
+
+
 # ------------------------------------------------------------------ tracking
 
 class AlignParams(Params):
@@ -111,11 +116,11 @@ class ArrivalParams(Params):
 @term("tracking", params=ArrivalParams)
 def arrival_speed_excess(s: StepState, decel: float, min_speed: float) -> np.ndarray:
     """|v_xy| beyond the braking envelope min_speed + √(2·decel·d) (linear). Why: the fast walker
-    runs into the 0.3 m circle at 1.44 m/s (median; 1.46 at 0.6 m) and brakes entirely inside it,
-    standing at up to 0.31 rad of tilt after it; the stops that fail tip over from such a stand.
-    Far out the envelope is above any walking speed, so only the last metre costs."""
+    runs into the 0.3 m circle at 1.44 m/s (median) and brakes entirely inside it. Far out the
+    envelope is above any walking speed, so only the last metre costs. (flat_nav_v21 slowed arrivals
+    to 1.24 m/s, but its stop failures arrived no faster than the rest: see its notes.)"""
     envelope = min_speed + np.sqrt(2.0 * decel * s.distance)
-    return np.maximum(np.sqrt(_sq(s.lin_vel_world[:, :2])) - envelope, 0.0)
+    return np.maximum(_norm_xy(s.lin_vel_world) - envelope, 0.0)
 
 
 class KernelParams(Params):
@@ -186,7 +191,7 @@ def tilt_excess(s: StepState, max_tilt: float) -> np.ndarray:
     Why: fast walkers that fall in the start-up turn dive nose-first, tilted beyond 0.3 (17°) 0.3 s
     before they fall, where 99% of the tilts of those that don't fall stay under 0.21; the quadratic
     orientation term barely notices the difference."""
-    return np.maximum(np.sqrt(_sq(s.projected_gravity[:, :2])) - max_tilt, 0.0)
+    return np.maximum(_norm_xy(s.projected_gravity) - max_tilt, 0.0)
 
 
 class HeightParams(Params):
@@ -246,7 +251,7 @@ def feet_air_time(s: StepState, target: float, max_time: float, min_speed: float
     """At each touchdown, Σ (swing time − target); only while walking: not reached and moving
     (marching in place earns nothing)."""
     swing = np.minimum(s.feet_air_time, max_time) - target
-    moving = np.sqrt(_sq(s.lin_vel_world[:, :2])) > min_speed
+    moving = _norm_xy(s.lin_vel_world) > min_speed
     return (swing * s.feet_first_contact).sum(axis=1) * (~s.reached & moving)
 
 
@@ -263,7 +268,7 @@ class ClearanceParams(Params):
 @term("gait", params=ClearanceParams)
 def foot_clearance(s: StepState, target: float) -> np.ndarray:
     """Σ over swinging feet of (height − target)² weighted by their horizontal speed."""
-    speed = np.sqrt(_sq(s.foot_vel[:, :, :2]))
+    speed = _norm_xy(s.foot_vel)
     return ((s.foot_height - target) ** 2 * speed * ~s.foot_contact).sum(axis=1)
 
 

@@ -172,6 +172,11 @@ def _overrides_note(overrides: dict) -> str:
     return " with " + json.dumps(overrides, separators=(",", ":"))
 
 
+def _or_dash(value: float | None, template: str) -> str:
+    """template.format(value), or "—" for a value that was not measured (None)."""
+    return "—" if value is None else template.format(value)
+
+
 def _eval_table(r) -> Table:
     from starter_kit_schedule.trainer.evaluate import FALL_PHASES
 
@@ -180,7 +185,7 @@ def _eval_table(r) -> Table:
     t.add_column("metric")
     t.add_column("value", justify="right")
     pct = lambda v: f"{v:.1%}"  # noqa: E731
-    sec = lambda v: "—" if v is None else f"{v:.2f} s"  # noqa: E731
+    sec = lambda v: _or_dash(v, "{:.2f} s")  # noqa: E731
     rows = [("reached inner fence", pct(r.reach_inner_fence_rate)), ("reached centre", pct(r.reach_centre_rate)),
             ("fell", pct(r.fall_rate)),
             ("  dogs: start-up / en route / after centre",
@@ -191,7 +196,7 @@ def _eval_table(r) -> Table:
             ("time to centre: mean", sec(r.time_to_centre_mean)), ("  median", sec(r.time_to_centre_p50)),
             ("  90th percentile", sec(r.time_to_centre_p90)), ("  max", sec(r.time_to_centre_max)),
             ("speed on arriving: median / 90th percentile",
-             " / ".join("—" if v is None else f"{v:.2f} m/s" for v in (r.arrival_speed_p50, r.arrival_speed_p90))),
+             " / ".join(_or_dash(v, "{:.2f} m/s") for v in (r.arrival_speed_p50, r.arrival_speed_p90))),
             ("diverged (not scored)", str(r.diverged_episodes)), ("mean return", f"{r.mean_return:.1f}")]
     if r.official is not None:
         o = r.official
@@ -218,9 +223,9 @@ def _failure_table(r) -> Table | None:
     for f in r.failures[:SHOWN_FAILURES]:
         t.add_row(str(f.episode), str(f.world), f.kind, f.phase.replace("_", " "), f"{f.at_s:.2f} s",
                   f"{f.spawn_x:.2f}, {f.spawn_y:.2f}, {f.spawn_yaw:.2f}",
-                  "—" if f.spawn_heading_error is None else f"{f.spawn_heading_error:+.2f} rad",
+                  _or_dash(f.spawn_heading_error, "{:+.2f} rad"),
                   f"{f.min_distance:.2f} m",
-                  f"{f.final_distance:.2f} m", "—" if f.arrival_speed is None else f"{f.arrival_speed:.2f} m/s")
+                  f"{f.final_distance:.2f} m", _or_dash(f.arrival_speed, "{:.2f} m/s"))
     return t
 
 
@@ -314,7 +319,7 @@ def rank(
         t.add_column(col, justify="left" if col == "checkpoint" else "right")
     for r in ranked:
         t.add_row(Path(r.checkpoint).name, f"{r.trained_env_steps:,}", f"{reach(r):.1%}", f"{r.fall_rate:.1%}",
-                  "—" if r.time_to_centre_mean is None else f"{r.time_to_centre_mean:.2f} s",
+                  _or_dash(r.time_to_centre_mean, "{:.2f} s"),
                   "—" if r.official is None else f"{r.official.mean:.2f} / {r.official.worst}")
     console.print(t)
     console.print(f"best: {ranked[0].checkpoint}")

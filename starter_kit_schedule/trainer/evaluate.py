@@ -241,6 +241,15 @@ def _failure_rows(ep: EpisodeRecords, dt: float, ended: np.ndarray) -> list[Fail
     return out
 
 
+_STATS: dict[str, Callable[[np.ndarray], float]] = {
+    "mean": np.mean, "p50": np.median, "p90": lambda x: np.percentile(x, 90), "max": np.max}
+
+
+def _named_stats(prefix: str, values: np.ndarray, names: tuple[str, ...]) -> dict[str, float | None]:
+    """{prefix_name: statistic}, each None when there are no values (nobody arrived)."""
+    return {f"{prefix}_{name}": float(_STATS[name](values)) if len(values) else None for name in names}
+
+
 def summarize(ep: EpisodeRecords, dt: float) -> dict:
     """Rates and times over scored (non-diverged) episodes, plus the official stage-1 score."""
     ok = ~ep.diverged
@@ -249,12 +258,9 @@ def summarize(ep: EpisodeRecords, dt: float) -> dict:
     centre = ep.event_steps.get("centre", np.full(len(ep), -1))
     fence = ep.event_steps.get("inner_fence", np.full(len(ep), -1))
     t_centre = centre[(centre >= 0) & ok] * dt
-    times = {}
     arrived = ep.arrival_speed[ok & np.isfinite(ep.arrival_speed)]
-    for name, q in (("p50", 50), ("p90", 90)):
-        times[f"arrival_speed_{name}"] = float(np.percentile(arrived, q)) if len(arrived) else None
-    for name, fn in (("mean", np.mean), ("p50", np.median), ("p90", lambda x: np.percentile(x, 90)), ("max", np.max)):
-        times[f"time_to_centre_{name}"] = float(fn(t_centre)) if len(t_centre) else None
+    stats = {**_named_stats("time_to_centre", t_centre, ("mean", "p50", "p90", "max")),
+             **_named_stats("arrival_speed", arrived, ("p50", "p90"))}
     official = None
     if "centre" in ep.event_steps:
         rounds = score_rounds(runs_from_episodes(ep, dt))
@@ -271,7 +277,7 @@ def summarize(ep: EpisodeRecords, dt: float) -> dict:
         term_sums={k: float(v[ok].mean()) if n else 0.0 for k, v in ep.term_sums.items()},
         official=official, falls_by_phase=fall_phases(ep, dt),
         falls_by_turn_side=fall_turn_sides(ep), failures=failures(ep, dt),
-        missed_centre=missed_centre(ep, dt), **times,
+        missed_centre=missed_centre(ep, dt), **stats,
     )
 
 

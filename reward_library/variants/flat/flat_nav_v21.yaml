@@ -2,8 +2,8 @@ name: flat_nav_v21
 based_on: flat_nav_v20
 content_hash: 550e57b2a1c82203
 status: candidate
-hypothesis: 'The shipped walker (v20) runs into the 0.3 m circle at 1.44 m/s (median of 500, scratch/arrival.py
-  seed 11; 1.46 at 0.6 m, 1.50 at 1 m) and brakes entirely inside it, standing at up to 0.31 rad of tilt
+hypothesis: 'The shipped walker (v20) runs into the 0.3 m circle at 1.44 m/s (automl eval''s speed on arriving,
+  median, seeds 5 and 6; a scratch trace of 500 official episodes: 1.46 at 0.6 m, 1.50 at 1 m) and brakes entirely inside it, standing at up to 0.31 rad of tilt
   afterwards; every stop failure left tips over from such a stand 1.5-2.5 s after arriving. Asking for
   speed within 0.2 + sqrt(2 d) m/s (0.97 m/s at the circle, 1.30 at 0.6 m) moves the braking out in front
   of the circle: a gentler stop for ~0.2 s.'
