@@ -83,6 +83,8 @@ def test_missed_centre_lists_the_dogs_that_timed_out_short_of_it():
     assert [(f.episode, f.kind, f.phase, f.at_s, f.final_distance) for f in got] == [(1, "timed_out", "en_route", 40.0, 3.2)]
     assert got[0].final_base_height == 0.15  # lying on a thigh: down, but no body contact, so no fall
     assert summarize(ep, dt=0.01)["arrival_speed_p50"] == 1.2  # the one scored arrival
+    # only world 0 arrived and stood to the time limit: its end distance, not the stalled or diverged ones'
+    assert summarize(ep, dt=0.01)["stand_end_distance_max"] == 0.1
     assert failures(ep, dt=0.01)[0].arrival_speed is None  # world 2 fell before arriving
     assert [f.episode for f in failures(ep, dt=0.01)] == [2]
     assert missed_centre(dataclasses.replace(ep, event_steps={}), dt=0.01) == []  # a route task has no centre

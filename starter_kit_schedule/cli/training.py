@@ -197,6 +197,9 @@ def _eval_table(r) -> Table:
             ("  90th percentile", sec(r.time_to_centre_p90)), ("  max", sec(r.time_to_centre_max)),
             ("speed on arriving: median / 90th percentile",
              " / ".join(_or_dash(v, "{:.2f} m/s") for v in (r.arrival_speed_p50, r.arrival_speed_p90))),
+            ("off the spot at the time limit (arrived and stood): median / 90th pct / max",
+             " / ".join(_or_dash(v, "{:.2f} m") for v in (r.stand_end_distance_p50, r.stand_end_distance_p90,
+                                                         r.stand_end_distance_max))),
             ("diverged (not scored)", str(r.diverged_episodes)), ("mean return", f"{r.mean_return:.1f}")]
     if r.official is not None:
         o = r.official

@@ -106,6 +106,11 @@ class EvalResult(BaseModel):
     time_to_centre_max: float | None
     arrival_speed_p50: float | None = None  # m/s on first reaching the target; None: nobody arrived, or stored before it
     arrival_speed_p90: float | None = None
+    # m from the target at the time limit, over dogs that reached it and stood until then: a stand that
+    # creeps (one walker crept 0.22 m in 30 s, to the edge of the circle, and fell there) shows here
+    stand_end_distance_p50: float | None = None
+    stand_end_distance_p90: float | None = None
+    stand_end_distance_max: float | None = None
     mean_return: float
     term_sums: dict[str, float]
     official: OfficialScore | None
@@ -259,8 +264,10 @@ def summarize(ep: EpisodeRecords, dt: float) -> dict:
     fence = ep.event_steps.get("inner_fence", np.full(len(ep), -1))
     t_centre = centre[(centre >= 0) & ok] * dt
     arrived = ep.arrival_speed[ok & np.isfinite(ep.arrival_speed)]
+    stood = ep.final_distance[ok & (centre >= 0) & ep.timed_out]
     stats = {**_named_stats("time_to_centre", t_centre, ("mean", "p50", "p90", "max")),
-             **_named_stats("arrival_speed", arrived, ("p50", "p90"))}
+             **_named_stats("arrival_speed", arrived, ("p50", "p90")),
+             **_named_stats("stand_end_distance", stood, ("p50", "p90", "max"))}
     official = None
     if "centre" in ep.event_steps:
         rounds = score_rounds(runs_from_episodes(ep, dt))
