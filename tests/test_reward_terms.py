@@ -67,6 +67,13 @@ def test_arrival_speed_excess_costs_only_speed_beyond_the_braking_envelope():
                                [np.sqrt(2.0) - 1.2, 0.3, 0.0])
 
 
+def test_drift_after_arrival_costs_the_metres_beyond_the_closest_approach_once_arrived():
+    # arrived (closest 0.05) and crept to 0.35, out of the circle; arrived and on its closest point;
+    # never arrived (closest 0.8); arriving on this very step (closest is the current distance)
+    s = state(4, distance=np.array([0.35, 0.05, 1.2, 0.25]), min_distance=np.array([0.05, 0.05, 0.8, 0.4]))
+    np.testing.assert_allclose(term("drift_after_arrival", s, radius=0.3), [0.3, 0.0, 0.0, 0.0])
+
+
 def test_fine_position_pays_only_once_reached():
     s = state(distance=np.array([0.35, 0.1]), reached=np.array([False, True]))
     v = term("fine_position", s, sigma=0.05)
@@ -158,5 +165,6 @@ def test_penalty_terms_are_never_negative():
               reached=rng.random(8) > 0.5, fell=rng.random(8) > 0.5, yaw_rate=rng.normal(size=8) * 3)
     for name in ("orientation", "lin_vel_z", "ang_vel_xy", "base_height", "torques", "joint_vel", "joint_acc",
                  "action_rate", "action_excess", "foot_slip", "foot_clearance", "termination", "leg_collision", "joint_limits",
-                 "pose_at_target", "stagnation", "yaw_rate_excess", "tilt_excess", "arrival_speed_excess"):
+                 "pose_at_target", "stagnation", "yaw_rate_excess", "tilt_excess", "arrival_speed_excess",
+                 "drift_after_arrival"):
         assert (term(name, s) >= 0).all(), name
