@@ -123,17 +123,13 @@ def arrival_speed_excess(s: StepState, decel: float, min_speed: float) -> np.nda
     return np.maximum(_norm_xy(s.lin_vel_world) - envelope, 0.0)
 
 
-class DriftParams(Params):
-    radius: float = Field(0.3, gt=0, description="m; closer than this once and the dog has arrived")
-
-
-@term("task", params=DriftParams)
-def drift_after_arrival(s: StepState, radius: float) -> np.ndarray:
-    """Once the dog has come within radius: metres beyond its closest approach (linear), inside the
-    circle or out. Why: walkers' stands creep off the spot (0.2 m in 25 s) to the circle's edge, where
-    the reached-gated stand terms stop paying, and fall there; a push or a creep should be walked back."""
-    closest = np.minimum(s.min_distance, s.distance)
-    return (s.distance - closest) * (closest < radius)
+@term("task")
+def drift_after_arrival(s: StepState) -> np.ndarray:
+    """Once the dog has arrived (the env's latch, at its own reach radius): metres beyond its closest
+    approach (linear), inside the circle or out. Why: walkers' stands creep off the spot (0.2 m in 25 s)
+    to the circle's edge, where the reached-gated stand terms stop paying, and fall there; a push or a
+    creep should be walked back."""
+    return (s.distance - np.minimum(s.min_distance, s.distance)) * s.arrived
 
 
 class KernelParams(Params):

@@ -156,6 +156,7 @@ class VBotEnv:
         self.prev_distance = z()
         self.min_distance = z()
         self.steps_since_reached = np.zeros(n, np.int64)
+        self.arrived = np.zeros(n, bool)
         self.arrival_speed = np.full(n, np.nan)
         self.episode_step = np.zeros(n, np.int64)
         self.episode_return = z()
@@ -225,6 +226,7 @@ class VBotEnv:
         self.prev_contact[ids] = True
         self.episode_step[ids] = 0
         self.steps_since_reached[ids] = 0
+        self.arrived[ids] = False
         self.arrival_speed[ids] = np.nan
         for sums in self.term_sums.values():
             sums[ids] = 0.0
@@ -374,6 +376,7 @@ class VBotEnv:
         timed_out = self.episode_step >= self.max_episode_steps
         reached = kin["reached"]
         self.steps_since_reached = np.where(reached, self.steps_since_reached + 1, 0)
+        self.arrived |= reached
         first_arrival = reached & np.isnan(self.arrival_speed)
         self.arrival_speed[first_arrival] = np.hypot(qvel[first_arrival, 0], qvel[first_arrival, 1])
         stop_ready = reached & (np.abs(kin["yaw_rate"]) < cfg.observation.stop_yaw_rate)
@@ -400,7 +403,7 @@ class VBotEnv:
             command=kin["command"], target=self.task.target().copy(), target_error=kin["target_error"],
             distance=kin["distance"], prev_distance=self.prev_distance.copy(), min_distance=self.min_distance.copy(),
             heading_error=kin["heading_error"], reached=reached, stop_ready=stop_ready,
-            steps_since_reached=self.steps_since_reached.copy(), task_events=events,
+            steps_since_reached=self.steps_since_reached.copy(), arrived=self.arrived.copy(), task_events=events,
             fell=fell, out_of_bounds=oob, diverged=diverged, timed_out=timed_out,
         )
         self.prev_distance = kin["distance"].copy()
@@ -417,6 +420,7 @@ class VBotEnv:
             kin[key][ids] = value
         self.prev_distance[ids] = nav["distance"]
         self.min_distance[ids] = nav["distance"]
+        self.arrived[ids] = False  # a new target: not yet arrived at it
 
     def _accumulate(self, state: StepState, reward: np.ndarray, terms: dict[str, np.ndarray]) -> None:
         self.episode_return += reward

@@ -66,6 +66,7 @@ class StepState:
     reached: np.ndarray  # (N,) bool, distance < reached radius
     stop_ready: np.ndarray  # (N,) bool, reached and |yaw rate| small
     steps_since_reached: np.ndarray  # (N,) control steps spent reached in a row (0 if not)
+    arrived: np.ndarray  # (N,) bool, reached the current target at some step since it was set, this one included
 
     # events of this step
     task_events: dict[str, np.ndarray]  # name → (N,) bool, first time this episode (e.g. "centre")

@@ -21,7 +21,7 @@ def state(n: int = 2, **fields) -> StepState:
         foot_contact=np.ones((n, 4), bool), feet_air_time=z(4), feet_first_contact=f(4), body_contact=f(),
         leg_contact=f(8), command=z(3), target=z(2), target_error=np.tile([5.0, 0.0], (n, 1)),
         distance=np.full(n, 5.0), prev_distance=np.full(n, 5.0), min_distance=np.full(n, 5.0), heading_error=z(),
-        reached=f(), stop_ready=f(), steps_since_reached=np.zeros(n, int), task_events={},
+        reached=f(), stop_ready=f(), steps_since_reached=np.zeros(n, int), arrived=f(), task_events={},
         fell=f(), out_of_bounds=f(), diverged=f(), timed_out=f(),
     )
     base.update(fields)

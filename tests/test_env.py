@@ -281,18 +281,31 @@ def test_facing_away_spawns_can_be_narrowed_to_one_side_and_the_hardest_angles()
         make_env(FLAT, num_envs=1, seed=0, task={"facing_away_share": 1.0, "facing_away_side": "up"})
 
 
+def test_arrived_latches_on_reaching_and_clears_with_a_new_episode(flat_env):
+    env = flat_env
+    teleport(env, 3, xy=[0.1, 0.0])
+    assert env.step(zeros(env)).state.arrived[3]
+    teleport(env, 3, xy=[2.0, 0.0])  # off the spot again: no longer reached, still arrived
+    st = env.step(zeros(env)).state
+    assert not st.reached[3] and st.arrived[3] and not st.arrived[[0, 1, 2]].any()
+    env.reset_worlds(np.array([3]))
+    assert not env.step(zeros(env)).state.arrived[3]
+
+
 def test_target_moves_put_a_new_target_in_the_observation_after_a_stop():
     """A dog standing on its target for after_s sees a target `distance` away; a new episode starts at the centre."""
     moves = {"after_s": [0.2, 0.2], "distance": [2.0, 2.0], "max_moves": 1}
     env = make_env(FLAT, num_envs=4, seed=3, task={"spawn_radius": [0.0, 0.0], "target_moves": moves})
-    seen = []
+    seen, arrived = [], []
     for _ in range(40):
         out = env.step(zeros(env))
         seen.append(out.obs["policy"][:, SLICES["distance"]][:, 0] * env.cfg.observation.distance_scale)
+        arrived.append(out.state.arrived.copy())
     seen = np.array(seen)
     assert (seen[:15] < 0.3).all()  # standing on the centre
     moved_at = (seen > 1.0).argmax(axis=0)
     assert (moved_at == 19).all()  # 0.2 s on the target = 20 steps: the 20th step observes the new target
+    assert np.array(arrived)[19].all() and not np.array(arrived)[20:].any()  # a new target: not arrived at yet
     xy = env.qpos[:, :2]
     np.testing.assert_allclose(np.hypot(*(env.task.target() - xy).T), seen[-1], atol=1e-6)
     assert (np.abs(seen[-1] - 2.0) < 0.1).all()  # drawn 2 m from where the dog stood (it barely moves)

@@ -70,8 +70,9 @@ def test_arrival_speed_excess_costs_only_speed_beyond_the_braking_envelope():
 def test_drift_after_arrival_costs_the_metres_beyond_the_closest_approach_once_arrived():
     # arrived (closest 0.05) and crept to 0.35, out of the circle; arrived and on its closest point;
     # never arrived (closest 0.8); arriving on this very step (closest is the current distance)
-    s = state(4, distance=np.array([0.35, 0.05, 1.2, 0.25]), min_distance=np.array([0.05, 0.05, 0.8, 0.4]))
-    np.testing.assert_allclose(term("drift_after_arrival", s, radius=0.3), [0.3, 0.0, 0.0, 0.0])
+    s = state(4, distance=np.array([0.35, 0.05, 1.2, 0.25]), min_distance=np.array([0.05, 0.05, 0.8, 0.4]),
+              arrived=np.array([True, True, False, True]))
+    np.testing.assert_allclose(term("drift_after_arrival", s), [0.3, 0.0, 0.0, 0.0])
 
 
 def test_fine_position_pays_only_once_reached():

@@ -1,6 +1,6 @@
 name: flat_nav_v22
 based_on: flat_nav_v20
-content_hash: 3e01f79a1eb42729
+content_hash: 960a257085e9fce1
 status: candidate
 hypothesis: 'Legs G and H (README, ''A longer horizon: the stand creeps'') crept off the spot after arriving
   (median 0.17-0.21 m in 25 s, to the 0.3 m circle''s edge, where stand_still and fine_position stop paying)
@@ -8,7 +8,9 @@ hypothesis: 'Legs G and H (README, ''A longer horizon: the stand creeps'') crept
   inside the circle or out, makes a creep or a push cost 1 per 0.2 m per second, so it is walked back
   instead of kept; trained with the official 40 s episodes, from the shipped v20 walker, whose median
   stand does not creep.'
-notes: v20 + drift_after_arrival (-5, radius 0.3; nothing else). Not yet trained.
+notes: 'v20 + drift_after_arrival (-5; nothing else). The term gates on the env''s own arrival latch (StepState.arrived,
+  at the reach radius, 0.3 m) instead of a radius parameter of its own (0.3 m in the first version, which one 11 min
+  leg, runs/walker_kit_hold, used: the same reward). Not yet evaluated officially.'
 tags:
 - flat
 - navigation
@@ -94,6 +96,4 @@ terms:
       max_rate: 1.5
   drift_after_arrival:
     weight: -5.0
-    params:
-      radius: 0.3
 phases: []
