@@ -87,7 +87,8 @@ def train(
     lr: Optional[float] = typer.Option(None, help="learning rate of the warm start (required with --warm-start)"),
     freeze_normalizer: bool = typer.Option(False, help="warm start: keep the observation normaliser fixed"),
     schedule: str = typer.Option("fixed", help="warm start LR schedule: fixed (keeps --lr) or adaptive (KL target)"),
-    resume: Optional[Path] = typer.Option(None, help="resume an interrupted run folder (no other flags needed)"),
+    resume: Optional[Path] = typer.Option(None, help="resume an interrupted run folder (only --deadline-minutes "
+                                          "may go with it: a new wall-clock budget from now)"),
     set_: Optional[list[str]] = typer.Option(None, "--set", help="KEY=VALUE config override, dotted for nested keys "
                                              "(ppo.min_noise_std=0.2, env_overrides.termination.episode_seconds=10)"),
 ) -> None:
@@ -100,7 +101,15 @@ def train(
             raise UserError(f"--resume {resume}: no resolved_config.json there (not a run folder)")
         from starter_kit_schedule.trainer.config import TrainConfig
 
+        changing = [flag for flag, value in (("--env", env), ("--steps", steps), ("--seed", seed),
+                    ("--num-envs", num_envs), ("--reward", reward), ("--config", config), ("--run-dir", run_dir),
+                    ("--warm-start", warm_start), ("--lr", lr), ("--set", set_)) if value is not None]
+        if changing:
+            raise UserError(f"--resume {resume} continues the run as it was configured; {', '.join(changing)} "
+                            "would change it (only --deadline-minutes may go with --resume)")
         cfg = TrainConfig.model_validate(json.loads(resolved.read_text())["train"])
+        if deadline_minutes is not None:  # not part of the config hash: a new budget, the same run
+            cfg = cfg.model_copy(update={"deadline_s": deadline_minutes * 60})
         trainer = Trainer(cfg, resume=True)
     else:
         ws = None
