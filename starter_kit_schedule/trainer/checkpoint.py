@@ -20,6 +20,25 @@ class CheckpointError(Exception):
     """A checkpoint that is missing, unreadable, or made for another env."""
 
 
+class Leg(BaseModel):
+    """An earlier training run in a checkpoint's ancestry, by the checkpoint it handed on."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid")
+
+    checkpoint: str  # the path the next leg warm-started from, as it was named then
+    sha256: str  # of that file's bytes when the next leg read it: the path may hold another file since
+    env_id: str
+    reward_id: str
+    seed: int
+    iteration: int
+    env_steps: int
+    git_revision: str
+    created: float
+    train_wall_s: float | None  # None: made before checkpoints counted their run's wall time
+    train_config_json: str
+    averaged_from: tuple[str, ...] = ()
+
+
 class CheckpointMeta(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
@@ -43,6 +62,9 @@ class CheckpointMeta(BaseModel):
     learning_rate: float
     train_config_json: str
     averaged_from: tuple[str, ...] = ()  # average_weights(): the checkpoints whose weights were averaged
+    train_wall_s: float | None = None  # the run's training wall time to this checkpoint, over its resumes
+    lineage: tuple[Leg, ...] = ()  # the legs this run was warm-started through, oldest first (see lineage.py)
+    lineage_gap: str | None = None  # why the lineage stops short of a run from scratch, if it does
 
     def train_config(self) -> dict[str, Any]:
         """The resolved training config the checkpoint's run was made with, as plain data."""

@@ -29,9 +29,10 @@ from starter_kit import make_env
 from starter_kit.vecenv import RslVecEnv
 from starter_kit_schedule.trainer import metrics
 from starter_kit_schedule.trainer.checkpoint import (
-    OBS_LAYOUT, CheckpointError, CheckpointMeta, check_compatible, control_law_changes, expand_inputs, git_revision,
-    load_checkpoint, save_checkpoint,
+    OBS_LAYOUT, CheckpointError, CheckpointMeta, Leg, check_compatible, control_law_changes, expand_inputs,
+    git_revision, load_checkpoint, save_checkpoint,
 )
+from starter_kit_schedule.trainer.lineage import lineage
 from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig
 from starter_kit_schedule.trainer.mirror import mirror_augmentation
 
@@ -148,6 +149,10 @@ class Trainer:
         self.checkpoints: list[Path] = []
         self.warm_start_lr: float | None = None
         self.warm_start_control_changes: list[str] = []
+        self.lineage: tuple[Leg, ...] = ()
+        self.lineage_gap: str | None = None
+        self._wall_before: float | None = 0.0  # training wall time of earlier sessions (None: not known)
+        self._learn_started: float | None = None
         if resume:
             self._resume()
         elif cfg.warm_start is not None:
@@ -195,6 +200,8 @@ class Trainer:
                     model.obs_normalizer.until = 0  # count ≥ 0: never updates again
         self.warm_start_lr = self.learning_rate
         self.warm_start_from = meta
+        chain = lineage(ws.checkpoint)
+        self.lineage, self.lineage_gap = chain.legs, chain.gap
         self.warm_start_control_changes = control_law_changes(meta, self.env.cfg.control)
 
     def _resume(self) -> None:
@@ -208,6 +215,12 @@ class Trainer:
         self.alg.optimizer.load_state_dict(state["optimizer_state_dict"])
         self.alg.learning_rate = self.learning_rate
         self.iteration, self.env_steps = meta.iteration, meta.env_steps
+        self.lineage, self.lineage_gap, self._wall_before = meta.lineage, meta.lineage_gap, meta.train_wall_s
+        earlier = self.run_dir / "resolved_config.json"  # what the first session resolved about its warm start
+        if earlier.is_file():
+            first = json.loads(earlier.read_text())
+            self.warm_start_lr = first.get("warm_start_effective_lr")
+            self.warm_start_control_changes = first.get("warm_start_control_changes", [])
         rng = json.loads(state["rng_json"])
         torch.set_rng_state(state["torch_rng"])
         np.random.set_state(tuple(rng["numpy_global"]))
@@ -245,7 +258,14 @@ class Trainer:
             created=time.time(), actor_hidden_dims=ppo.actor_hidden_dims, critic_hidden_dims=ppo.critic_hidden_dims,
             activation=ppo.activation, obs_normalization=ppo.obs_normalization, obs_groups=self.obs_groups,
             learning_rate=self.learning_rate, train_config_json=self.cfg.model_dump_json(),
+            train_wall_s=self._train_wall_s(), lineage=self.lineage, lineage_gap=self.lineage_gap,
         )
+
+    def _train_wall_s(self) -> float | None:
+        if self._wall_before is None:
+            return None
+        running = time.monotonic() - self._learn_started if self._learn_started is not None else 0.0
+        return self._wall_before + running
 
     def save(self, name: str | None = None) -> Path:
         """Write model_<iteration>.pt (or name) and latest.pt, atomically."""
@@ -276,7 +296,7 @@ class Trainer:
         total_iterations = cfg.iterations
         # a resumed run appends a new event file; the suffix keeps two sessions in one second apart
         writer = SummaryWriter(log_dir=str(self.run_dir), flush_secs=10, filename_suffix=f".from{self.iteration}")
-        start = time.monotonic()
+        start = self._learn_started = time.monotonic()
         deadline = None if cfg.deadline_s is None else start + cfg.deadline_s
         stats = _EpisodeStats(cfg.num_envs)
         stopped: Stop = "completed"
@@ -328,6 +348,9 @@ class Trainer:
                 last_good = self.save()
         finally:
             writer.close()
+            if self._wall_before is not None:
+                self._wall_before += time.monotonic() - start
+            self._learn_started = None
         return TrainResult(
             run_dir=self.run_dir, checkpoint=last_good, iterations=self.iteration, env_steps=self.env_steps,
             wall_s=time.monotonic() - start, stopped=stopped, learning_rate=self.learning_rate,

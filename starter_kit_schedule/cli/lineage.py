@@ -1,0 +1,81 @@
+"""`automl lineage`: the training legs that made a checkpoint, and configs that replay them."""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Optional
+
+import typer
+import yaml
+from rich.table import Table
+
+from starter_kit_schedule.cli.common import UserError, app, console, user_errors
+
+
+def _wall(seconds: float | None) -> str:
+    return "—" if seconds is None else f"{seconds / 60:.0f} min"
+
+
+def _warm(cfg: dict) -> str:
+    ws = cfg.get("warm_start")
+    if ws is None:
+        return "from scratch"
+    frozen = ", normaliser frozen" if ws.get("freeze_normalizer") else ""
+    return f"lr {ws['learning_rate']:g} {ws['schedule']}{frozen}"
+
+
+def _table(chain) -> Table:
+    table = Table(title="lineage, oldest first")
+    for col in ("leg", "run folder", "reward", "seed", "warm start", "handed on", "env steps", "wall", "git"):
+        table.add_column(col, justify="right" if col in ("leg", "seed", "env steps", "wall") else "left")
+    for number, leg in enumerate(chain.legs, start=1):
+        cfg = json.loads(leg.train_config_json)
+        if leg.checkpoint.startswith("git:"):  # a replaced or deleted file, read from the commit that kept it
+            note = f" (from git {leg.checkpoint.split(':')[1][:8]})"
+        else:
+            note = " (found on disk)" if number <= chain.found_on_disk else ""
+        averaged = f", mean of {len(leg.averaged_from)}" if leg.averaged_from else ""
+        table.add_row(str(number), str(cfg.get("run_dir", "?")) + note, leg.reward_id.split("@")[0], str(leg.seed),
+                      _warm(cfg), f"model_{leg.iteration:06d}{averaged}", f"{leg.env_steps / 1e6:.1f} M",
+                      _wall(leg.train_wall_s), leg.git_revision)
+    return table
+
+
+@app.command("lineage")
+@user_errors
+def lineage_cmd(
+    checkpoint: Path = typer.Option(..., help="checkpoint file (.pt)"),
+    as_json: bool = typer.Option(False, "--json", help="print the legs as one JSON object"),
+    replay: Optional[Path] = typer.Option(None, help="write one train config per leg into this new folder, "
+                                                     "and the commands that re-run the chain"),
+    replay_runs: Optional[Path] = typer.Option(None, help="run folders of the replay (default: runs/replay/<time>)"),
+) -> None:
+    """The chain of warm-started training legs that made a checkpoint: per leg its run, reward, seed,
+    warm start, the checkpoint it handed on, steps and wall time; --replay writes configs to re-run it."""
+    from starter_kit_schedule.trainer.lineage import lineage, replay_configs
+
+    if replay is not None and replay.exists():
+        raise UserError(f"--replay {replay} exists; refusing to write into it")
+    chain = lineage(checkpoint)
+    if as_json:
+        typer.echo(json.dumps({"legs": [leg.model_dump(mode="json") for leg in chain.legs],
+                               "found_on_disk": chain.found_on_disk, "gap": chain.gap}))
+    else:
+        console.print(_table(chain))
+        known = [leg.train_wall_s for leg in chain.legs]
+        total = sum(w for w in known if w is not None)
+        console.print(f"{len(chain.legs)} legs, {sum(leg.env_steps for leg in chain.legs) / 1e6:.1f} M env steps, "
+                      f"{total / 60:.0f} min of training wall time" + (" where recorded" if None in known else ""))
+        console.print(f"starts from: {chain.gap}" if chain.gap else "starts from scratch")
+    if replay is not None:
+        runs = replay_configs(chain, replay_runs or Path("runs/replay") / time.strftime("%Y%m%d-%H%M%S"))
+        replay.mkdir(parents=True)
+        lines = []
+        for number, (run_dir, cfg) in enumerate(runs, start=1):
+            path = replay / f"leg{number:02d}.yaml"
+            path.write_text(yaml.safe_dump(cfg, sort_keys=False))
+            lines.append(f".venv/bin/automl train --config {path} --run-dir {run_dir}")
+        (replay / "replay.sh").write_text("#!/bin/sh\nset -e\n" + "\n".join(lines) + "\n")
+        console.print(f"wrote {len(runs)} configs and {replay / 'replay.sh'}")
