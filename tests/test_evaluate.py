@@ -194,9 +194,13 @@ def test_cli_train_then_play(tmp_path):
     res = runner.invoke(app, ["train", "--config", str(cfg), "--steps", "128", "--run-dir", str(run)])
     assert res.exit_code == 2 and "--resume" in res.stderr  # never overwrite a run
     before = (run / "resolved_config.json").read_text()
-    res = runner.invoke(app, ["train", "--resume", str(run), "--seed", "4"])
-    assert res.exit_code == 2 and "--seed" in res.stderr and len(res.stderr.strip().splitlines()) == 1
-    assert (run / "resolved_config.json").read_text() == before  # refused before anything was touched
+    for flags, culprit in ((["--seed", "4"], "--seed"), (["--schedule", "adaptive"], "--schedule"),
+                           (["--deadline-minutes", "-5"], "deadline_s")):
+        res = runner.invoke(app, ["train", "--resume", str(run), *flags])
+        assert res.exit_code == 2 and culprit in res.stderr and len(res.stderr.strip().splitlines()) == 1
+        assert (run / "resolved_config.json").read_text() == before  # refused before anything was touched
+    res = runner.invoke(app, ["train", "--config", str(cfg), "--lr", "1e-4", "--run-dir", str(tmp_path / "x")])
+    assert res.exit_code == 2 and "--warm-start" in res.stderr and not (tmp_path / "x").exists()
     res = runner.invoke(app, ["train", "--resume", str(run), "--deadline-minutes", "0.5"])
     assert res.exit_code == 0, res.output  # a new wall-clock budget for the same run
     assert json.loads((run / "resolved_config.json").read_text())["train"]["deadline_s"] == 30

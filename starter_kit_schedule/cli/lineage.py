@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shlex
 import time
 from pathlib import Path
 from typing import Optional
@@ -32,10 +33,11 @@ def _table(chain) -> Table:
         table.add_column(col, justify="right" if col in ("leg", "seed", "env steps", "wall") else "left")
     for number, leg in enumerate(chain.legs, start=1):
         cfg = json.loads(leg.train_config_json)
-        if leg.checkpoint.startswith("git:"):  # a replaced or deleted file, read from the commit that kept it
+        source = chain.sources[number - 1]
+        if source == "git":  # a replaced or deleted file, read from the commit that kept it
             note = f" (from git {leg.checkpoint.split(':')[1][:8]})"
         else:
-            note = " (found on disk)" if number <= chain.found_on_disk else ""
+            note = " (found on disk)" if source == "disk" else ""
         averaged = f", mean of {len(leg.averaged_from)}" if leg.averaged_from else ""
         table.add_row(str(number), str(cfg.get("run_dir", "?")) + note, leg.reward_id.split("@")[0], str(leg.seed),
                       _warm(cfg), f"model_{leg.iteration:06d}{averaged}", f"{leg.env_steps / 1e6:.1f} M",
@@ -59,23 +61,26 @@ def lineage_cmd(
     if replay is not None and replay.exists():
         raise UserError(f"--replay {replay} exists; refusing to write into it")
     chain = lineage(checkpoint)
+    runs = None if replay is None else replay_configs(chain, replay_runs or Path("runs/replay") /
+                                                       time.strftime("%Y%m%d-%H%M%S"))  # refuses before printing
     if as_json:
         typer.echo(json.dumps({"legs": [leg.model_dump(mode="json") for leg in chain.legs],
-                               "found_on_disk": chain.found_on_disk, "gap": chain.gap}))
+                               "sources": chain.sources, "gap": chain.gap}))
     else:
         console.print(_table(chain))
-        known = [leg.train_wall_s for leg in chain.legs]
-        total = sum(w for w in known if w is not None)
-        console.print(f"{len(chain.legs)} legs, {sum(leg.env_steps for leg in chain.legs) / 1e6:.1f} M env steps, "
-                      f"{total / 60:.0f} min of training wall time" + (" where recorded" if None in known else ""))
+        known = [leg.train_wall_s for leg in chain.legs if leg.train_wall_s is not None]
+        wall = ("training wall time not recorded" if not known else f"{sum(known) / 60:.0f} min of training wall time"
+                + (f" in the {len(known)} legs that record it" if len(known) < len(chain.legs) else ""))
+        console.print(f"{len(chain.legs)} legs, {sum(leg.env_steps for leg in chain.legs) / 1e6:.1f} M env steps, {wall}")
         console.print(f"starts from: {chain.gap}" if chain.gap else "starts from scratch")
     if replay is not None:
-        runs = replay_configs(chain, replay_runs or Path("runs/replay") / time.strftime("%Y%m%d-%H%M%S"))
         replay.mkdir(parents=True)
-        lines = []
-        for number, (run_dir, cfg) in enumerate(runs, start=1):
+        lines = ["#!/bin/sh", "# re-makes the chain leg by leg; bit for bit only at each leg's git revision and reward",
+                 "# version, and only for legs that ran without a resume (a resume restarts the episodes)", "set -e"]
+        for number, ((run_dir, cfg), leg) in enumerate(zip(runs, chain.legs), start=1):
             path = replay / f"leg{number:02d}.yaml"
             path.write_text(yaml.safe_dump(cfg, sort_keys=False))
-            lines.append(f".venv/bin/automl train --config {path} --run-dir {run_dir}")
-        (replay / "replay.sh").write_text("#!/bin/sh\nset -e\n" + "\n".join(lines) + "\n")
+            lines.append(f"# leg {number}: originally git {leg.git_revision}, reward {leg.reward_id}")
+            lines.append(f".venv/bin/automl train --config {shlex.quote(str(path))} --run-dir {shlex.quote(run_dir)}")
+        (replay / "replay.sh").write_text("\n".join(lines) + "\n")
         console.print(f"wrote {len(runs)} configs and {replay / 'replay.sh'}")

@@ -85,8 +85,11 @@ def train(
     deadline_minutes: Optional[float] = typer.Option(None, help="wall-clock budget; stops cleanly and saves"),
     warm_start: Optional[Path] = typer.Option(None, help="checkpoint to warm-start from (actor, critic, normaliser)"),
     lr: Optional[float] = typer.Option(None, help="learning rate of the warm start (required with --warm-start)"),
-    freeze_normalizer: bool = typer.Option(False, help="warm start: keep the observation normaliser fixed"),
-    schedule: str = typer.Option("fixed", help="warm start LR schedule: fixed (keeps --lr) or adaptive (KL target)"),
+    freeze_normalizer: Optional[bool] = typer.Option(None, "--freeze-normalizer/--no-freeze-normalizer",
+                                                     help="warm start: keep the observation normaliser fixed "
+                                                          "[default: no]"),
+    schedule: Optional[str] = typer.Option(None, help="warm start LR schedule: fixed (keeps --lr, the default) or "
+                                                      "adaptive (KL target)"),
     resume: Optional[Path] = typer.Option(None, help="resume an interrupted run folder (only --deadline-minutes "
                                           "may go with it: a new wall-clock budget from now)"),
     set_: Optional[list[str]] = typer.Option(None, "--set", help="KEY=VALUE config override, dotted for nested keys "
@@ -103,22 +106,33 @@ def train(
 
         changing = [flag for flag, value in (("--env", env), ("--steps", steps), ("--seed", seed),
                     ("--num-envs", num_envs), ("--reward", reward), ("--config", config), ("--run-dir", run_dir),
-                    ("--warm-start", warm_start), ("--lr", lr), ("--set", set_)) if value is not None]
+                    ("--warm-start", warm_start), ("--lr", lr), ("--freeze-normalizer", freeze_normalizer),
+                    ("--schedule", schedule), ("--set", set_)) if value is not None]
         if changing:
             raise UserError(f"--resume {resume} continues the run as it was configured; {', '.join(changing)} "
                             "would change it (only --deadline-minutes may go with --resume)")
-        cfg = TrainConfig.model_validate(json.loads(resolved.read_text())["train"])
+        stored = json.loads(resolved.read_text())["train"]
         if deadline_minutes is not None:  # not part of the config hash: a new budget, the same run
-            cfg = cfg.model_copy(update={"deadline_s": deadline_minutes * 60})
+            stored["deadline_s"] = deadline_minutes * 60
+        try:
+            cfg = TrainConfig.model_validate(stored)
+        except ValidationError as err:
+            e = err.errors()[0]
+            raise UserError(f"--resume {resume}: {'.'.join(map(str, e['loc']))} {e['msg']} "
+                            f"(got {e.get('input')!r})") from None
         trainer = Trainer(cfg, resume=True)
     else:
         ws = None
+        if warm_start is None and (given := [flag for flag, value in (("--lr", lr), ("--schedule", schedule),
+                                   ("--freeze-normalizer", freeze_normalizer)) if value is not None]):
+            raise UserError(f"{', '.join(given)} set how a warm start trains: they need --warm-start CKPT")
         if warm_start is not None:
             if lr is None:
                 raise UserError("--warm-start needs --lr (the new learning rate, e.g. previous × 0.5)")
+            schedule = schedule or "fixed"
             if schedule not in ("fixed", "adaptive"):
                 raise UserError(f"--schedule {schedule!r}: known: fixed, adaptive")
-            ws = {"checkpoint": warm_start, "learning_rate": lr, "freeze_normalizer": freeze_normalizer,
+            ws = {"checkpoint": warm_start, "learning_rate": lr, "freeze_normalizer": bool(freeze_normalizer),
                   "schedule": schedule}
         overrides = {"env_id": env, "total_steps": steps, "seed": seed, "num_envs": num_envs, "reward": reward,
                      "deadline_s": None if deadline_minutes is None else deadline_minutes * 60, "warm_start": ws}

@@ -34,6 +34,7 @@ class Leg(BaseModel):
     env_steps: int
     git_revision: str
     created: float
+    run_started: float | None  # when the leg's run first started training (None: before this was kept)
     train_wall_s: float | None  # None: made before checkpoints counted their run's wall time
     train_config_json: str
     averaged_from: tuple[str, ...] = ()
@@ -63,6 +64,7 @@ class CheckpointMeta(BaseModel):
     train_config_json: str
     averaged_from: tuple[str, ...] = ()  # average_weights(): the checkpoints whose weights were averaged
     train_wall_s: float | None = None  # the run's training wall time to this checkpoint, over its resumes
+    run_started: float | None = None  # when the run first started training (time.time(); kept over resumes)
     lineage: tuple[Leg, ...] = ()  # the legs this run was warm-started through, oldest first (see lineage.py)
     lineage_gap: str | None = None  # why the lineage stops short of a run from scratch, if it does
 

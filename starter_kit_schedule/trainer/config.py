@@ -70,6 +70,8 @@ class TrainConfig(_Frozen):
     callback_every: int = Field(10, ge=1, description="iterations between callbacks")
     save_every: int = Field(50, ge=1, description="iterations between checkpoints")
     deadline_s: float | None = Field(None, gt=0, description="wall-clock budget; stops cleanly and saves")
+    stop_at_steps: int | None = Field(None, ge=1, description="stop and save once this many env steps are done, "
+                                      "leaving total_steps (which sets the training progress) as it is")
     run_dir: Path = Path("runs/train")
     warm_start: WarmStart | None = None
     torch_threads: int = Field(2, ge=1)
@@ -90,5 +92,5 @@ class TrainConfig(_Frozen):
         return max(1, -(-self.total_steps // self.steps_per_iteration))
 
     def config_hash(self) -> str:
-        blob = json.dumps(self.model_dump(mode="json", exclude={"run_dir", "deadline_s"}), sort_keys=True)
+        blob = json.dumps(self.model_dump(mode="json", exclude={"run_dir", "deadline_s", "stop_at_steps"}), sort_keys=True)
         return hashlib.sha256(blob.encode()).hexdigest()[:16]

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import hashlib
 import json
+import os
 import subprocess
 import tempfile
 from dataclasses import dataclass
@@ -32,14 +33,14 @@ def leg_of(meta: CheckpointMeta, path: Path | str, sha256: str) -> Leg:
     """The leg that handed on the checkpoint `meta` (read from `path`, whose bytes hash to `sha256`)."""
     return Leg(checkpoint=str(path), sha256=sha256, env_id=meta.env_id, reward_id=meta.reward_id, seed=meta.seed,
                iteration=meta.iteration, env_steps=meta.env_steps, git_revision=meta.git_revision,
-               created=meta.created, train_wall_s=meta.train_wall_s, train_config_json=meta.train_config_json,
-               averaged_from=meta.averaged_from)
+               created=meta.created, run_started=meta.run_started, train_wall_s=meta.train_wall_s,
+               train_config_json=meta.train_config_json, averaged_from=meta.averaged_from)
 
 
 @dataclass(frozen=True)
 class Lineage:
     legs: tuple[Leg, ...]  # oldest first; the last one is the checkpoint asked about
-    found_on_disk: int  # how many of the oldest legs were not recorded but found (on disk or in git) by their paths
+    sources: tuple[str, ...]  # per leg: "recorded" (in a checkpoint's lineage), "disk" or "git" (walked), "this file"
     gap: str | None  # why the chain stops before a run from scratch; None: it starts from scratch
 
 
@@ -48,73 +49,95 @@ def warm_start_of(leg: Leg) -> dict | None:
 
 
 def lineage(path: Path | str) -> Lineage:
-    """The legs that made the checkpoint at `path`: recorded ones, then older ones found on disk."""
+    """The legs that made the checkpoint at `path`: the ones its metadata records, then older ones
+    walked through warm-start paths (on disk, else in git). An ancestor that cannot be read or
+    identified ends the chain with a gap, never with an error: only `path` itself must load."""
     path = Path(path)
     meta, _ = load_checkpoint(path)
     legs = [*meta.lineage, leg_of(meta, path, file_sha256(path))]
+    sources = ["recorded"] * len(meta.lineage) + ["this file"]
     gap = meta.lineage_gap if meta.lineage else None
-    on_disk = 0
     seen = {leg.sha256 for leg in legs}
-    history = _History(path)
+    history = _History()
     while gap is None and (ws := warm_start_of(legs[0])) is not None:
-        parent = Path(ws["checkpoint"])
-        child = legs[0]
+        parent, child = Path(ws["checkpoint"]), legs[0]
         which = f"{parent} (the warm start of the leg of seed {child.seed}, {child.reward_id})"
-        # the file at the path must predate the run that read it; a newer one replaced what it read
-        started = child.created - (child.train_wall_s or 0.0)
-        if not parent.is_file():
-            found = history.copy_of(parent)
-            if found is None:
-                gap = f"{which} is not here, nor a committed copy of it"
+        started = run_started(child)  # what the child read must be older than the child's run
+        fresh = lambda found: found is not None and found[1] not in seen and found[0].created < started  # noqa: E731
+        found, source = None, "disk"
+        if parent.is_file():
+            try:
+                pmeta, _ = load_checkpoint(parent)
+            except CheckpointError as err:
+                gap = f"{which}: {err}"
                 break
-        else:
-            pmeta, _ = load_checkpoint(parent)
             found = (pmeta, file_sha256(parent), str(parent))
-            if found[1] in seen or pmeta.created >= started:
-                found = history.replaced(parent, started)
-                if found is None:
-                    gap = f"{which} holds a newer checkpoint than the one that leg read, and git has no older version"
-                    break
-        pmeta, sha, source = found
-        legs.insert(0, leg_of(pmeta, source, sha))
+        if not fresh(found):  # missing, or replaced since: look for what the child read in git
+            why = "holds a newer checkpoint than the one that leg read" if found else "is not here"
+            found = history.replaced(parent, started) if found else history.copy_of(parent, started)
+            source = "git"
+            if not fresh(found):
+                gap = f"{which} {why}, and git has no version of it that fits"
+                break
+        pmeta, sha, where = found
+        legs.insert(0, leg_of(pmeta, where, sha))
+        sources.insert(0, source)
         seen.add(sha)
-        on_disk += 1
         if pmeta.lineage:  # a recorded chain further back: trust it and stop walking
             legs[:0] = pmeta.lineage
+            sources[:0] = ["recorded"] * len(pmeta.lineage)
             gap = pmeta.lineage_gap
-            break
-    return Lineage(legs=tuple(legs), found_on_disk=on_disk, gap=gap)
+    return Lineage(legs=tuple(legs), sources=tuple(sources), gap=gap)
+
+
+def run_started(leg: Leg) -> float:
+    """When the leg's run began: recorded; else its run folder's first TensorBoard event file (named
+    by the time it was opened); else the handed-on checkpoint's time less the run's wall time."""
+    if leg.run_started is not None:
+        return leg.run_started
+    run_dir = Path(json.loads(leg.train_config_json).get("run_dir", ""))
+    stamps = [int(p.name.split(".")[3]) for p in run_dir.glob("events.out.tfevents.*")
+              if len(p.name.split(".")) > 3 and p.name.split(".")[3].isdigit()] if run_dir.is_dir() else []
+    if stamps:  # whole seconds: the run began within the second after the first one
+        return min(stamps) + 1.0
+    return leg.created - (leg.train_wall_s or 0.0)
 
 
 class _History:
-    """The checkpoint versions git holds (every committed *.pt, newest commit first), read once per walk."""
+    """The checkpoint versions git holds (every committed *.pt, newest commit first) in the repository
+    around a path, read once per repository per walk."""
 
-    def __init__(self, near: Path):
-        self._versions: list[tuple[str, str, CheckpointMeta, str]] | None = None  # commit, path, meta, sha256
-        self._near = near
+    def __init__(self):
+        self._versions: dict[Path, list[tuple[str, str, CheckpointMeta, str]]] = {}  # commit, path, meta, sha256
 
-    def versions(self) -> list[tuple[str, str, CheckpointMeta, str]]:
-        if self._versions is None:
-            self._versions = _read_history(self._near)
-        return self._versions
+    def versions(self, top: Path) -> list[tuple[str, str, CheckpointMeta, str]]:
+        if top not in self._versions:
+            self._versions[top] = _read_history(top)
+        return self._versions[top]
 
     def replaced(self, path: Path, before: float) -> tuple[CheckpointMeta, str, str] | None:
         """The newest committed version of `path` made before `before`: what a leg read before the file
         at the path was replaced."""
-        rel = _repo_relative(path)
-        for commit, where, meta, sha in self.versions():
+        if (top := _repo_of(path, or_cwd=False)) is None:
+            return None
+        rel = path.resolve().relative_to(top).as_posix()
+        for commit, where, meta, sha in self.versions(top):
             if where == rel and meta.created < before:
                 return meta, sha, f"git:{commit[:12]}:{where}"
         return None
 
-    def copy_of(self, path: Path) -> tuple[CheckpointMeta, str, str] | None:
-        """A committed export of the missing run checkpoint `path` (<run>/checkpoints/model_<it>.pt): the
-        same run folder and iteration in its metadata."""
+    def copy_of(self, path: Path, before: float) -> tuple[CheckpointMeta, str, str] | None:
+        """A committed export of the missing run checkpoint `path` (<run>/checkpoints/model_<it>.pt) in
+        the repository around it (or around the working directory): the same run folder and
+        iteration in its metadata, made before `before` (a reused folder name made later is another run)."""
         if not path.stem.startswith("model_") or not path.stem[6:].isdigit():
             return None
-        run_dir, iteration = str(path.parent.parent), int(path.stem[6:])
-        for commit, where, meta, sha in self.versions():
-            if meta.iteration == iteration and json.loads(meta.train_config_json).get("run_dir") == run_dir:
+        if (top := _repo_of(path, or_cwd=True)) is None:
+            return None
+        run_dir, iteration = os.path.normpath(path.parent.parent), int(path.stem[6:])
+        for commit, where, meta, sha in self.versions(top):
+            recorded = json.loads(meta.train_config_json).get("run_dir", "")
+            if meta.iteration == iteration and meta.created < before and os.path.normpath(recorded) == run_dir:
                 return meta, sha, f"git:{commit[:12]}:{where}"
         return None
 
@@ -123,18 +146,23 @@ def _git(args: list[str], cwd: Path, text: bool = True):
     return subprocess.run(["git", *args], cwd=cwd, capture_output=True, text=text, timeout=60, check=True).stdout
 
 
-def _repo_relative(path: Path) -> str | None:
-    try:
-        top = Path(_git(["rev-parse", "--show-toplevel"], path.resolve().parent).strip())
-        return path.resolve().relative_to(top).as_posix()
-    except (OSError, subprocess.SubprocessError, ValueError):
-        return None
+def _repo_of(path: Path, or_cwd: bool) -> Path | None:
+    """The top of the git work tree holding `path` (its nearest existing folder), else (`or_cwd`) the
+    working directory's; None outside git."""
+    folder = path.resolve().parent
+    while not folder.is_dir():
+        folder = folder.parent
+    for where in (folder, Path.cwd()) if or_cwd else (folder,):
+        try:
+            return Path(_git(["rev-parse", "--show-toplevel"], where).strip())
+        except (OSError, subprocess.SubprocessError):
+            continue
+    return None
 
 
-def _read_history(near: Path) -> list[tuple[str, str, CheckpointMeta, str]]:
+def _read_history(top: Path) -> list[tuple[str, str, CheckpointMeta, str]]:
     out = []
     try:
-        top = Path(_git(["rev-parse", "--show-toplevel"], near.resolve().parent).strip())
         log = _git(["log", "--format=@%H", "--name-only", "--diff-filter=AM", "--", "*.pt"], top)
     except (OSError, subprocess.SubprocessError):
         return out
@@ -156,10 +184,12 @@ def _read_history(near: Path) -> list[tuple[str, str, CheckpointMeta, str]]:
 
 
 def replay_configs(chain: Lineage, out_root: Path) -> list[tuple[str, dict]]:
-    """(run folder, train config) per leg that re-runs the chain from its first leg into fresh folders
+    """(run folder, train config) per leg that re-runs the chain from scratch into fresh folders
     under `out_root`: each leg warm-starts from the previous replayed leg's checkpoint at the same
-    iteration and trains for exactly the env steps the original handed on. The first leg keeps its
-    own warm start (if the chain has a gap, the file it names)."""
+    iteration, keeps the original total_steps (the training progress that schedules depend on) and
+    stops where the original handed on (stop_at_steps)."""
+    if chain.gap is not None:
+        raise CheckpointError(f"the chain does not reach a run from scratch ({chain.gap}): a replay cannot start it")
     out = []
     previous: Path | None = None
     for number, leg in enumerate(chain.legs, start=1):
@@ -169,11 +199,10 @@ def replay_configs(chain: Lineage, out_root: Path) -> list[tuple[str, dict]]:
         cfg = json.loads(leg.train_config_json)
         name = f"leg{number:02d}_{Path(cfg.pop('run_dir', 'run')).name}"
         cfg.pop("deadline_s", None)
-        cfg["total_steps"] = leg.env_steps  # a warm-started run counts its steps from 0
-        if cfg.get("warm_start") is not None and previous is not None:
+        cfg["stop_at_steps"] = leg.env_steps  # a warm-started run counts its steps from 0
+        if previous is not None:
             cfg["warm_start"]["checkpoint"] = str(previous)
         run_dir = out_root / name
         previous = run_dir / "checkpoints" / f"model_{leg.iteration:06d}.pt"
         out.append((str(run_dir), cfg))
     return out
-

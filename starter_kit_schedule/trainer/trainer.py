@@ -153,6 +153,8 @@ class Trainer:
         self.lineage_gap: str | None = None
         self._wall_before: float | None = 0.0  # training wall time of earlier sessions (None: not known)
         self._learn_started: float | None = None
+        self._run_started: float | None = None
+        self._fresh_run = not resume  # a resumed run keeps the start its checkpoint says (or none, if older)
         if resume:
             self._resume()
         elif cfg.warm_start is not None:
@@ -216,6 +218,7 @@ class Trainer:
         self.alg.learning_rate = self.learning_rate
         self.iteration, self.env_steps = meta.iteration, meta.env_steps
         self.lineage, self.lineage_gap, self._wall_before = meta.lineage, meta.lineage_gap, meta.train_wall_s
+        self._run_started = meta.run_started
         earlier = self.run_dir / "resolved_config.json"  # what the first session resolved about its warm start
         if earlier.is_file():
             first = json.loads(earlier.read_text())
@@ -258,7 +261,8 @@ class Trainer:
             created=time.time(), actor_hidden_dims=ppo.actor_hidden_dims, critic_hidden_dims=ppo.critic_hidden_dims,
             activation=ppo.activation, obs_normalization=ppo.obs_normalization, obs_groups=self.obs_groups,
             learning_rate=self.learning_rate, train_config_json=self.cfg.model_dump_json(),
-            train_wall_s=self._train_wall_s(), lineage=self.lineage, lineage_gap=self.lineage_gap,
+            train_wall_s=self._train_wall_s(), run_started=self._run_started, lineage=self.lineage,
+            lineage_gap=self.lineage_gap,
         )
 
     def _train_wall_s(self) -> float | None:
@@ -297,6 +301,8 @@ class Trainer:
         # a resumed run appends a new event file; the suffix keeps two sessions in one second apart
         writer = SummaryWriter(log_dir=str(self.run_dir), flush_secs=10, filename_suffix=f".from{self.iteration}")
         start = self._learn_started = time.monotonic()
+        if self._run_started is None and self._fresh_run:
+            self._run_started = time.time()
         deadline = None if cfg.deadline_s is None else start + cfg.deadline_s
         stats = _EpisodeStats(cfg.num_envs)
         stopped: Stop = "completed"
@@ -313,6 +319,8 @@ class Trainer:
                 if deadline is not None and time.monotonic() >= deadline:
                     stopped = "deadline"
                     break
+                if cfg.stop_at_steps is not None and self.env_steps >= cfg.stop_at_steps:
+                    break  # "completed": all that was asked of this session
                 self.env.set_progress(self.env_steps / cfg.total_steps)
                 t0 = time.monotonic()
                 with torch.inference_mode():
