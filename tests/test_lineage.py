@@ -100,7 +100,9 @@ def test_git_history_supplies_replaced_and_deleted_checkpoints(tmp_path, monkeyp
 
 def test_resume_keeps_the_lineage_the_wall_time_and_the_warm_start_record(tmp_path):
     a = train(tiny(tmp_path, "a", iterations=2, seed=1)).checkpoint
-    cfg = tiny(tmp_path, "b", iterations=4, seed=2, warm_start=WarmStart(checkpoint=a, learning_rate=2e-4))
+    cfg = tiny(tmp_path, "b", iterations=4, seed=2, warm_start=WarmStart(checkpoint=a, learning_rate=2e-4,
+                                                                        freeze_normalizer=True))
+    _, source = load_checkpoint(a)
     Trainer(cfg).learn(callback=lambda p: p.iteration == 2)
     first, _ = load_checkpoint(cfg.run_dir / "checkpoints" / "latest.pt")
     a.unlink()  # a resume needs the run folder only
@@ -108,6 +110,10 @@ def test_resume_keeps_the_lineage_the_wall_time_and_the_warm_start_record(tmp_pa
     done, _ = load_checkpoint(cfg.run_dir / "checkpoints" / "latest.pt")
     assert done.iteration == 4 and done.lineage == first.lineage and len(done.lineage) == 1
     assert done.train_wall_s > first.train_wall_s and done.run_started == first.run_started
+    _, state = load_checkpoint(cfg.run_dir / "checkpoints" / "latest.pt")
+    for net in ("actor_state_dict", "critic_state_dict"):  # the frozen normaliser stays frozen after a resume
+        for key in ("obs_normalizer._mean", "obs_normalizer._std"):
+            assert torch.equal(state[net][key], source[net][key]), (net, key)
     assert json.loads((cfg.run_dir / "resolved_config.json").read_text())["warm_start_effective_lr"] == 2e-4
 
 

@@ -197,14 +197,18 @@ class Trainer:
         self.alg.schedule = ws.schedule
         self._set_learning_rate(ws.learning_rate)
         if ws.freeze_normalizer:
-            for model in (self.alg.actor, self.alg.critic):
-                if isinstance(model.obs_normalizer, torch.nn.Module) and hasattr(model.obs_normalizer, "until"):
-                    model.obs_normalizer.until = 0  # count ≥ 0: never updates again
+            self._freeze_normalizers()
         self.warm_start_lr = self.learning_rate
         self.warm_start_from = meta
         chain = lineage(ws.checkpoint)
         self.lineage, self.lineage_gap = chain.legs, chain.gap
         self.warm_start_control_changes = control_law_changes(meta, self.env.cfg.control)
+
+    def _freeze_normalizers(self) -> None:
+        # not part of the state dict: a resumed run must freeze again, or its normaliser drifts on
+        for model in (self.alg.actor, self.alg.critic):
+            if isinstance(model.obs_normalizer, torch.nn.Module) and hasattr(model.obs_normalizer, "until"):
+                model.obs_normalizer.until = 0  # count ≥ 0: never updates again
 
     def _resume(self) -> None:
         latest = self.run_dir / "checkpoints" / "latest.pt"
@@ -215,6 +219,8 @@ class Trainer:
         self.alg.actor.load_state_dict(state["actor_state_dict"])
         self.alg.critic.load_state_dict(state["critic_state_dict"])
         self.alg.optimizer.load_state_dict(state["optimizer_state_dict"])
+        if self.cfg.warm_start is not None and self.cfg.warm_start.freeze_normalizer:
+            self._freeze_normalizers()
         self.alg.learning_rate = self.learning_rate
         self.iteration, self.env_steps = meta.iteration, meta.env_steps
         self.lineage, self.lineage_gap, self._wall_before = meta.lineage, meta.lineage_gap, meta.train_wall_s
