@@ -317,10 +317,11 @@ def test_eval_prints_the_first_failures_and_points_to_json_for_the_rest():
     assert f" {SHOWN_FAILURES - 1} " in text and f" {SHOWN_FAILURES} " not in text
 
 
-def test_average_weights_is_the_mean_and_refuses_mixed_runs(checkpoint, tmp_path):
+def test_average_weights_is_the_mean_folds_differing_normalisers_and_refuses_mixed_runs(checkpoint, tmp_path):
     import torch
 
-    from starter_kit_schedule.trainer.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
+    from starter_kit_schedule.trainer.checkpoint import fold_normalizer, load_checkpoint, save_checkpoint
+    from starter_kit_schedule.trainer.trainer import load_policy
 
     meta, state = load_checkpoint(checkpoint)
     folder = tmp_path / "run" / "checkpoints"
@@ -340,12 +341,19 @@ def test_average_weights_is_the_mean_and_refuses_mixed_runs(checkpoint, tmp_path
     assert evaluate(tmp_path / "avg.pt", episodes=2, num_envs=2, env_overrides=SHORT).episodes == 2  # it runs
     res = runner.invoke(app, ["average", "--run-dir", str(tmp_path / "run"), "--out", str(tmp_path / "avg.pt")])
     assert res.exit_code == 2 and "exists" in res.stderr  # never overwrites
-    s = {net: dict(state[net]) for net in ("actor_state_dict", "critic_state_dict")}
-    s["actor_state_dict"]["obs_normalizer._mean"] = state["actor_state_dict"]["obs_normalizer._mean"] + 1.0
-    save_checkpoint(folder / "model_000004.pt", meta.model_copy(update={"iteration": 4}), s)
-    res = runner.invoke(app, ["average", "--run-dir", str(tmp_path / "run"), "--out", str(tmp_path / "b.pt")])
-    assert res.exit_code == 2 and "obs_normalizer._mean" in res.stderr and "--freeze-normalizer" in res.stderr
-    assert not (tmp_path / "b.pt").exists()
+    # normalisers that differ are folded into the first layers: the same function, another normaliser,
+    # averaged with the original, gives the original's actions back
+    folded = {net: fold_normalizer(state[net]) for net in ("actor_state_dict", "critic_state_dict")}
+    assert not torch.equal(folded["actor_state_dict"]["obs_normalizer._mean"], state["actor_state_dict"]["obs_normalizer._mean"])
+    save_checkpoint(tmp_path / "folded.pt", meta, folded)
+    res = runner.invoke(app, ["average", "--checkpoint", str(folder / "model_000001.pt"), "--checkpoint",
+                              str(tmp_path / "folded.pt"), "--out", str(tmp_path / "unfolded.pt")])
+    assert res.exit_code == 0, res.output
+    rng = np.random.default_rng(0)
+    obs = {g: rng.normal(scale=3.0, size=(16, d)).astype(np.float32) for g, d in meta.obs_dims.items()}
+    expected = load_policy(folder / "model_000001.pt")[1](obs)
+    for path in (tmp_path / "folded.pt", tmp_path / "unfolded.pt"):
+        assert np.allclose(load_policy(path)[1](obs), expected, atol=1e-4), path
     # another leg from the same start: training-only settings differ, the policy runs alike -> a soup
     cfg = meta.train_config()
     leg = dict(cfg, env_overrides={**cfg.get("env_overrides", {}), "randomization": {"push_interval_s": 4.0}})

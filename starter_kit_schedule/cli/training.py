@@ -402,7 +402,7 @@ def average(
                                                   "warm-started from one checkpoint); the last one's config goes with the mean"),
 ) -> None:
     """Average the weights of a run's last checkpoints, or of the given ones, into one (SWA-style, or a
-    soup of legs; the observation normaliser must be the same, --freeze-normalizer). Evaluate the
+    soup of legs; differing observation normalisers are folded into the first layers, exactly). Evaluate the
     result like any checkpoint."""
     from starter_kit_schedule.decisions import pick_checkpoints
     from starter_kit_schedule.trainer.checkpoint import average_weights

@@ -198,6 +198,22 @@ def export_weights(src: Path, dst: Path) -> Path:
 NORMALIZER_PREFIX = "obs_normalizer."
 
 
+def fold_normalizer(net: dict) -> dict:
+    """The same function with the observation normaliser y = (x - mean) / (std + eps) folded into the
+    first layer (W' = W / (std + eps), b' = b - W' mean) and the normaliser made the identity."""
+    mean, std = net[NORMALIZER_PREFIX + "_mean"], net[NORMALIZER_PREFIX + "_std"]
+    eps = 1e-2  # rsl-rl's EmpiricalNormalization default, which this project's networks use
+    scale = (std + eps).reshape(-1)
+    out = dict(net)
+    out["mlp.0.weight"] = net["mlp.0.weight"] / scale
+    out["mlp.0.bias"] = net["mlp.0.bias"] - out["mlp.0.weight"] @ mean.reshape(-1)
+    out[NORMALIZER_PREFIX + "_mean"] = torch.zeros_like(mean)
+    out[NORMALIZER_PREFIX + "_std"] = torch.full_like(std, 1.0 - eps)
+    if NORMALIZER_PREFIX + "_var" in net:
+        out[NORMALIZER_PREFIX + "_var"] = torch.full_like(std, (1.0 - eps) ** 2)
+    return out
+
+
 def _deployment_difference(a: CheckpointMeta, b: CheckpointMeta) -> str | None:
     """The first setting that makes b's policy run differently from a's, or None."""
     for field in ("env_id", "obs_layout", "obs_dims", "num_actions", "obs_groups", "actor_hidden_dims",
@@ -216,9 +232,10 @@ def average_weights(srcs: list[Path], dst: Path) -> Path:
     each learned. Written like export_weights (no optimizer state).
 
     The checkpoints must run alike wherever they run (env, observation layout, networks, control law;
-    training-only settings such as spawns or randomisation may differ) and share one observation
-    normaliser (train with --freeze-normalizer): averaging networks that read differently normalised
-    inputs means nothing.
+    training-only settings such as spawns or randomisation may differ). Averaging networks that read
+    differently normalised inputs means nothing, so where the normalisers differ (a leg trained
+    without --freeze-normalizer) each one is first folded into its network's first layer, exactly,
+    and the mean reads raw observations behind an identity normaliser.
     """
     if len(srcs) < 2:
         raise CheckpointError(f"averaging needs at least 2 checkpoints, got {len(srcs)}")
@@ -228,11 +245,11 @@ def average_weights(srcs: list[Path], dst: Path) -> Path:
         if (diff := _deployment_difference(meta0, meta)) is not None:
             raise CheckpointError(f"{path}: {diff} differs from {srcs[0]}'s (its policy runs differently; "
                                   "average checkpoints of one run, or legs from one start)")
-        for net in ("actor_state_dict", "critic_state_dict"):
-            for key, value in state[net].items():
-                if key.startswith(NORMALIZER_PREFIX) and not torch.equal(value, state0[net][key]):
-                    raise CheckpointError(f"{path}: {net.split('_')[0]} {key} differs from {srcs[0]}'s "
-                                          "(train with --freeze-normalizer to average checkpoints)")
+    nets = ("actor_state_dict", "critic_state_dict")
+    if any(not torch.equal(value, state0[net][key]) for _, state in loaded[1:] for net in nets
+           for key, value in state[net].items() if key.startswith(NORMALIZER_PREFIX)):
+        loaded = [(meta, {net: fold_normalizer(state[net]) for net in nets}) for meta, state in loaded]
+        state0 = loaded[0][1]
     out = {}
     for net in ("actor_state_dict", "critic_state_dict"):
         out[net] = {key: value if key.startswith(NORMALIZER_PREFIX)
