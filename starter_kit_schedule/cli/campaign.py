@@ -10,7 +10,7 @@ from typing import Optional
 import typer
 from rich.table import Table
 
-from starter_kit_schedule.cli.common import UserError, app, console, user_errors
+from starter_kit_schedule.cli.common import UserError, app, console, fmt_seconds, user_errors
 
 DB_HELP = "campaign database URL (default: sqlite:///runs/automl.db, or $MOTRIX_DB)"
 
@@ -159,12 +159,6 @@ def _write_report(store, r: dict, html_out: Optional[Path], png: Optional[Path],
         console.print(f"wrote {html_out}")
 
 
-def _fmt_s(seconds: float | None) -> str:
-    if seconds is None:
-        return "—"
-    return f"{seconds / 3600:.2f} h" if seconds >= 3600 else f"{seconds / 60:.1f} min"
-
-
 @app.command()
 @user_errors
 def status(campaign: Optional[str] = typer.Argument(None, help="default: the newest campaign"),
@@ -186,15 +180,15 @@ def status(campaign: Optional[str] = typer.Argument(None, help="default: the new
     if as_json:
         typer.echo(json.dumps(r, default=str))
         return
-    console.print(f"[bold]{r['campaign']}[/bold] — {r['status']} ({r['mode']}); budget {_fmt_s(r['budget_s'])}, "
-                  f"spent {_fmt_s(r['spent_s'])}, left {_fmt_s(r['left_s'])}")
+    console.print(f"[bold]{r['campaign']}[/bold] — {r['status']} ({r['mode']}); budget {fmt_seconds(r['budget_s'])}, "
+                  f"spent {fmt_seconds(r['spent_s'])}, left {fmt_seconds(r['left_s'])}")
     st = Table(title="stages")
     for col in ("stage", "env", "status", "budget", "spent", "champion", "evaluation", "decision"):
         st.add_column(col)
     for s in r["stages"]:
         ch = s["champion"]
         ev = ch and ch["evaluation"]
-        st.add_row(s["name"], s["env_id"], s["status"], _fmt_s(s["budget_s"]), _fmt_s(s["spent_s"]),
+        st.add_row(s["name"], s["env_id"], s["status"], fmt_seconds(s["budget_s"]), fmt_seconds(s["spent_s"]),
                    f"trial {ch['trial']}" if ch else "—",
                    f"{ev['metric']} {ev['score']:.3g} ({ev['kind']}, {ev['episodes']} ep.)" if ev else "—",
                    s["decision"] or "")
@@ -205,7 +199,7 @@ def status(campaign: Optional[str] = typer.Argument(None, help="default: the new
     for t in r["trials"]:
         tt.add_row(str(t["id"]), t["stage"], t["kind"], t["status"], "—" if t["score"] is None else f"{t['score']:.3g}",
                    "—" if t["peak"] is None else f"{t['peak']:.3g}" + (" ↘" if t["peak_then_decline"] else ""),
-                   f"{(t['env_steps'] or 0):,}", _fmt_s(t["wall_s"]),
+                   f"{(t['env_steps'] or 0):,}", fmt_seconds(t["wall_s"]),
                    "—" if t["effective_lr"] is None else f"{t['effective_lr']:.2e}",
                    ", ".join(f"{k}={v:.3g}" if isinstance(v, float) else f"{k}={v}" for k, v in t["params"].items()))
     console.print(tt)

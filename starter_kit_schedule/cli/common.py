@@ -19,6 +19,13 @@ app = typer.Typer(help="MotrixArena S1: simulate, train, evaluate and run AutoML
 console = Console(width=None if sys.stdout.isatty() else 140)
 
 
+def fmt_seconds(seconds: float | None) -> str:
+    """A duration for tables: minutes, hours past one hour, a dash where it was not measured."""
+    if seconds is None:
+        return "—"
+    return f"{seconds / 3600:.2f} h" if seconds >= 3600 else f"{seconds / 60:.1f} min"
+
+
 class UserError(Exception):
     """Bad input from the user: printed as one line, exit code 2."""
 

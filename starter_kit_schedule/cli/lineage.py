@@ -12,11 +12,7 @@ import typer
 import yaml
 from rich.table import Table
 
-from starter_kit_schedule.cli.common import UserError, app, console, user_errors
-
-
-def _wall(seconds: float | None) -> str:
-    return "—" if seconds is None else f"{seconds / 60:.0f} min"
+from starter_kit_schedule.cli.common import UserError, app, console, fmt_seconds, user_errors
 
 
 def _warm(cfg: dict) -> str:
@@ -41,7 +37,7 @@ def _table(chain) -> Table:
         averaged = f", mean of {len(leg.averaged_from)}" if leg.averaged_from else ""
         table.add_row(str(number), str(cfg.get("run_dir", "?")) + note, leg.reward_id.split("@")[0], str(leg.seed),
                       _warm(cfg), f"model_{leg.iteration:06d}{averaged}", f"{leg.env_steps / 1e6:.1f} M",
-                      _wall(leg.train_wall_s), leg.git_revision)
+                      fmt_seconds(leg.train_wall_s), leg.git_revision)
     return table
 
 

@@ -13,6 +13,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import subprocess
 import tempfile
 from dataclasses import dataclass
@@ -31,10 +32,8 @@ def file_sha256(path: Path) -> str:
 
 def leg_of(meta: CheckpointMeta, path: Path | str, sha256: str) -> Leg:
     """The leg that handed on the checkpoint `meta` (read from `path`, whose bytes hash to `sha256`)."""
-    return Leg(checkpoint=str(path), sha256=sha256, env_id=meta.env_id, reward_id=meta.reward_id, seed=meta.seed,
-               iteration=meta.iteration, env_steps=meta.env_steps, git_revision=meta.git_revision,
-               created=meta.created, run_started=meta.run_started, train_wall_s=meta.train_wall_s,
-               train_config_json=meta.train_config_json, averaged_from=meta.averaged_from)
+    shared = set(Leg.model_fields) - {"checkpoint", "sha256"}  # the rest are the metadata's own fields
+    return Leg(checkpoint=str(path), sha256=sha256, **{name: getattr(meta, name) for name in shared})
 
 
 @dataclass(frozen=True)
@@ -48,12 +47,14 @@ def warm_start_of(leg: Leg) -> dict | None:
     return json.loads(leg.train_config_json).get("warm_start")
 
 
-def lineage(path: Path | str) -> Lineage:
-    """The legs that made the checkpoint at `path`: the ones its metadata records, then older ones
-    walked through warm-start paths (on disk, else in git). An ancestor that cannot be read or
-    identified ends the chain with a gap, never with an error: only `path` itself must load."""
+def lineage(path: Path | str, meta: CheckpointMeta | None = None) -> Lineage:
+    """The legs that made the checkpoint at `path` (`meta`: its metadata, if the caller has loaded it
+    already): the ones its metadata records, then older ones walked through warm-start paths (on
+    disk, else in git). An ancestor that cannot be read or identified ends the chain with a gap,
+    never with an error: only `path` itself must load."""
     path = Path(path)
-    meta, _ = load_checkpoint(path)
+    if meta is None:
+        meta, _ = load_checkpoint(path)
     legs = [*meta.lineage, leg_of(meta, path, file_sha256(path))]
     sources = ["recorded"] * len(meta.lineage) + ["this file"]
     gap = meta.lineage_gap if meta.lineage else None
@@ -96,8 +97,8 @@ def run_started(leg: Leg) -> float:
     if leg.run_started is not None:
         return leg.run_started
     run_dir = Path(json.loads(leg.train_config_json).get("run_dir", ""))
-    stamps = [int(p.name.split(".")[3]) for p in run_dir.glob("events.out.tfevents.*")
-              if len(p.name.split(".")) > 3 and p.name.split(".")[3].isdigit()] if run_dir.is_dir() else []
+    stamps = [int(m.group(1)) for p in run_dir.glob("events.out.tfevents.*")
+              if (m := re.match(r"events\.out\.tfevents\.(\d+)\.", p.name))] if run_dir.is_dir() else []
     if stamps:  # whole seconds: the run began within the second after the first one
         return min(stamps) + 1.0
     return leg.created - (leg.train_wall_s or 0.0)

@@ -153,8 +153,7 @@ class Trainer:
         self.lineage_gap: str | None = None
         self._wall_before: float | None = 0.0  # training wall time of earlier sessions (None: not known)
         self._learn_started: float | None = None
-        self._run_started: float | None = None
-        self._fresh_run = not resume  # a resumed run keeps the start its checkpoint says (or none, if older)
+        self._run_started: float | None = None if resume else time.time()  # a resume keeps its checkpoint's
         if resume:
             self._resume()
         elif cfg.warm_start is not None:
@@ -200,7 +199,7 @@ class Trainer:
             self._freeze_normalizers()
         self.warm_start_lr = self.learning_rate
         self.warm_start_from = meta
-        chain = lineage(ws.checkpoint)
+        chain = lineage(ws.checkpoint, meta)
         self.lineage, self.lineage_gap = chain.legs, chain.gap
         self.warm_start_control_changes = control_law_changes(meta, self.env.cfg.control)
 
@@ -287,8 +286,9 @@ class Trainer:
         }
         rng["numpy_global"][1] = rng["numpy_global"][1].tolist()
         state = {**self.alg.save(), "torch_rng": torch.get_rng_state(), "rng_json": json.dumps(rng)}
-        path = save_checkpoint(folder / (name or f"model_{self.iteration:06d}.pt"), self.meta(), state)
-        save_checkpoint(folder / "latest.pt", self.meta(), state)
+        meta = self.meta()  # once: it asks git for the revision and carries the lineage
+        path = save_checkpoint(folder / (name or f"model_{self.iteration:06d}.pt"), meta, state)
+        save_checkpoint(folder / "latest.pt", meta, state)
         if path not in self.checkpoints:
             self.checkpoints.append(path)
         return path
@@ -307,8 +307,6 @@ class Trainer:
         # a resumed run appends a new event file; the suffix keeps two sessions in one second apart
         writer = SummaryWriter(log_dir=str(self.run_dir), flush_secs=10, filename_suffix=f".from{self.iteration}")
         start = self._learn_started = time.monotonic()
-        if self._run_started is None and self._fresh_run:
-            self._run_started = time.time()
         deadline = None if cfg.deadline_s is None else start + cfg.deadline_s
         stats = _EpisodeStats(cfg.num_envs)
         stopped: Stop = "completed"
