@@ -15,7 +15,7 @@ from starter_kit_schedule.trainer.evaluate import (EVAL_SEED_BASE, collect_episo
                                                    fall_turn_sides, missed_centre, summarize)
 from starter_kit_schedule.trainer.trainer import train
 
-from test_trainer import tiny
+from tiny_runs import tiny
 
 SHORT = {"termination": {"episode_seconds": 0.2}}
 

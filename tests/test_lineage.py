@@ -12,7 +12,7 @@ from starter_kit_schedule.trainer.checkpoint import export_weights, load_checkpo
 from starter_kit_schedule.trainer.config import WarmStart
 from starter_kit_schedule.trainer.lineage import file_sha256, lineage
 from starter_kit_schedule.trainer.trainer import Trainer, train
-from tests.test_trainer import tiny
+from tiny_runs import tiny
 
 NEW_FIELDS = ("lineage", "lineage_gap", "train_wall_s", "run_started")
 

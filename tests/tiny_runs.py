@@ -1,0 +1,13 @@
+"""A tiny training config shared by the trainer, evaluation and lineage tests (seconds, not minutes)."""
+
+from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig
+
+TINY_PPO = PPOConfig(num_steps_per_env=8, num_learning_epochs=1, num_mini_batches=2,
+                     actor_hidden_dims=(32, 32), critic_hidden_dims=(32, 32))
+
+
+def tiny(tmp_path, name="run", iterations=2, **kw):
+    kw.setdefault("num_envs", 8)
+    return TrainConfig(num_envs=kw.pop("num_envs"), total_steps=kw.pop("num_envs_steps", 8 * 8 * iterations),
+                       ppo=kw.pop("ppo", TINY_PPO), run_dir=tmp_path / name, save_every=kw.pop("save_every", 1),
+                       callback_every=1, torch_threads=1, **kw)
