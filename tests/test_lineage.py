@@ -107,10 +107,9 @@ def test_resume_keeps_the_lineage_the_wall_time_and_the_warm_start_record(tmp_pa
     first, _ = load_checkpoint(cfg.run_dir / "checkpoints" / "latest.pt")
     a.unlink()  # a resume needs the run folder only
     Trainer(cfg, resume=True).learn()
-    done, _ = load_checkpoint(cfg.run_dir / "checkpoints" / "latest.pt")
+    done, state = load_checkpoint(cfg.run_dir / "checkpoints" / "latest.pt")
     assert done.iteration == 4 and done.lineage == first.lineage and len(done.lineage) == 1
     assert done.train_wall_s > first.train_wall_s and done.run_started == first.run_started
-    _, state = load_checkpoint(cfg.run_dir / "checkpoints" / "latest.pt")
     for net in ("actor_state_dict", "critic_state_dict"):  # the frozen normaliser stays frozen after a resume
         for key in ("obs_normalizer._mean", "obs_normalizer._std"):
             assert torch.equal(state[net][key], source[net][key]), (net, key)
