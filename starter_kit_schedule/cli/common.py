@@ -11,12 +11,22 @@ from typing import Callable
 
 import typer
 from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 import starter_kit  # noqa: F401  (sets MUJOCO_GL before mujoco loads, registers env ids)
 
 app = typer.Typer(help="MotrixArena S1: simulate, train, evaluate and run AutoML campaigns.", no_args_is_help=True,
                   pretty_exceptions_enable=False)
 console = Console(width=None if sys.stdout.isatty() else 140)
+
+
+def progress_bar() -> Progress:
+    """Tasks need the fields `rate` (the unit counted) and `extra` (a live figure, or "")."""
+    return Progress(
+        TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
+        TextColumn("{task.fields[rate]}"), TextColumn("{task.fields[extra]}"), TimeElapsedColumn(),
+        TextColumn("ETA"), TimeRemainingColumn(), console=console, transient=False,
+    )
 
 
 def fmt_seconds(seconds: float | None) -> str:

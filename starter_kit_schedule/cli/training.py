@@ -12,10 +12,9 @@ from typing import Optional
 import typer
 import yaml
 from pydantic import ValidationError
-from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 from rich.table import Table
 
-from starter_kit_schedule.cli.common import UserError, app, console, stop_on_signals, user_errors
+from starter_kit_schedule.cli.common import UserError, app, console, progress_bar, stop_on_signals, user_errors
 
 
 def parse_sets(sets: list[str]) -> dict:
@@ -62,14 +61,6 @@ def _load_train_config(path: Path | None, overrides: dict, sets: dict | None = N
         e = err.errors()[0]
         key = ".".join(str(p) for p in e["loc"])
         raise UserError(f"{path or 'train config'}: key {key!r}: {e['msg']} (got {e.get('input')!r})") from None
-
-
-def _progress() -> Progress:
-    return Progress(
-        TextColumn("[bold]{task.description}"), BarColumn(), MofNCompleteColumn(),
-        TextColumn("{task.fields[rate]}"), TextColumn("{task.fields[extra]}"), TimeElapsedColumn(),
-        TextColumn("ETA"), TimeRemainingColumn(), console=console, transient=False,
-    )
 
 
 @app.command()
@@ -147,7 +138,7 @@ def train(
     for change in trainer.warm_start_control_changes:
         console.print(f"warning: the warm start changes the control law ({change}): the checkpoint's outputs "
                       "now mean other joint targets")
-    with _progress() as bar:
+    with progress_bar() as bar:
         task = bar.add_task("train", total=cfg.iterations, completed=trainer.iteration, rate="", extra="")
 
         def on_progress(p):
@@ -234,7 +225,6 @@ def _eval_table(r) -> Table:
 
 
 SHOWN_FAILURES = 10
-LYING_BASE_HEIGHT = 0.20  # m; the walkers stand at ~0.27 and dip to ~0.23 at worst when they launch
 
 
 def _failure_table(r) -> Table | None:
@@ -275,7 +265,7 @@ def eval_cmd(
         result = evaluate(checkpoint, env, episodes=episodes, seed=seed, env_overrides=overrides, mirror=mirror)
         typer.echo(result.model_dump_json())
         return
-    with _progress() as bar:
+    with progress_bar() as bar:
         task = bar.add_task("eval", total=episodes, rate="episodes", extra="")
         result = evaluate(checkpoint, env, episodes=episodes, seed=seed, env_overrides=overrides, mirror=mirror,
                           progress=lambda n: bar.update(task, completed=n))
@@ -290,8 +280,9 @@ def eval_cmd(
 
 def _lying(miss) -> str:
     """A stalled dog's base height, said only when it is down (the walkers stand at ~0.27 m)."""
-    low = miss.final_base_height is not None and miss.final_base_height < LYING_BASE_HEIGHT
-    return f", lying with its base {miss.final_base_height:.2f} m up" if low else ""
+    from starter_kit_schedule.trainer.evaluate import lying_down
+
+    return f", lying with its base {miss.final_base_height:.2f} m up" if lying_down(miss) else ""
 
 
 def _saved_iterations(run_dir: Path) -> dict[int, Path]:
@@ -328,7 +319,7 @@ def rank(
     chosen = pick_checkpoints(list(saved), last, every)
     overrides = _env_overrides(set_, saved[chosen[0]], env)
     results = []
-    with contextlib.nullcontext() if as_json else _progress() as bar:  # --json keeps stdout to the JSON
+    with contextlib.nullcontext() if as_json else progress_bar() as bar:  # --json keeps stdout to the JSON
         task = None if bar is None else bar.add_task("rank", total=len(chosen) * episodes, rate="episodes", extra="")
         for k, it in enumerate(chosen):
             show = None if bar is None else (lambda n, d=k * episodes: bar.update(task, completed=d + n))

@@ -57,6 +57,9 @@ class CourseResult(BaseModel):
     section_means: dict[str, float]
 
 
+LYING_BASE_HEIGHT = 0.20  # m; the walkers stand at ~0.27 and dip to ~0.23 at worst when they launch
+
+
 FallPhase = Literal["start_up", "en_route", "after_centre"]  # in the order of an episode
 FALL_PHASES: tuple[str, ...] = get_args(FallPhase)  # fall_phases' keys
 
@@ -81,6 +84,11 @@ class Failure(BaseModel):
     final_distance: float
     final_base_height: float | None = None  # above the terrain; None before it was kept
     arrival_speed: float | None = None  # m/s on first reaching the target; None if it never did (or before it was kept)
+
+
+def lying_down(miss: Failure) -> bool:
+    """A dog that timed out with its base this low is down: no fall by the rules, the same lost points."""
+    return miss.final_base_height is not None and miss.final_base_height < LYING_BASE_HEIGHT
 
 
 class EvalResult(BaseModel):
