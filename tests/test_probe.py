@@ -65,3 +65,24 @@ def test_cli_probe_refuses_a_bad_checkpoint_or_a_course_env_before_running_any(c
     assert res.stdout == ""  # the good checkpoint was not probed first
     res = runner.invoke(app, ["probe", "--checkpoint", str(checkpoint), "--env", "vbot_navigation_section01"])
     assert res.exit_code == 2 and "vbot_navigation_section01" in res.stderr and "stage-1" in res.stderr
+
+
+def test_the_probe_table_totals_each_column_apart_even_for_one_walker_twice():
+    from rich.console import Console
+
+    from starter_kit_schedule.cli.probe import _probe_table
+    from starter_kit_schedule.trainer.probe import ProbeCell
+
+    def cells(falls, times):
+        return [ProbeCell(checkpoint="a.pt", seed=7, side=side, episodes=1000, falls=f, lying=1,
+                          reach_centre_rate=1.0, time_to_centre_mean=t)
+                for side, f, t in zip(("left", "right"), falls, times)]
+
+    console = Console(width=200, record=True)
+    console.print(_probe_table([cells((2, 0), (7.0, 7.2)), cells((5, 3), (None, None))], ["a.pt", "a.pt"], [7], 1000))
+    text = console.export_text()
+    assert "2 + 1" in text and "3 + 1" in text
+    totals = next(line for line in text.splitlines() if "failures in all" in line)
+    assert "4 of 2000" in totals and "10 of 2000" in totals
+    times = next(line for line in text.splitlines() if "time to centre" in line)
+    assert "7.10 s" in times and "—" in times

@@ -25,19 +25,24 @@ def _check_stage1(checkpoint: Path, env: str | None) -> None:
                         "a stage-1 env (walk to the centre), e.g. --env vbot_navigation_section001")
 
 
-def _probe_table(cells: list, checkpoints: list[Path], seeds: list[int], episodes: int) -> Table:
+def _probe_table(columns: list[list], checkpoints: list[Path], seeds: list[int], episodes: int) -> Table:
+    """One column per checkpoint (its cells seed-major, left before right), one row per seed and side."""
     t = Table(title=f"face-away probe: {episodes} episodes per side and seed, every spawn with the target behind; "
                     "failures = falls + dogs lying down")
     t.add_column("seed / target at spawn")
     for c in checkpoints:
         t.add_column(str(c), justify="right")
-    by_ckpt = [[cell for cell in cells if cell.checkpoint == str(c)] for c in checkpoints]
     for k, (seed, side) in enumerate((s, side) for s in seeds for side in ("left", "right")):
-        t.add_row(f"{seed} / {side}", *(f"{col[k].falls} + {col[k].lying}" for col in by_ckpt))
-    t.add_row("failures in all", *(f"{sum(c.failures for c in col)} of {sum(c.episodes for c in col)}" for col in by_ckpt))
-    t.add_row("time to centre, mean of cells",
-              *(f"{sum(c.time_to_centre_mean or 0 for c in col) / len(col):.2f} s" for col in by_ckpt))
+        t.add_row(f"{seed} / {side}", *(f"{col[k].falls} + {col[k].lying}" for col in columns))
+    t.add_row("failures in all", *(f"{sum(c.failures for c in col)} of {sum(c.episodes for c in col)}" for col in columns))
+    t.add_row("time to centre, mean of cells", *(_mean_time(col) for col in columns))
     return t
+
+
+def _mean_time(cells: list) -> str:
+    """The cells' mean times to the centre, over cells where some dog arrived."""
+    times = [c.time_to_centre_mean for c in cells if c.time_to_centre_mean is not None]
+    return f"{sum(times) / len(times):.2f} s" if times else "—"
 
 
 @app.command()
@@ -62,15 +67,17 @@ def probe(
     seconds = PROBE_EPISODE_SECONDS if seconds is None else seconds
     for c in checkpoint:
         _check_stage1(c, env)
-    cells = []
+    columns = []
     per_checkpoint = len(seeds) * 2 * episodes
     with contextlib.nullcontext() if as_json else progress_bar() as bar:  # --json keeps stdout to the JSON
         task = None if bar is None else bar.add_task("probe", total=len(checkpoint) * per_checkpoint,
                                                      rate="episodes", extra="")
         for k, c in enumerate(checkpoint):
             show = None if bar is None else (lambda n, b=k * per_checkpoint: bar.update(task, completed=b + n))
-            cells += run_probe(c, env, seeds, episodes, min_error=min_error, episode_seconds=seconds, progress=show)
+            columns.append(run_probe(c, env, seeds, episodes, min_error=min_error, episode_seconds=seconds,
+                                     progress=show))
     if as_json:
-        typer.echo(json.dumps({"cells": [c.model_dump(mode="json") | {"failures": c.failures} for c in cells]}))
+        typer.echo(json.dumps({"cells": [c.model_dump(mode="json") | {"failures": c.failures}
+                                         for col in columns for c in col]}))
     else:
-        console.print(_probe_table(cells, checkpoint, seeds, episodes))
+        console.print(_probe_table(columns, checkpoint, seeds, episodes))
