@@ -10,7 +10,9 @@ hypothesis: 'Legs G and H (README, ''A longer horizon: the stand creeps'') crept
   stand does not creep.'
 notes: 'v20 + drift_after_arrival (-5; nothing else). The term gates on the env''s own arrival latch (StepState.arrived,
   at the reach radius, 0.3 m) instead of a radius parameter of its own (0.3 m in the first version, which one 11 min
-  leg, runs/walker_kit_hold, used: the same reward). Not yet evaluated officially.'
+  leg, runs/walker_kit_hold, used: the same reward). Leg 11 (runs/walker_kit_launch_long, 14 s episodes,
+  every spawn facing away, from the v20 walker) handed on model_000300: 3 falls, 0 lying in 7000 official
+  episodes (seeds 0-6), shipped as pretrained/flat_walker_kit_fast.pt.'
 tags:
 - flat
 - navigation
