@@ -79,7 +79,7 @@ def test_the_probe_table_totals_each_column_apart_even_for_one_walker_twice():
                 for side, f, t in zip(("left", "right"), falls, times)]
 
     console = Console(width=200, record=True)
-    console.print(_probe_table([cells((2, 0), (7.0, 7.2)), cells((5, 3), (None, None))], ["a.pt", "a.pt"], [7], 1000))
+    console.print(_probe_table([cells((2, 0), (7.0, 7.2)), cells((5, 3), (None, None))], ["a.pt", "a.pt"]))
     text = console.export_text()
     assert "2 + 1" in text and "3 + 1" in text
     totals = next(line for line in text.splitlines() if "failures in all" in line)

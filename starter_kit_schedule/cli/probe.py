@@ -25,15 +25,15 @@ def _check_stage1(checkpoint: Path, env: str | None) -> None:
                         "a stage-1 env (walk to the centre), e.g. --env vbot_navigation_section001")
 
 
-def _probe_table(columns: list[list], checkpoints: list[Path], seeds: list[int], episodes: int) -> Table:
-    """One column per checkpoint (its cells seed-major, left before right), one row per seed and side."""
-    t = Table(title=f"face-away probe: {episodes} episodes per side and seed, every spawn with the target behind; "
-                    "failures = falls + dogs lying down")
+def _probe_table(columns: list[list], checkpoints: list[Path]) -> Table:
+    """One column per checkpoint, one row per (seed, side) cell: every column holds the same cells in order."""
+    t = Table(title=f"face-away probe: {columns[0][0].episodes} episodes per side and seed, every spawn with the "
+                    "target behind; failures = falls + dogs lying down")
     t.add_column("seed / target at spawn")
     for c in checkpoints:
         t.add_column(str(c), justify="right")
-    for k, (seed, side) in enumerate((s, side) for s in seeds for side in ("left", "right")):
-        t.add_row(f"{seed} / {side}", *(f"{col[k].falls} + {col[k].lying}" for col in columns))
+    for row in zip(*columns):
+        t.add_row(f"{row[0].seed} / {row[0].side}", *(f"{c.falls} + {c.lying}" for c in row))
     t.add_row("failures in all", *(f"{sum(c.failures for c in col)} of {sum(c.episodes for c in col)}" for col in columns))
     t.add_row("time to centre, mean of cells", *(_mean_time(col) for col in columns))
     return t
@@ -77,7 +77,6 @@ def probe(
             columns.append(run_probe(c, env, seeds, episodes, min_error=min_error, episode_seconds=seconds,
                                      progress=show))
     if as_json:
-        typer.echo(json.dumps({"cells": [c.model_dump(mode="json") | {"failures": c.failures}
-                                         for col in columns for c in col]}))
+        typer.echo(json.dumps({"cells": [c.model_dump(mode="json") for col in columns for c in col]}))
     else:
-        console.print(_probe_table(columns, checkpoint, seeds, episodes))
+        console.print(_probe_table(columns, checkpoint))

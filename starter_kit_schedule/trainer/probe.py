@@ -8,7 +8,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Callable, Literal
 
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, computed_field
 
 from starter_kit_schedule.trainer.evaluate import EvalResult, evaluate, lying_down
 
@@ -39,6 +39,7 @@ class ProbeCell(BaseModel):
     reach_centre_rate: float
     time_to_centre_mean: float | None
 
+    @computed_field  # in model_dump too: the number a screen ranks walkers by
     @property
     def failures(self) -> int:
         return self.falls + self.lying
