@@ -409,3 +409,21 @@ def average(
         paths = [saved[it] for it in pick_checkpoints(list(saved), last, every)]
     path = average_weights(paths, out)
     console.print(f"wrote {path}: the mean of {', '.join(str(p) if checkpoint else p.name for p in paths)}")
+
+
+@app.command()
+@user_errors
+def symmetrize(
+    checkpoint: Path = typer.Option(..., help="the checkpoint whose policy to make left-right symmetric"),
+    out: Path = typer.Option(..., help="where to write the symmetric copy"),
+) -> None:
+    """Make a policy exactly left-right symmetric: it acts as the mean of itself and its mirror image
+    (`eval --mirror`), written as one MLP twice as wide (the critic likewise). A walker that launches
+    better to one side than to the other then turns alike both ways. Evaluate, play or warm-start it
+    like any checkpoint."""
+    from starter_kit_schedule.trainer.symmetrize import symmetrize_weights
+
+    if out.exists():
+        raise UserError(f"{out} exists; refusing to overwrite it")
+    path = symmetrize_weights(checkpoint, out)
+    console.print(f"wrote {path} ({path.stat().st_size / 1024:.0f} KB): {checkpoint}, symmetrised")

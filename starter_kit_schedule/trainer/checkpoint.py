@@ -38,6 +38,7 @@ class Leg(BaseModel):
     train_wall_s: float | None  # None: made before checkpoints counted their run's wall time
     train_config_json: str
     averaged_from: tuple[str, ...] = ()
+    symmetrized_from: str | None = None
 
 
 class CheckpointMeta(BaseModel):
@@ -63,6 +64,7 @@ class CheckpointMeta(BaseModel):
     learning_rate: float
     train_config_json: str
     averaged_from: tuple[str, ...] = ()  # average_weights(): the checkpoints whose weights were averaged
+    symmetrized_from: str | None = None  # symmetrize_weights(): the checkpoint made left-right symmetric
     train_wall_s: float | None = None  # the run's training wall time to this checkpoint, over its resumes
     run_started: float | None = None  # when the run first started training (time.time(); kept over resumes)
     lineage: tuple[Leg, ...] = ()  # the legs this run was warm-started through, oldest first (see lineage.py)

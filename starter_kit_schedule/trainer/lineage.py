@@ -197,6 +197,9 @@ def replay_configs(chain: Lineage, out_root: Path) -> list[tuple[str, dict]]:
         if leg.averaged_from:
             raise CheckpointError(f"leg {number} ({leg.checkpoint}) is an average of {len(leg.averaged_from)} "
                                   "checkpoints: a replay cannot re-make it")
+        if leg.symmetrized_from:
+            raise CheckpointError(f"leg {number} ({leg.checkpoint}) was symmetrised after training "
+                                  f"(`automl symmetrize` of {leg.symmetrized_from}): a replay cannot re-make it")
         cfg = json.loads(leg.train_config_json)
         name = f"leg{number:02d}_{Path(cfg.pop('run_dir', 'run')).name}"
         cfg.pop("deadline_s", None)
