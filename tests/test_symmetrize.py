@@ -7,7 +7,7 @@ from typer.testing import CliRunner
 
 from starter_kit.symmetry import action_map, mirror, observation_maps
 from starter_kit_schedule.cli import app
-from starter_kit_schedule.trainer.checkpoint import load_checkpoint, save_checkpoint
+from starter_kit_schedule.trainer.checkpoint import CheckpointError, load_checkpoint, save_checkpoint
 from starter_kit_schedule.trainer.evaluate import eval_env_config, evaluate
 from starter_kit_schedule.trainer.trainer import load_policy, train
 
@@ -85,3 +85,24 @@ def test_symmetrize_refuses_a_missing_checkpoint_and_never_overwrites(checkpoint
     res = runner.invoke(app, ["symmetrize", "--checkpoint", str(checkpoint), "--out", str(tmp_path / "mine.pt")])
     assert res.exit_code == 2 and "exists" in res.stderr
     assert (tmp_path / "mine.pt").read_bytes() == b"the user's file"
+
+
+def test_a_leg_warm_started_from_a_symmetric_walker_keeps_its_function_and_records_it(checkpoint, tmp_path):
+    from starter_kit_schedule.trainer.config import WarmStart
+    from starter_kit_schedule.trainer.lineage import lineage, replay_configs
+    from starter_kit_schedule.trainer.symmetrize import symmetrize_weights
+    from tiny_runs import TINY_PPO
+
+    sym = symmetrize_weights(checkpoint, tmp_path / "sym.pt")
+    wide = TINY_PPO.model_copy(update={"actor_hidden_dims": (64, 64), "critic_hidden_dims": (64, 64)})
+    cfg = tiny(tmp_path, "leg", iterations=1, seed=4, ppo=wide,
+               warm_start=WarmStart(checkpoint=sym, learning_rate=1e-12, freeze_normalizer=True))
+    leg = train(cfg).checkpoint
+    meta, policy = load_policy(sym)
+    obs = _observations(meta)
+    assert np.allclose(load_policy(leg)[1](obs), policy(obs), atol=1e-3)  # a near-zero step: the same policy
+    chain = lineage(leg)
+    assert chain.legs[-2].symmetrized_from == str(checkpoint) and chain.legs[-1].symmetrized_from is None
+    assert chain.gap is None  # the tiny walker was trained from scratch: a replay would start there
+    with pytest.raises(CheckpointError, match="symmetrised after training"):
+        replay_configs(chain, tmp_path / "replay")
