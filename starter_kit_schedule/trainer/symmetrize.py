@@ -30,10 +30,6 @@ def mirror_matrix(m: Map) -> torch.Tensor:
     return out
 
 
-def _block_diagonal(w: torch.Tensor) -> torch.Tensor:
-    return torch.block_diag(w, w)
-
-
 def _linear_keys(net: dict) -> list[str]:
     """The MLP's linear layers in order ("mlp.0", "mlp.2", …)."""
     return sorted({k.rsplit(".", 1)[0] for k in net if k.startswith("mlp.")}, key=lambda k: int(k.split(".")[1]))
@@ -52,7 +48,7 @@ def symmetrize_net(net: dict, obs_mirror: torch.Tensor, out_mirror: torch.Tensor
         if i == 0:
             w2, b2 = torch.cat([w, w @ obs_mirror]), torch.cat([b, b])
         elif i < len(layers) - 1:
-            w2, b2 = _block_diagonal(w), torch.cat([b, b])
+            w2, b2 = torch.block_diag(w, w), torch.cat([b, b])  # each half feeds only itself
         else:
             r = torch.eye(w.shape[0], dtype=w.dtype) if out_mirror is None else out_mirror
             w2, b2 = torch.cat([w, r @ w], dim=1) / 2, (b + r @ b) / 2
