@@ -34,10 +34,10 @@ def _table(chain) -> Table:
             note = f" (from git {leg.checkpoint.split(':')[1][:8]})"
         else:
             note = " (found on disk)" if source == "disk" else ""
-        averaged = f", mean of {len(leg.averaged_from)}" if leg.averaged_from else ""
-        averaged += ", symmetrised" if leg.symmetrized_from else ""
+        made = f", mean of {len(leg.averaged_from)}" if leg.averaged_from else ""
+        made += ", symmetrised" if leg.symmetrized_from else ""
         table.add_row(str(number), str(cfg.get("run_dir", "?")) + note, leg.reward_id.split("@")[0], str(leg.seed),
-                      _warm(cfg), f"model_{leg.iteration:06d}{averaged}", f"{leg.env_steps / 1e6:.1f} M",
+                      _warm(cfg), f"model_{leg.iteration:06d}{made}", f"{leg.env_steps / 1e6:.1f} M",
                       fmt_seconds(leg.train_wall_s), leg.git_revision)
     return table
 

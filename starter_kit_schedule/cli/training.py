@@ -367,6 +367,12 @@ def play(
                   f"final distance {summary['final_distance']:.2f} m")
 
 
+def _refuse_existing(out: Path) -> None:
+    """Commands that write a checkpoint never replace a file the user has."""
+    if out.exists():
+        raise UserError(f"{out} exists; refusing to overwrite it")
+
+
 @app.command("export")
 @user_errors
 def export_cmd(
@@ -376,8 +382,7 @@ def export_cmd(
     """Write a shippable copy of a checkpoint: metadata, actor and critic (no optimizer state)."""
     from starter_kit_schedule.trainer.checkpoint import export_weights
 
-    if out.exists():
-        raise UserError(f"{out} exists; refusing to overwrite it")
+    _refuse_existing(out)
     path = export_weights(checkpoint, out)
     console.print(f"wrote {path} ({path.stat().st_size / 1024:.0f} KB)")
 
@@ -398,8 +403,7 @@ def average(
     from starter_kit_schedule.decisions import pick_checkpoints
     from starter_kit_schedule.trainer.checkpoint import average_weights
 
-    if out.exists():
-        raise UserError(f"{out} exists; refusing to overwrite it")
+    _refuse_existing(out)
     if (run_dir is None) == (not checkpoint):
         raise UserError("give --run-dir or --checkpoint (repeated), not both")
     if checkpoint:
@@ -423,7 +427,6 @@ def symmetrize(
     like any checkpoint."""
     from starter_kit_schedule.trainer.symmetrize import symmetrize_weights
 
-    if out.exists():
-        raise UserError(f"{out} exists; refusing to overwrite it")
+    _refuse_existing(out)
     path = symmetrize_weights(checkpoint, out)
     console.print(f"wrote {path} ({path.stat().st_size / 1024:.0f} KB): {checkpoint}, symmetrised")

@@ -56,7 +56,7 @@ def symmetrize_net(net: dict, obs_mirror: torch.Tensor, out_mirror: torch.Tensor
         out[layer + ".weight"], out[layer + ".bias"] = w2.to(dtype), b2.to(dtype)
     if "distribution.std_param" in net and out_mirror is not None:  # the noise of a joint and its mirror twin, pooled
         std = net["distribution.std_param"]
-        out["distribution.std_param"] = (std + std[torch.as_tensor(action_map()[0])]) / 2
+        out["distribution.std_param"] = ((std.double() + out_mirror.abs() @ std.double()) / 2).to(std.dtype)
     return out
 
 
