@@ -288,15 +288,16 @@ def test_cli_train_saves_and_exits_on_sigterm(tmp_path):
 
 def test_the_kit_action_walker_is_evaluated_under_its_own_control_law():
     """The shipped fast walker was trained without the action clip (the organisers' kit): evaluated
-    as trained it reaches the centre in well under 8 s; forced back under the ±1 clip it is slower."""
+    as trained it reaches the centre within the 8 s target; forced back under the ±1 clip it falls."""
     from pathlib import Path
 
     walker = Path(__file__).resolve().parents[1] / "starter_kit_schedule" / "pretrained" / "flat_walker_kit_fast.pt"
     short = {"termination": {"episode_seconds": 20.0}}  # every dog arrives by 14 s: the rest is standing
     kit = evaluate(walker, episodes=8, seed=5, env_overrides=short)
     clipped = evaluate(walker, episodes=8, seed=5, env_overrides={**short, "control": {"action_clip": 1.0}})
-    assert kit.reach_centre_rate >= 0.75 and kit.time_to_centre_mean < 7.0
-    assert clipped.time_to_centre_mean > kit.time_to_centre_mean + 3.0  # measured: 6.8 s as trained, 17.7 s clipped
+    assert kit.reach_centre_rate >= 0.75 and kit.fall_rate == 0.0 and kit.time_to_centre_mean < 8.0
+    # measured: as trained 8 of 8 at the centre in 7.1 s, clipped none of 8 and 6 fell
+    assert clipped.reach_centre_rate <= 0.25 and clipped.fall_rate >= 0.5
 
 
 def test_eval_prints_the_first_failures_and_points_to_json_for_the_rest():

@@ -1,7 +1,7 @@
 name: flat_nav_v22
 based_on: flat_nav_v20
 content_hash: 960a257085e9fce1
-status: candidate
+status: champion
 hypothesis: 'Legs G and H (README, ''A longer horizon: the stand creeps'') crept off the spot after arriving
   (median 0.17-0.21 m in 25 s, to the 0.3 m circle''s edge, where stand_still and fine_position stop paying)
   and fell there 25-33 s after arriving. Charging every metre beyond the closest approach once arrived,
@@ -9,10 +9,16 @@ hypothesis: 'Legs G and H (README, ''A longer horizon: the stand creeps'') crept
   instead of kept; trained with the official 40 s episodes, from the shipped v20 walker, whose median
   stand does not creep.'
 notes: 'v20 + drift_after_arrival (-5; nothing else). The term gates on the env''s own arrival latch (StepState.arrived,
-  at the reach radius, 0.3 m) instead of a radius parameter of its own (0.3 m in the first version, which one 11 min
-  leg, runs/walker_kit_hold, used: the same reward). Leg 11 (runs/walker_kit_launch_long, 14 s episodes,
-  every spawn facing away, from the v20 walker) handed on model_000300: 3 falls, 0 lying in 7000 official
-  episodes (seeds 0-6), shipped as pretrained/flat_walker_kit_fast.pt.'
+  at the reach radius, 0.3 m) instead of a radius parameter of its own (0.3 m in the first version, which
+  one 11 min leg, runs/walker_kit_hold, used: the same reward). Leg 11 (runs/walker_kit_launch_long, 14
+  s episodes, every spawn facing away, from the v20 walker) handed on model_000300: 3 falls, 0 lying in
+  7000 official episodes (seeds 0-6), shipped as pretrained/flat_walker_kit_fast.pt until leg 12 replaced
+  it.
+
+  champion: leg 12 (runs/walker_kit_sym_ft, seed 151: leg 11 symmetrised by automl symmetrize, then 49
+  min with ppo.symmetry_augmentation and 512-256-128 nets) handed on model_000300: 0 falls, 0 lying in
+  7000 official episodes (seeds 0-6), centre 100%, 7.13 s, official 20.00 on every seed; probe 0 of 4000.
+  Shipped as pretrained/flat_walker_kit_fast.pt.'
 tags:
 - flat
 - navigation
