@@ -16,6 +16,8 @@ from starter_kit_schedule.cli.common import UserError, app, console, fmt_seconds
 
 
 def _warm(cfg: dict) -> str:
+    if cfg.get("distill"):
+        return f"distilled, lr {cfg['ppo']['learning_rate']:g}"
     ws = cfg.get("warm_start")
     if ws is None:
         return "from scratch"

@@ -81,6 +81,8 @@ def train(
                                                           "[default: no]"),
     schedule: Optional[str] = typer.Option(None, help="warm start LR schedule: fixed (keeps --lr, the default) or "
                                                       "adaptive (KL target)"),
+    distill_from: Optional[Path] = typer.Option(None, help="teacher checkpoint: train a fresh actor and critic of "
+                                                "this config's sizes to copy it (DAgger) instead of running PPO"),
     resume: Optional[Path] = typer.Option(None, help="resume an interrupted run folder (only --deadline-minutes "
                                           "may go with it: a new wall-clock budget from now)"),
     set_: Optional[list[str]] = typer.Option(None, "--set", help="KEY=VALUE config override, dotted for nested keys "
@@ -98,7 +100,7 @@ def train(
         changing = [flag for flag, value in (("--env", env), ("--steps", steps), ("--seed", seed),
                     ("--num-envs", num_envs), ("--reward", reward), ("--config", config), ("--run-dir", run_dir),
                     ("--warm-start", warm_start), ("--lr", lr), ("--freeze-normalizer", freeze_normalizer),
-                    ("--schedule", schedule), ("--set", set_)) if value is not None]
+                    ("--schedule", schedule), ("--distill-from", distill_from), ("--set", set_)) if value is not None]
         if changing:
             raise UserError(f"--resume {resume} continues the run as it was configured; {', '.join(changing)} "
                             "would change it (only --deadline-minutes may go with --resume)")
@@ -117,6 +119,9 @@ def train(
         if warm_start is None and (given := [flag for flag, value in (("--lr", lr), ("--schedule", schedule),
                                    ("--freeze-normalizer", freeze_normalizer)) if value is not None]):
             raise UserError(f"{', '.join(given)} set how a warm start trains: they need --warm-start CKPT")
+        if warm_start is not None and distill_from is not None:
+            raise UserError(f"--distill-from {distill_from} trains a fresh student: it cannot go with --warm-start "
+                            f"{warm_start}")
         if warm_start is not None:
             if lr is None:
                 raise UserError("--warm-start needs --lr (the new learning rate, e.g. previous × 0.5)")
@@ -127,7 +132,10 @@ def train(
                   "schedule": schedule}
         overrides = {"env_id": env, "total_steps": steps, "seed": seed, "num_envs": num_envs, "reward": reward,
                      "deadline_s": None if deadline_minutes is None else deadline_minutes * 60, "warm_start": ws}
-        cfg = _load_train_config(config, overrides, parse_sets(set_ or []))
+        sets = parse_sets(set_ or [])
+        if distill_from is not None:
+            sets.setdefault("distill", {})["teacher"] = str(distill_from)
+        cfg = _load_train_config(config, overrides, sets)
         if run_dir is None:
             run_dir = Path("runs/train") / f"{cfg.env_id}-{cfg.reward}-s{cfg.seed}-{time.strftime('%Y%m%d-%H%M%S')}"
         cfg = cfg.model_copy(update={"run_dir": run_dir})

@@ -58,6 +58,19 @@ class WarmStart(_Frozen):
     freeze_normalizer: bool = False
 
 
+class Distill(_Frozen):
+    """Train a fresh actor and critic (the run's own network sizes) to copy a teacher checkpoint:
+    behaviour cloning with DAgger. The teacher drives a share of the worlds that falls from 1 to 0
+    over `teacher_iterations`, the student the rest; every visited state is labelled with the
+    teacher's deterministic action and its value. No reward is optimised: PPO's update is not run,
+    and the LR is ppo.learning_rate, fixed."""
+
+    teacher: Path
+    teacher_iterations: int = Field(30, ge=0, description="iterations over which the teacher's share of the "
+                                    "worlds falls from 1 to 0")
+    epochs: int = Field(4, ge=1, description="passes over each iteration's states (ppo.num_mini_batches each)")
+
+
 class TrainConfig(_Frozen):
     env_id: str = "vbot_navigation_section001"
     env_overrides: dict[str, Any] = Field(default_factory=dict, description="nested EnvConfig overrides")
@@ -74,6 +87,7 @@ class TrainConfig(_Frozen):
                                       "leaving total_steps (which sets the training progress) as it is")
     run_dir: Path = Path("runs/train")
     warm_start: WarmStart | None = None
+    distill: Distill | None = None
     torch_threads: int = Field(2, ge=1)
 
     @model_validator(mode="after")
@@ -81,6 +95,9 @@ class TrainConfig(_Frozen):
         batch = self.num_envs * self.ppo.num_steps_per_env
         if batch < self.ppo.num_mini_batches:
             raise ValueError(f"num_envs × num_steps_per_env = {batch} is smaller than num_mini_batches")
+        if self.warm_start is not None and self.distill is not None:
+            raise ValueError("a distillation starts a fresh student: it cannot also warm-start "
+                             f"(warm_start {self.warm_start.checkpoint}, distill.teacher {self.distill.teacher})")
         return self
 
     @property
@@ -92,5 +109,8 @@ class TrainConfig(_Frozen):
         return max(1, -(-self.total_steps // self.steps_per_iteration))
 
     def config_hash(self) -> str:
-        blob = json.dumps(self.model_dump(mode="json", exclude={"run_dir", "deadline_s", "stop_at_steps"}), sort_keys=True)
+        data = self.model_dump(mode="json", exclude={"run_dir", "deadline_s", "stop_at_steps"})
+        if data["distill"] is None:  # keeps the hashes of configs made before distillation existed
+            del data["distill"]
+        blob = json.dumps(data, sort_keys=True)
         return hashlib.sha256(blob.encode()).hexdigest()[:16]

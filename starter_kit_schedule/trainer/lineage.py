@@ -44,7 +44,11 @@ class Lineage:
 
 
 def warm_start_of(leg: Leg) -> dict | None:
-    return json.loads(leg.train_config_json).get("warm_start")
+    """The leg's warm start, or for a distillation its teacher (as {"checkpoint": path}); None: from scratch."""
+    cfg = json.loads(leg.train_config_json)
+    if cfg.get("distill"):
+        return {"checkpoint": cfg["distill"]["teacher"]}
+    return cfg.get("warm_start")
 
 
 def lineage(path: Path | str, meta: CheckpointMeta | None = None) -> Lineage:
@@ -205,7 +209,10 @@ def replay_configs(chain: Lineage, out_root: Path) -> list[tuple[str, dict]]:
         cfg.pop("deadline_s", None)
         cfg["stop_at_steps"] = leg.env_steps  # a warm-started run counts its steps from 0
         if previous is not None:
-            cfg["warm_start"]["checkpoint"] = str(previous)
+            if cfg.get("distill"):  # a distilled leg copies the previous one instead of starting from it
+                cfg["distill"]["teacher"] = str(previous)
+            else:
+                cfg["warm_start"]["checkpoint"] = str(previous)
         run_dir = out_root / name
         previous = run_dir / "checkpoints" / f"model_{leg.iteration:06d}.pt"
         out.append((str(run_dir), cfg))

@@ -1,7 +1,8 @@
 """PPO training on the batched env — the one module that imports rsl-rl-lib.
 
 `train(config)` runs the project's own iteration loop over rsl-rl's PPO (act, step, returns,
-update), so that the iteration counter, the callbacks, the deadline and NaN handling are ours.
+update), so that the iteration counter, the callbacks, the deadline and NaN handling are ours. A config with
+`distill` runs the same loop with distill.py's DAgger rollout and regression in place of PPO's.
 """
 
 from __future__ import annotations
@@ -34,6 +35,7 @@ from starter_kit_schedule.trainer.checkpoint import (
 )
 from starter_kit_schedule.trainer.lineage import lineage
 from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig
+from starter_kit_schedule.trainer.distill import dagger_rollout, distill_update
 from starter_kit_schedule.trainer.mirror import mirror_augmentation
 
 def obs_groups_for(dims: dict[str, int]) -> dict[str, list[str]]:
@@ -151,9 +153,12 @@ class Trainer:
         self.warm_start_control_changes: list[str] = []
         self.lineage: tuple[Leg, ...] = ()
         self.lineage_gap: str | None = None
+        self.teacher: dict[str, MLPModel] | None = None
         self._wall_before: float | None = 0.0  # training wall time of earlier sessions (None: not known)
         self._learn_started: float | None = None
         self._run_started: float | None = None if resume else time.time()  # a resume keeps its checkpoint's
+        if cfg.distill is not None:
+            self._load_teacher(fresh=not resume)
         if resume:
             self._resume()
         elif cfg.warm_start is not None:
@@ -202,6 +207,19 @@ class Trainer:
         chain = lineage(ws.checkpoint, meta)
         self.lineage, self.lineage_gap = chain.legs, chain.gap
         self.warm_start_control_changes = control_law_changes(meta, self.env.cfg.control)
+
+    def _load_teacher(self, fresh: bool) -> None:
+        path = self.cfg.distill.teacher
+        meta, state = self._load_checked(path)
+        if changes := control_law_changes(meta, self.env.cfg.control):  # its actions would mean other targets
+            raise CheckpointError(f"distill.teacher {path} was trained under another control law than this run's "
+                                  f"({'; '.join(changes)}): set env_overrides.control as the teacher's")
+        self.teacher = {name: rebuild(meta, state, name, path) for name in ("actor", "critic")}
+        if fresh:  # the student explores (in a later PPO leg) with the teacher's noise; it descends from it
+            with torch.no_grad():
+                self.alg.actor.distribution.std_param.copy_(self.teacher["actor"].distribution.std_param)
+            chain = lineage(path, meta)
+            self.lineage, self.lineage_gap = chain.legs, chain.gap
 
     def _freeze_normalizers(self) -> None:
         # not part of the state dict: a resumed run must freeze again, or its normaliser drifts on
@@ -327,15 +345,22 @@ class Trainer:
                     break  # "completed": all that was asked of this session
                 self.env.set_progress(self.env_steps / cfg.total_steps)
                 t0 = time.monotonic()
-                with torch.inference_mode():
-                    for _ in range(cfg.ppo.num_steps_per_env):
-                        actions = alg.act(obs)
-                        obs, rewards, dones, extras = venv.step(actions)
-                        alg.process_env_step(obs, rewards, dones, extras)
-                        stats.add(rewards, dones, extras["log"])
-                    alg.compute_returns(obs)
-                t1 = time.monotonic()
-                losses = alg.update()
+                if self.teacher is None:
+                    with torch.inference_mode():
+                        for _ in range(cfg.ppo.num_steps_per_env):
+                            actions = alg.act(obs)
+                            obs, rewards, dones, extras = venv.step(actions)
+                            alg.process_env_step(obs, rewards, dones, extras)
+                            stats.add(rewards, dones, extras["log"])
+                        alg.compute_returns(obs)
+                    t1 = time.monotonic()
+                    losses = alg.update()
+                else:
+                    obs, labelled = dagger_rollout(self.venv, self.teacher, alg.actor, obs, cfg.ppo.num_steps_per_env,
+                                                   self.teacher_share(), stats.add)
+                    t1 = time.monotonic()
+                    losses = distill_update(alg.actor, alg.critic, alg.optimizer, *labelled, epochs=cfg.distill.epochs,
+                                            mini_batches=cfg.ppo.num_mini_batches, max_grad_norm=cfg.ppo.max_grad_norm)
                 t2 = time.monotonic()
                 collect_s, update_s = collect_s + (t1 - t0), update_s + (t2 - t1)
                 self.iteration += 1
@@ -370,12 +395,19 @@ class Trainer:
             collect_s=collect_s, update_s=update_s,
         )
 
+    def teacher_share(self) -> float:
+        """The share of worlds the teacher drives in this iteration's rollout (DAgger's β)."""
+        span = self.cfg.distill.teacher_iterations
+        return 0.0 if span == 0 else max(0.0, 1.0 - self.iteration / span)
+
     def _log(self, writer: SummaryWriter, stats: "_EpisodeStats", losses: dict, collect: float, learn: float) -> None:
         it = self.iteration
         for key, value in losses.items():
             writer.add_scalar(metrics.LOSS_PREFIX + key, value, it)
         writer.add_scalar(metrics.LEARNING_RATE, self.learning_rate, it)
-        writer.add_scalar(metrics.ACTION_STD, float(self.alg.get_policy().output_std.detach().mean()), it)
+        policy = self.alg.get_policy()  # a distillation never samples, so its noise is the parameter
+        std = policy.distribution.std_param if self.teacher is not None else policy.output_std
+        writer.add_scalar(metrics.ACTION_STD, float(std.detach().mean()), it)
         writer.add_scalar(metrics.FPS, self.cfg.steps_per_iteration / max(collect + learn, 1e-9), it)
         writer.add_scalar(metrics.COLLECTION_TIME, collect, it)
         writer.add_scalar(metrics.LEARNING_TIME, learn, it)
@@ -440,18 +472,27 @@ def _numpy_policy(actor: torch.nn.Module) -> Callable[[dict[str, np.ndarray]], n
     return act
 
 
+def rebuild(meta: CheckpointMeta, state: dict, name: Literal["actor", "critic"], path: Path) -> MLPModel:
+    """A checkpoint's actor or critic, rebuilt from its metadata alone, in eval mode."""
+    dummy = TensorDict({g: torch.zeros(1, d) for g, d in meta.obs_dims.items()}, batch_size=[1])
+    if name == "actor":
+        model = MLPModel(dummy, meta.obs_groups, "actor", meta.num_actions, hidden_dims=list(meta.actor_hidden_dims),
+                         activation=meta.activation, obs_normalization=meta.obs_normalization,
+                         distribution_cfg={"class_name": "GaussianDistribution", "init_std": 1.0})
+    else:
+        model = MLPModel(dummy, meta.obs_groups, "critic", 1, hidden_dims=list(meta.critic_hidden_dims),
+                         activation=meta.activation, obs_normalization=meta.obs_normalization)
+    try:
+        model.load_state_dict(state[f"{name}_state_dict"])
+    except (KeyError, RuntimeError) as err:
+        raise CheckpointError(f"checkpoint {path}: {name} weights do not match its metadata ({err})") from None
+    return model.eval()
+
+
 def load_policy(path: Path) -> tuple[CheckpointMeta, Callable[[dict[str, np.ndarray]], np.ndarray]]:
     """The deterministic actor of a checkpoint, rebuilt from its metadata alone."""
     meta, state = load_checkpoint(path)
-    dummy = TensorDict({g: torch.zeros(1, d) for g, d in meta.obs_dims.items()}, batch_size=[1])
-    actor = MLPModel(dummy, meta.obs_groups, "actor", meta.num_actions, hidden_dims=list(meta.actor_hidden_dims),
-                     activation=meta.activation, obs_normalization=meta.obs_normalization,
-                     distribution_cfg={"class_name": "GaussianDistribution", "init_std": 1.0})
-    try:
-        actor.load_state_dict(state["actor_state_dict"])
-    except (KeyError, RuntimeError) as err:
-        raise CheckpointError(f"checkpoint {path}: actor weights do not match its metadata ({err})") from None
-    return meta, _numpy_policy(actor)
+    return meta, _numpy_policy(rebuild(meta, state, "actor", path))
 
 
 def train(cfg: TrainConfig, callback: Callback | None = None, resume: bool = False) -> TrainResult:

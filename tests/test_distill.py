@@ -1,0 +1,81 @@
+"""Distillation (`automl train --distill-from`): a fresh student of other sizes copies a teacher (DAgger)."""
+
+import json
+from pathlib import Path
+
+import pytest
+import torch
+from typer.testing import CliRunner
+
+from starter_kit_schedule.cli import app
+from starter_kit_schedule.trainer import metrics
+from starter_kit_schedule.trainer.checkpoint import CheckpointError, load_checkpoint
+from starter_kit_schedule.trainer.config import Distill, TrainConfig
+from starter_kit_schedule.trainer.lineage import lineage, replay_configs
+from starter_kit_schedule.trainer.trainer import Trainer, train
+
+from tiny_runs import TINY_PPO, tiny
+
+STUDENT_PPO = TINY_PPO.model_copy(update={"actor_hidden_dims": (16,), "critic_hidden_dims": (24,),
+                                          "learning_rate": 3e-3})
+
+
+@pytest.fixture(scope="module")
+def teacher(tmp_path_factory):
+    return train(tiny(tmp_path_factory.mktemp("teacher"), iterations=3)).checkpoint
+
+
+def _student(tmp_path, teacher, iterations=16):
+    return tiny(tmp_path, "student", iterations=iterations, ppo=STUDENT_PPO,
+                distill=Distill(teacher=teacher, teacher_iterations=4))
+
+
+def test_the_student_copies_the_teacher_and_descends_from_it(teacher, tmp_path):
+    trainer = Trainer(_student(tmp_path, teacher))
+    shares = []
+    result = trainer.learn(lambda p: shares.append(p.trainer.teacher_share()))
+    assert result.stopped == "completed" and result.iterations == 16
+    assert shares[:5] == [0.75, 0.5, 0.25, 0.0, 0.0]  # the teacher's share of the worlds falls to 0 over 4
+    behavior = [v for _, v in metrics.read_scalars(result.run_dir)["Loss/behavior"]]
+    assert behavior[-1] < 0.5 * behavior[0], behavior  # the student's actions close in on the teacher's
+
+    meta, state = load_checkpoint(result.checkpoint)
+    tmeta, tstate = load_checkpoint(teacher)
+    assert meta.actor_hidden_dims == (16,) and meta.critic_hidden_dims == (24,)  # the run's own sizes
+    assert torch.equal(state["actor_state_dict"]["distribution.std_param"],
+                       tstate["actor_state_dict"]["distribution.std_param"])  # explores like the teacher
+    assert meta.lineage[-1].checkpoint == str(teacher) and meta.lineage[-1].seed == tmeta.seed
+    assert json.loads((result.run_dir / "resolved_config.json").read_text())["train"]["distill"]["teacher"] == str(teacher)
+
+
+def test_a_replay_distils_from_the_replayed_teacher(teacher, tmp_path):
+    student = train(_student(tmp_path, teacher, iterations=2)).checkpoint
+    chain = lineage(student)
+    assert [leg.checkpoint for leg in chain.legs] == [str(teacher), str(student)]
+    (teacher_dir, _), (_, cfg) = replay_configs(chain, tmp_path / "replay")
+    assert cfg["distill"]["teacher"] == str(Path(teacher_dir) / "checkpoints" / "model_000003.pt")
+    assert cfg.get("warm_start") is None
+
+
+def test_distilling_and_warm_starting_at_once_is_refused(teacher, tmp_path):
+    with pytest.raises(ValueError, match="cannot also warm-start"):
+        TrainConfig(distill=Distill(teacher=teacher),
+                    warm_start={"checkpoint": teacher, "learning_rate": 1e-4})
+    res = CliRunner().invoke(app, ["train", "--distill-from", str(teacher), "--warm-start", str(teacher),
+                                   "--lr", "1e-4", "--run-dir", str(tmp_path / "run")])
+    assert res.exit_code == 2 and "--distill-from" in res.output and "--warm-start" in res.output
+    res = CliRunner().invoke(app, ["train", "--distill-from", str(tmp_path / "missing.pt"), "--steps", "64",
+                                   "--num-envs", "8", "--run-dir", str(tmp_path / "run")])
+    assert res.exit_code == 2 and "missing.pt" in res.output and len(res.output.strip().splitlines()) == 1
+    assert not (tmp_path / "run").exists()  # nothing half-written
+    clipped = _student(tmp_path, teacher).model_copy(update={"env_overrides": {"control": {"action_clip": 0.5}}})
+    with pytest.raises(CheckpointError, match="action_clip"):  # the teacher's actions would mean other targets
+        Trainer(clipped)
+
+
+def test_configs_without_distillation_keep_their_hash():
+    """A resume checks the config hash: adding the distill key must not change older runs' hashes."""
+    walker = Path(__file__).resolve().parents[1] / "starter_kit_schedule" / "pretrained" / "flat_walker_kit_fast.pt"
+    meta, _ = load_checkpoint(walker)
+    assert "distill" not in meta.train_config()  # made before distillation existed
+    assert TrainConfig.model_validate(meta.train_config()).config_hash() == meta.config_hash
