@@ -74,8 +74,7 @@ def test_distilling_and_warm_starting_at_once_is_refused(teacher, tmp_path):
 
 
 def test_configs_without_distillation_keep_their_hash():
-    """A resume checks the config hash: adding the distill key must not change older runs' hashes."""
-    walker = Path(__file__).resolve().parents[1] / "starter_kit_schedule" / "pretrained" / "flat_walker_kit_fast.pt"
-    meta, _ = load_checkpoint(walker)
-    assert "distill" not in meta.train_config()  # made before distillation existed
-    assert TrainConfig.model_validate(meta.train_config()).config_hash() == meta.config_hash
+    """A resume checks the config hash: adding the distill key must not change older runs' hashes.
+    The value is TrainConfig().config_hash() as computed at 8541bab, before distillation existed."""
+    assert TrainConfig().config_hash() == "1e048aab602809a4"
+    assert TrainConfig(distill=Distill(teacher="t.pt")).config_hash() != "1e048aab602809a4"
