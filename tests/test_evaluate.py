@@ -296,7 +296,7 @@ def test_the_kit_action_walker_is_evaluated_under_its_own_control_law():
     kit = evaluate(walker, episodes=8, seed=5, env_overrides=short)
     clipped = evaluate(walker, episodes=8, seed=5, env_overrides={**short, "control": {"action_clip": 1.0}})
     assert kit.reach_centre_rate >= 0.75 and kit.fall_rate == 0.0 and kit.time_to_centre_mean < 8.0
-    # measured: as trained 8 of 8 at the centre in 7.1 s, clipped none of 8 and 6 fell
+    # measured: as trained 8 of 8 at the centre in 7.1 s; clipped 1 of 8 (in 19 s) and 6 fell
     assert clipped.reach_centre_rate <= 0.25 and clipped.fall_rate >= 0.5
 
 

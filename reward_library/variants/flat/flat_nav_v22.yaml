@@ -18,7 +18,8 @@ notes: 'v20 + drift_after_arrival (-5; nothing else). The term gates on the env'
   champion: leg 12 (runs/walker_kit_sym_ft, seed 151: leg 11 symmetrised by automl symmetrize, then 49
   min with ppo.symmetry_augmentation and 512-256-128 nets) handed on model_000300: 0 falls, 0 lying in
   7000 official episodes (seeds 0-6), centre 100%, 7.13 s, official 20.00 on every seed; probe 0 of 4000.
-  Shipped as pretrained/flat_walker_kit_fast.pt.'
+  Distilled into 256-128-64 nets (leg 13, runs/walker_kit_distill, automl train --distill-from, 25 min):
+  0 falls, 0 lying in 7000, 7.14 s, official 20.00; that student is pretrained/flat_walker_kit_fast.pt.'
 tags:
 - flat
 - navigation
