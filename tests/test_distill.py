@@ -45,7 +45,47 @@ def test_the_student_copies_the_teacher_and_descends_from_it(teacher, tmp_path):
     assert torch.equal(state["actor_state_dict"]["distribution.std_param"],
                        tstate["actor_state_dict"]["distribution.std_param"])  # explores like the teacher
     assert meta.lineage[-1].checkpoint == str(teacher) and meta.lineage[-1].seed == tmeta.seed
+    assert state["actor_state_dict"]["obs_normalizer.count"] > 0  # the student learnt its own normaliser
     assert json.loads((result.run_dir / "resolved_config.json").read_text())["train"]["distill"]["teacher"] == str(teacher)
+
+
+def test_the_teacher_drives_its_share_of_the_worlds_and_labels_every_state():
+    from tensordict import TensorDict
+
+    from starter_kit_schedule.trainer.distill import dagger_rollout
+
+    class Venv:  # records what each step was asked to do
+        num_envs = 200
+
+        def __init__(self):
+            self.actions = []
+
+        def step(self, actions):
+            self.actions.append(actions.clone())
+            return obs, torch.zeros(200), torch.zeros(200), {"log": {}}
+
+    obs = TensorDict({"policy": torch.zeros(200, 3)}, batch_size=[200])
+    teacher = {"actor": lambda o: torch.ones(200, 2), "critic": lambda o: torch.full((200, 1), 5.0)}
+    student = lambda o: -torch.ones(200, 2)  # noqa: E731
+    for share, low, high in ((1.0, 1.0, 1.0), (0.0, 0.0, 0.0), (0.5, 0.4, 0.6)):
+        venv = Venv()
+        _, (states, actions, values) = dagger_rollout(venv, teacher, student, obs, 4, share, lambda *a: None)
+        driven = (torch.stack(venv.actions) > 0).float().mean()
+        assert low <= driven <= high, (share, driven)
+        assert len(states) == 800 and bool((actions == 1).all()) and bool((values == 5).all())  # the teacher's labels
+
+
+def test_a_resumed_distillation_refuses_a_replaced_teacher(teacher, tmp_path):
+    import shutil
+
+    copy = tmp_path / "teacher.pt"
+    shutil.copy(teacher, copy)
+    cfg = _student(tmp_path, copy, iterations=2)
+    student = train(cfg).checkpoint
+    Trainer(cfg, resume=True)  # the same teacher: fine
+    shutil.copy(student, copy)  # e.g. the student shipped over its teacher's path
+    with pytest.raises(CheckpointError, match="not the file this run started from"):
+        Trainer(cfg, resume=True)
 
 
 def test_a_replay_distils_from_the_replayed_teacher(teacher, tmp_path):
@@ -61,6 +101,8 @@ def test_distilling_and_warm_starting_at_once_is_refused(teacher, tmp_path):
     with pytest.raises(ValueError, match="cannot also warm-start"):
         TrainConfig(distill=Distill(teacher=teacher),
                     warm_start={"checkpoint": teacher, "learning_rate": 1e-4})
+    with pytest.raises(ValueError, match="symmetry_augmentation"):  # a PPO extension distillation does not apply
+        TrainConfig(distill=Distill(teacher=teacher), ppo={"symmetry_augmentation": True})
     res = CliRunner().invoke(app, ["train", "--distill-from", str(teacher), "--warm-start", str(teacher),
                                    "--lr", "1e-4", "--run-dir", str(tmp_path / "run")])
     assert res.exit_code == 2 and "--distill-from" in res.output and "--warm-start" in res.output

@@ -98,6 +98,9 @@ class TrainConfig(_Frozen):
         if self.warm_start is not None and self.distill is not None:
             raise ValueError("a distillation starts a fresh student: it cannot also warm-start "
                              f"(warm_start {self.warm_start.checkpoint}, distill.teacher {self.distill.teacher})")
+        if self.distill is not None and self.ppo.symmetry_augmentation:
+            raise ValueError("ppo.symmetry_augmentation is a PPO extension: a distillation does not mirror its "
+                             "batches (distil from a symmetric teacher instead)")
         return self
 
     @property

@@ -33,7 +33,7 @@ from starter_kit_schedule.trainer.checkpoint import (
     OBS_LAYOUT, CheckpointError, CheckpointMeta, Leg, check_compatible, control_law_changes, expand_inputs,
     git_revision, load_checkpoint, save_checkpoint,
 )
-from starter_kit_schedule.trainer.lineage import lineage
+from starter_kit_schedule.trainer.lineage import file_sha256, lineage
 from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig
 from starter_kit_schedule.trainer.distill import dagger_rollout, distill_update
 from starter_kit_schedule.trainer.mirror import mirror_augmentation
@@ -161,6 +161,8 @@ class Trainer:
             self._load_teacher(fresh=not resume)
         if resume:
             self._resume()
+            if cfg.distill is not None:
+                self._check_teacher_unchanged()
         elif cfg.warm_start is not None:
             self._warm_start()
         self._write_resolved_config()
@@ -220,6 +222,15 @@ class Trainer:
                 self.alg.actor.distribution.std_param.copy_(self.teacher["actor"].distribution.std_param)
             chain = lineage(path, meta)
             self.lineage, self.lineage_gap = chain.legs, chain.gap
+
+    def _check_teacher_unchanged(self) -> None:
+        # a resume re-reads the teacher by path; a shipped file may have been replaced since (even by
+        # this run's own student), and copying another policy would fail silently
+        path = self.cfg.distill.teacher
+        if self.lineage and file_sha256(path) != self.lineage[-1].sha256:
+            raise CheckpointError(f"distill.teacher {path} is not the file this run started from (sha256 "
+                                  f"{self.lineage[-1].sha256[:12]} then, {file_sha256(path)[:12]} now): put that "
+                                  "checkpoint back at the path to resume")
 
     def _freeze_normalizers(self) -> None:
         # not part of the state dict: a resumed run must freeze again, or its normaliser drifts on
