@@ -21,13 +21,13 @@ def dagger_rollout(venv, teacher: dict[str, torch.nn.Module], student: torch.nn.
         for _ in range(steps):
             target = teacher["actor"](obs)
             driven = torch.rand(venv.num_envs) < teacher_share
-            seen.append(obs.clone())
+            seen.append(obs)  # the env hands out fresh tensors each step
             actions.append(target)
             values.append(teacher["critic"](obs))
             obs, rewards, dones, extras = venv.step(torch.where(driven[:, None], target, student(obs)))
             record(rewards, dones, extras["log"])
-    # clones made outside inference mode are ordinary tensors that autograd may read
-    return obs, (torch.cat(seen).clone(), torch.cat(actions).clone(), torch.cat(values).clone())
+    # concatenated outside inference mode: ordinary tensors that autograd may read
+    return obs, (torch.cat(seen), torch.cat(actions), torch.cat(values))
 
 
 def distill_update(actor: torch.nn.Module, critic: torch.nn.Module, optimizer: torch.optim.Optimizer,

@@ -43,12 +43,12 @@ class Lineage:
     gap: str | None  # why the chain stops before a run from scratch; None: it starts from scratch
 
 
-def warm_start_of(leg: Leg) -> dict | None:
-    """The leg's warm start, or for a distillation its teacher (as {"checkpoint": path}); None: from scratch."""
+def parent_checkpoint(leg: Leg) -> str | None:
+    """The checkpoint the leg started from: its warm start, or a distillation's teacher; None: from scratch."""
     cfg = json.loads(leg.train_config_json)
     if cfg.get("distill"):
-        return {"checkpoint": cfg["distill"]["teacher"]}
-    return cfg.get("warm_start")
+        return cfg["distill"]["teacher"]
+    return (cfg.get("warm_start") or {}).get("checkpoint")
 
 
 def lineage(path: Path | str, meta: CheckpointMeta | None = None) -> Lineage:
@@ -64,8 +64,8 @@ def lineage(path: Path | str, meta: CheckpointMeta | None = None) -> Lineage:
     gap = meta.lineage_gap if meta.lineage else None
     seen = {leg.sha256 for leg in legs}
     history = _History()
-    while gap is None and (ws := warm_start_of(legs[0])) is not None:
-        parent, child = Path(ws["checkpoint"]), legs[0]
+    while gap is None and (start := parent_checkpoint(legs[0])) is not None:
+        parent, child = Path(start), legs[0]
         which = f"{parent} (the warm start of the leg of seed {child.seed}, {child.reward_id})"
         started = run_started(child)  # what the child read must be older than the child's run
         fresh = lambda found: found is not None and found[1] not in seen and found[0].created < started  # noqa: E731

@@ -226,10 +226,10 @@ class Trainer:
     def _check_teacher_unchanged(self) -> None:
         # a resume re-reads the teacher by path; a shipped file may have been replaced since (even by
         # this run's own student), and copying another policy would fail silently
-        path = self.cfg.distill.teacher
-        if self.lineage and file_sha256(path) != self.lineage[-1].sha256:
+        path, now = self.cfg.distill.teacher, file_sha256(self.cfg.distill.teacher)
+        if self.lineage and now != self.lineage[-1].sha256:
             raise CheckpointError(f"distill.teacher {path} is not the file this run started from (sha256 "
-                                  f"{self.lineage[-1].sha256[:12]} then, {file_sha256(path)[:12]} now): put that "
+                                  f"{self.lineage[-1].sha256[:12]} then, {now[:12]} now): put that "
                                   "checkpoint back at the path to resume")
 
     def _freeze_normalizers(self) -> None:
