@@ -146,7 +146,7 @@ def test_section2_bridge_route_teleported():
                         (-3, 21.0, up, True), (-3, 22.3, up, True), (0, 24.3, up, True)])
     r, env = teleport_run("vbot_navigation_section02", path, t + 1.0)
     s = score_course(events_of(r, env), (2,)).sections[0]
-    assert s.items["waves_to_stairs"] == 10 and s.items["left_stairs_to_bridge"] == 5
+    assert s.items["waves_to_stairs"] == 10 and s.items["stairs_to_route"] == 5
     assert s.items["bridge_crossed"] == 10 and s.items["descend_bingwu"] == 5
     assert s.items["under_bridge_1"] == 0 and s.items["riverbed_crossed"] == 0  # the deck is above the packets
     assert s.points == 30 and not s.voided
@@ -159,8 +159,8 @@ def test_section2_riverbed_route_with_an_under_bridge_packet():
                         (2, 23.0, up, False), (2, 24.3, up, False)], speed=1.5)
     r, env = teleport_run("vbot_navigation_section02", path, t + 1.0)
     s = score_course(events_of(r, env), (2,)).sections[0]
-    assert s.items["right_stairs_to_riverbed"] == 5 and s.items["riverbed_crossed"] == 5
-    assert s.items["under_bridge_1"] == 5 and s.items["left_stairs_to_bridge"] == 0
+    assert s.items["stairs_to_route"] == 5 and s.items["riverbed_crossed"] == 5
+    assert s.items["under_bridge_1"] == 5 and s.items["bridge_crossed"] == 0
     # the line from the right landing passes over stone 1 (x 0.36, y 15.84): its packet counts
     assert s.items["stone_1"] == 3 and s.items["stone_3"] == 0
     assert s.points == 10 + 5 + 5 + 5 + 3 + 5 and not s.voided

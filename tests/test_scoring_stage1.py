@@ -4,7 +4,9 @@ import numpy as np
 import pytest
 
 from starter_kit import make_env
-from starter_kit.scoring import DogRun, Event, events_from_trajectory, runs_from_episodes, score_dog, score_round
+from starter_kit.scoring import (
+    DogRun, Event, EventLogError, events_from_trajectory, runs_from_episodes, score_dog, score_round,
+)
 
 from conftest import FLAT
 
@@ -47,6 +49,41 @@ def test_events_from_a_teleported_trajectory():
     assert score_dog(DogRun(events=ev)).points == 2
     fell = np.array([0, 0, 0, 0, 0, 1], bool)
     assert score_dog(DogRun(events=events_from_trajectory(t, xy, fell=fell))).points == 0
+
+
+def test_leaving_the_disc_is_read_from_the_positions():
+    t = np.arange(4) * 1.0
+    walk_off = np.array([[11.0, 0], [12.0, 0], [12.6, 0], [0.1, 0.0]])  # past the 12.5 m edge, then the centre
+    ev = events_from_trajectory(t, walk_off)
+    assert ("out_of_bounds", 2.0) in [(e.kind, e.t) for e in ev]
+    assert score_dog(DogRun(events=ev)).void_reason == "out_of_bounds"
+    # strictly inside: exactly on the edge is out, exactly on the centre radius is not in
+    edge = events_from_trajectory(np.array([0.0]), np.array([[12.5, 0.0]]))
+    assert [e.kind for e in edge] == ["out_of_bounds"]
+    assert [e.kind for e in events_from_trajectory(np.array([0.0]), np.array([[0.3, 0.0]]))] == ["inner_fence"]
+
+
+@pytest.mark.parametrize("t, xy, match", [
+    (np.arange(3.0), np.full((3, 2), np.nan), "finite"),
+    (np.array([0.0, np.inf]), np.zeros((2, 2)), "finite"),
+    (np.arange(2.0), np.zeros((3, 2)), r"\(T,\)"),
+    (np.arange(3.0), np.zeros((3, 3)), r"\(T, 2\)"),
+])
+def test_bad_trajectories_are_refused(t, xy, match):
+    with pytest.raises(EventLogError, match=match):
+        events_from_trajectory(t, xy)
+    with pytest.raises(EventLogError, match="flags have shape"):
+        events_from_trajectory(np.arange(3.0), np.zeros((3, 2)), fell=np.zeros(2, bool))
+
+
+def test_event_logs_take_pairs_and_refuse_unknown_kinds():
+    pairs = DogRun(events=[(3.0, "inner_fence"), (4.0, "centre")])
+    assert score_dog(pairs) == score_dog(run((3.0, "inner_fence"), (4.0, "centre")))
+    assert score_dog(DogRun(events=(p for p in [(3.0, "inner_fence")]))).points == 1
+    for bad, match in (([(1.0, "Centre")], "unknown kind 'Centre'"), ([(float("inf"), "centre")], "finite"),
+                       ([(1.0, "smiley_1")], "unknown kind 'smiley_1'")):
+        with pytest.raises(EventLogError, match=match):
+            DogRun(events=bad)
 
 
 def test_env_episodes_feed_the_scorer():

@@ -1,17 +1,21 @@
 """Stage 1 (flat ground, `vbot_navigation_section001`), max 20 points (spec §4).
 
 Ten dogs. Each earns +1 on first reaching the inner fence and +1 on first reaching the centre.
-A fall, going out of bounds or a non-random start voids that dog's points only.
+A fall, going out of bounds (leaving the 12.5 m disc) or a non-random start voids that dog's points
+only, whenever it happens in the episode. A dog reaches a circle when strictly inside it (the
+project's one radius convention, see `starter_kit.scoring`).
 """
 
 from __future__ import annotations
 
-from typing import Sequence
+from typing import Iterable, Sequence
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict
 
-VOIDING: frozenset[str] = frozenset({"fell", "out_of_bounds"})
+from starter_kit.scoring.events import VOIDING, Event, EventLogError, as_events, first_times
+
+SCORED = frozenset({"inner_fence", "centre", *VOIDING})
 
 
 class _Data(BaseModel):
@@ -22,6 +26,7 @@ class Stage1Rules(_Data):
     dogs: int = 10
     inner_fence_radius: float = 1.0  # *(ours)*
     centre_radius: float = 0.3  # *(ours)*
+    disc_radius: float = 12.5  # the ground; beyond it is out of bounds
     inner_fence_points: int = 1
     centre_points: int = 1
 
@@ -30,19 +35,15 @@ class Stage1Rules(_Data):
         return self.dogs * (self.inner_fence_points + self.centre_points)
 
 
-class Event(_Data):
-    """Something that happened to a dog: a zone entry (e.g. "centre", "smiley_2"), a celebration,
-    a ball touch, "fell" or "out_of_bounds"."""
-
-    t: float = Field(ge=0, description="seconds since the dog's start")
-    kind: str
-
-
 class DogRun(_Data):
-    """One dog's log: its events (any order, repeats allowed) and whether its start was random."""
+    """One dog's log: its events (any order, repeats allowed; Events or (t, kind) pairs) and whether
+    its start was random. Unknown kinds and non-finite times are refused."""
 
     events: tuple[Event, ...] = ()
     random_start: bool = True
+
+    def __init__(self, events: Iterable = (), random_start: bool = True):
+        super().__init__(events=as_events(events, SCORED), random_start=random_start)  # EventLogError, unwrapped
 
 
 class DogScore(_Data):
@@ -61,11 +62,9 @@ class RoundScore(_Data):
 
 
 def score_dog(run: DogRun, rules: Stage1Rules = Stage1Rules()) -> DogScore:
-    first: dict[str, float] = {}
-    for e in sorted(run.events, key=lambda e: e.t):
-        first.setdefault(e.kind, e.t)  # entering twice scores once
+    first = first_times(run.events)
     fence, centre = "inner_fence" in first, "centre" in first
-    reasons = [k for k in ("fell", "out_of_bounds") if k in first]
+    reasons = [k for k in VOIDING if k in first]
     if not run.random_start:
         reasons.insert(0, "non_random_start")
     voided = bool(reasons)
@@ -92,19 +91,33 @@ def events_from_trajectory(
     t: np.ndarray, xy: np.ndarray, fell: np.ndarray | None = None, out_of_bounds: np.ndarray | None = None,
     target: tuple[float, float] = (0.0, 0.0), rules: Stage1Rules = Stage1Rules(),
 ) -> tuple[Event, ...]:
-    """Events of a base trajectory (times (T,), positions (T, 2), optional per-sample flags)."""
+    """Events of a base trajectory: times (T,), positions (T, 2) on the disc centred at the origin,
+    optional per-sample fall and out-of-bounds flags (T,). Leaving the disc is derived from the
+    positions; the flag adds what positions cannot show (e.g. falling off its edge)."""
+    t, xy = np.asarray(t, float), np.asarray(xy, float)
+    if t.ndim != 1 or xy.shape != (len(t), 2):
+        raise EventLogError(f"a trajectory needs times (T,) and positions (T, 2), got {t.shape} and {xy.shape}")
+    if not (np.isfinite(t).all() and np.isfinite(xy).all()):
+        raise EventLogError("a trajectory's times and positions must be finite (found NaN or inf)")
+    flags = {}
+    for name, flag in (("fell", fell), ("out_of_bounds", out_of_bounds)):
+        if flag is not None:
+            flags[name] = np.asarray(flag, bool)
+            if flags[name].shape != t.shape:
+                raise EventLogError(f"{name} flags have shape {flags[name].shape}, the times {t.shape}")
     dist = np.hypot(xy[:, 0] - target[0], xy[:, 1] - target[1])
+    off_disc = ~(np.hypot(xy[:, 0], xy[:, 1]) < rules.disc_radius)
     events = []
     for kind, mask in (("inner_fence", dist < rules.inner_fence_radius), ("centre", dist < rules.centre_radius),
-                       ("fell", fell), ("out_of_bounds", out_of_bounds)):
+                       ("fell", flags.get("fell")), ("out_of_bounds", off_disc | flags.get("out_of_bounds", False))):
         if mask is not None and np.any(mask):
             events.append(Event(t=float(t[np.argmax(mask)]), kind=kind))
     return tuple(events)
 
 
 def episode_events(episodes, k: int, dt: float) -> tuple[Event, ...]:
-    """The event log of episode k of an env's EpisodeRecords: task events at their first step,
-    a fall or out-of-bounds at the episode's last step."""
+    """The event log of episode k of an env's EpisodeRecords: task events at their first step, a
+    fall or out-of-bounds at the episode's last step (the step it happened: either ends the episode)."""
     events = [Event(t=float(steps[k]) * dt, kind=name) for name, steps in episodes.event_steps.items() if steps[k] >= 0]
     end = float(episodes.length[k]) * dt
     if episodes.fell[k]:

@@ -1,7 +1,8 @@
 """Scoring zones of the course as data (spec §5), derived from the built course's geometry.
 
 A zone is entered when the base position (or, for platforms, any body point) is inside its
-footprint and inside its height band. Heights come from the arena, so zones follow difficulty.
+footprint and inside its height band. Inside means strictly inside (a point on the line is out),
+the one convention of every scorer. Heights come from the arena, so zones follow difficulty.
 """
 
 from __future__ import annotations
@@ -27,8 +28,8 @@ class Zone(BaseModel):
     def contains(self, xy: np.ndarray) -> np.ndarray:
         """Footprint test for points (..., 2)."""
         if self.shape == "circle":
-            return np.hypot(xy[..., 0] - self.x[0], xy[..., 1] - self.y[0]) <= self.x[1]
-        return (xy[..., 0] >= self.x[0]) & (xy[..., 0] <= self.x[1]) & (xy[..., 1] >= self.y[0]) & (xy[..., 1] <= self.y[1])
+            return np.hypot(xy[..., 0] - self.x[0], xy[..., 1] - self.y[0]) < self.x[1]
+        return (xy[..., 0] > self.x[0]) & (xy[..., 0] < self.x[1]) & (xy[..., 1] > self.y[0]) & (xy[..., 1] < self.y[1])
 
     def entered(self, base: np.ndarray, body_xy: np.ndarray) -> np.ndarray:
         """(N,) for base positions (N, 3) and body points (N, K, 2)."""

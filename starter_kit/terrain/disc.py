@@ -60,7 +60,7 @@ class DiscGround(Arena):
         return np.zeros(xy.shape[0])
 
     def out_of_bounds(self, pos: np.ndarray) -> np.ndarray:
-        return np.hypot(pos[:, 0], pos[:, 1]) > self.cfg.radius
+        return ~(np.hypot(pos[:, 0], pos[:, 1]) < self.cfg.radius)  # inside is strictly inside (scoring convention)
 
     def extent(self) -> tuple[float, float, float, float]:
         r = self.cfg.radius
