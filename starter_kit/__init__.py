@@ -11,6 +11,10 @@ import os
 # Headless rendering unless the user chose a GL backend; must precede the first mujoco import.
 os.environ.setdefault("MUJOCO_GL", "egl")
 
+from starter_kit.threads import configure_process as _configure_process
+
+_configure_process()  # thread pools sized to this process's cores, waiting passively: before torch loads
+
 import gymnasium as _gym
 
 from starter_kit import env_ids as _env_ids  # noqa: F401  (registers the env ids)

@@ -56,7 +56,7 @@ def env_throughput(env_id: str, num_envs: int, steps: int = 200, warmup: int = 2
 
     env, env_time, _, _ = run(record=False)
     _, _, states, ctrls = run(record=True)  # deterministic: the same trajectory again
-    raw = mjb.Batch(env.model, num_envs, env.cfg.sim.nthread)
+    raw = mjb.Batch(env.model, num_envs, env.batch.nthread)
     sim, ctrl = raw.state, raw.bind("ctrl")
     physics_time = 0.0
     for s, u in zip(states, ctrls):

@@ -66,7 +66,7 @@ class SimConfig(Frozen):
     integrator: Literal["Euler", "implicitfast", "RK4"] = "implicitfast"
     cone: Literal["elliptic", "pyramidal"] = "elliptic"
     impratio: float = Field(100.0, ge=1)
-    nthread: int = Field(0, ge=0, description="Batch threads; 0 = all cores")
+    nthread: int = Field(0, ge=0, description="Batch threads; 0 = the cores this process owns (starter_kit.threads)")
 
 
 class ObservationConfig(Frozen):

@@ -23,6 +23,7 @@ from starter_kit.scene import (
 from starter_kit.state import RewardFn, StepState
 from starter_kit.tasks import TaskInputs, make_task
 from starter_kit.terrain import make_arena
+from starter_kit.threads import owned_cpus
 
 NUM_ACTIONS = 12
 FOOT_CONTACT_NEWTONS = 1.0  # a foot with more net contact force than this is "in contact"
@@ -102,7 +103,7 @@ class VBotEnv:
         self.model = build_model(cfg, self.arena)
         self.arena.after_compile(self.model)
         self.task = make_task(cfg.task, num_envs, self.arena, self.dt)
-        self.batch = mjb.Batch(self.model, num_envs, cfg.sim.nthread)
+        self.batch = mjb.Batch(self.model, num_envs, cfg.sim.nthread or owned_cpus())
         self._bind()
         self._init_constants()
         self._init_buffers()

@@ -27,6 +27,7 @@ from torch.utils.tensorboard import SummaryWriter
 from reward_library.config import CompositeReward, RewardConfig, RewardConfigError
 from reward_library.library import load_variant
 from starter_kit import make_env
+from starter_kit.threads import owned_cpus
 from starter_kit.vecenv import RslVecEnv
 from starter_kit_schedule.trainer import metrics
 from starter_kit_schedule.trainer.checkpoint import (
@@ -134,7 +135,7 @@ class Trainer:
     def __init__(self, cfg: TrainConfig, resume: bool = False):
         self.cfg = cfg
         self.run_dir = Path(cfg.run_dir)
-        torch.set_num_threads(cfg.torch_threads)
+        torch.set_num_threads(min(cfg.torch_threads, owned_cpus()))  # never more threads than cores owned
         seed_everything(cfg.seed)  # before anything random is built
         self.reward_cfg = with_weights(load_variant(cfg.reward), cfg.reward_weights)
         self.reward_fn = CompositeReward(self.reward_cfg)
