@@ -18,7 +18,7 @@ from starter_kit import symmetry
 from starter_kit.config import EnvConfig
 from starter_kit.rotations import quat_to_mat, world_to_body, yaw_of, yaw_quat
 from starter_kit.scene import (
-    BODY_GEOMS, FOOT_GEOMS, JOINT_NAMES, LEG_GEOMS, LEGS, build_model, default_joint_pose, torque_limits,
+    BODY_GEOMS, FOOT_GEOMS, JOINT_NAMES, LEG_BODIES, LEGS, build_model, default_joint_pose, torque_limits,
 )
 from starter_kit.state import RewardFn, StepState
 from starter_kit.tasks import TaskInputs, make_task
@@ -130,8 +130,8 @@ class VBotEnv:
             return slice(int(s.adr[0]), int(s.adr[0] + s.dim[0]))
 
         self._foot_force_adr = np.r_[tuple(adr(f"{leg}_foot_contact") for leg in LEGS)]
-        self._body_contact_adr = adr("body_contact").start
-        self._leg_contact_adr = np.array([adr(f"{g}_contact").start for g in LEG_GEOMS])
+        self._body_contact_adr = np.array([adr(f"{g}_contact").start for g in BODY_GEOMS])
+        self._leg_contact_adr = np.array([adr(f"{b}_contact").start for b in LEG_BODIES])
         self._ball_touch_adr = np.array([adr(f"ball_{k}_touch").start for k in range(getattr(self.arena, "ball_count", 0))],
                                         dtype=int)
         self.home_key = m.keyframe("home").id
@@ -365,7 +365,7 @@ class VBotEnv:
         # over a void (off the course's edge) there is no surface: report 1 m, never ±inf into a reward
         ground = np.where(np.isfinite(ground), ground, qpos[:, 2] - 1.0)
         foot_ground = np.where(np.isfinite(foot_ground), foot_ground, foot_pos[:, :, 2] - 1.0)
-        body_contact = sd[:, self._body_contact_adr] > 0
+        body_contact = (sd[:, self._body_contact_adr] > 0).any(axis=1)
         base_height = qpos[:, 2] - ground
         term = cfg.termination
         upright = -kin["gravity"][:, 2]

@@ -16,8 +16,8 @@ LEGS = ("FR", "FL", "RR", "RL")
 JOINTS_PER_LEG = ("hip", "thigh", "calf")
 JOINT_NAMES = tuple(f"{leg}_{j}_joint" for leg in LEGS for j in JOINTS_PER_LEG)
 FOOT_GEOMS = tuple(f"{leg}_foot" for leg in LEGS)
-BODY_GEOMS = ("base_main", "base_head")
-LEG_GEOMS = tuple(f"{leg}_{part}" for leg in LEGS for part in ("thigh", "calf"))
+BODY_GEOMS = ("collision_middle_box", "collision_head_box")  # their contact with the terrain is a fall
+LEG_BODIES = tuple(f"{leg}_{part}" for leg in LEGS for part in ("thigh", "calf"))
 
 _INTEGRATORS = {
     "Euler": mujoco.mjtIntegrator.mjINT_EULER,

@@ -55,8 +55,35 @@ def mirror_world(env, src, dst):
     env.qvel[dst, 6:18] = symmetry.mirror(v[6:18], joints)
 
 
+def symmetric_robot(env):
+    """Make every world's robot exactly left-right symmetric. The organisers' robot is not quite
+    (base COM y 0.28 mm, base Ixy and Iyz, knee plates at y 0.014268 / -0.014448), and a mirrored
+    world drifts from the mirror through those alone; with them removed, only a wrong map can."""
+    import mujoco
+
+    m, b = env.model, env.batch
+    base = m.body("base").id
+    R = np.zeros(9)
+    mujoco.mju_quat2Mat(R, m.body_iquat[base])
+    R = R.reshape(3, 3)
+    full = R @ np.diag(m.body_inertia[base]) @ R.T
+    full[0, 1] = full[1, 0] = full[1, 2] = full[2, 1] = 0.0  # the products that couple y
+    moments, axes = np.linalg.eigh(full)
+    axes *= np.sign(np.linalg.det(axes))
+    quat = np.zeros(4)
+    mujoco.mju_mat2Quat(quat, axes.ravel())
+    ipos, iquat, inertia, gpos = (b.expand(f) for f in ("body_ipos", "body_iquat", "body_inertia", "geom_pos"))
+    ipos[:, base, 1] = 0.0
+    iquat[:, base], inertia[:, base] = quat, moments
+    for leg in ("FR", "FL", "RR", "RL"):
+        plate = m.geom(f"{leg}_knee_plate_out").id
+        gpos[:, plate, 1] = -gpos[:, m.geom(f"{leg}_knee_plate_in").id, 1]
+    b.set_const(np.arange(env.num_envs))
+
+
 def test_mirrored_world_evolves_as_the_mirror_of_the_original():
     env = make_env(FLAT, num_envs=2, seed=3, observation={"height_scan": True})
+    symmetric_robot(env)
     env.reset()
     rng = np.random.default_rng(1)
     env.qpos[0, 7:19] += rng.uniform(-0.2, 0.2, 12)
@@ -74,6 +101,7 @@ def test_mirrored_world_evolves_as_the_mirror_of_the_original():
 
 def test_a_policy_played_in_the_mirror_drives_the_mirror_world_as_the_policy_drives_the_original():
     env = make_env(FLAT, num_envs=2, seed=5, observation={"height_scan": True})
+    symmetric_robot(env)
     env.reset()
     mirror_world(env, 0, 1)
     w = np.random.default_rng(2).normal(0, 0.3, (54, 12))
