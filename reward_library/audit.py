@@ -50,8 +50,8 @@ def _hover_outside(env: VBotEnv, i: int, k: int) -> bool:
     env.qpos[i, 3:7] = yaw_quat(np.arctan2(-away[1], -away[0]))
     env.qvel[i, 0:6] = 0.0
     if k == 0:  # the jump from the spawn is the script's, not the dog's: no slip or progress for it
-        env.batch.forward([i])
-        env.prev_foot_pos[i] = env.geom_xpos[i][env.foot_geom_ids]
+        env.physics.forward(np.array([i]))
+        env.prev_foot_pos[i] = env.physics.foot_pos()[i]
         env.prev_distance[i] = env.min_distance[i] = r
     return True
 
@@ -153,7 +153,7 @@ def audit(cfg: RewardConfig, env_id: str, seconds: float = 20.0, seed: int = 0) 
     env.qpos[:, 0:2] = spawn[:2]
     env.qpos[:, 3:7] = yaw_quat(np.full(len(names), spawn[2]))
     env.spawn_pose[:] = spawn
-    env.batch.forward()
+    env.physics.forward()
     alive = np.ones(len(names), bool)
     totals = np.zeros(len(names))
     terms: dict[str, np.ndarray] = {}

@@ -48,7 +48,7 @@ def env_throughput(env_id: str, num_envs: int, steps: int = 200, warmup: int = 2
         start = time.perf_counter()
         for _ in range(steps):
             if record:
-                states.append(env.batch.state.copy())
+                states.append(env.physics.batch.state.copy())
             env.step(act())
             if record:
                 ctrls.append(env.ctrl.copy())
@@ -56,14 +56,14 @@ def env_throughput(env_id: str, num_envs: int, steps: int = 200, warmup: int = 2
 
     env, env_time, _, _ = run(record=False)
     _, _, states, ctrls = run(record=True)  # deterministic: the same trajectory again
-    raw = mjb.Batch(env.model, num_envs, env.batch.nthread)
+    raw = mjb.Batch(env.model, num_envs, env.physics.batch.nthread)
     sim, ctrl = raw.state, raw.bind("ctrl")
     physics_time = 0.0
     for s, u in zip(states, ctrls):
         sim[:] = s
         ctrl[:] = u
         t = time.perf_counter()
-        raw.step(nstep=env.cfg.sim.substeps)
+        raw.step(nstep=env.cfg.sim.steps_per_action)
         physics_time += time.perf_counter() - t
     n = steps * num_envs
     return ThroughputRow(num_envs, n / env_time, n / physics_time)
@@ -95,13 +95,12 @@ def timestep_study(num_envs: int = 128, steps: int = 600, seed: int = 0) -> list
         # stress: full-range random actions
         env = make_env(cfg.env_id, num_envs=num_envs, seed=seed, config=cfg)
         act = _policy(num_envs, seed, 1.0)
-        feet = [env.model.geom(g).id for g in FOOT_GEOMS]
-        radius = env.model.geom_size[feet[0], 0]
+        radius = env.model.geom_size[env.model.geom(FOOT_GEOMS[0]).id, 0]
         pens, speed = [], 0.0
         start = time.perf_counter()
         for _ in range(steps):
             r = env.step(act())
-            depth = radius - env.geom_xpos[:, feet, 2]
+            depth = radius - env.physics.foot_pos()[:, :, 2]
             pens.append(depth[depth > 0])
             speed = max(speed, float(np.abs(r.state.joint_vel).max()))
         elapsed = time.perf_counter() - start

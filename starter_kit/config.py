@@ -59,7 +59,8 @@ class SimConfig(Frozen):
     # stands the robot at the same 0.260 m, but under full-range random actions one 10 ms
     # step lets feet sink 9 mm (p99, 18 mm max) into the ground; 2 × 5 ms halves that
     # (4 mm / 7.5 mm) for 1.5× the cost, and 4 × 2.5 ms buys only 1 mm more for 2.4×.
-    substeps: int = Field(2, ge=1, le=16)
+    # None: the backend's own timing — MuJoCo 2 × 5 ms; MotrixSim as the judges step it, 1 × 10 ms.
+    substeps: int | None = Field(None, ge=1, le=16)
     # Recompute the PD torque at every physics substep (C-side hold otherwise). The official
     # simulator computes it once per 0.01 s step, so the default holds it for the whole step.
     pd_every_substep: bool = False
@@ -67,6 +68,21 @@ class SimConfig(Frozen):
     cone: Literal["elliptic", "pyramidal"] = "elliptic"
     impratio: float = Field(100.0, ge=1)
     nthread: int = Field(0, ge=0, description="Batch threads; 0 = the cores this process owns (starter_kit.threads)")
+    # the engine: MuJoCo (training), or MotrixSim, which the judges run (float32 PGS, pyramidal
+    # friction; it ignores integrator, cone and impratio)
+    backend: Literal["mujoco", "motrixsim"] = "mujoco"
+
+    @property
+    def steps_per_action(self) -> int:
+        """Physics steps per control step: `substeps`, else the backend's own (MotrixSim: the judges'
+        one 10 ms step, the torque computed once and held for it)."""
+        return self.substeps or {"mujoco": 2, "motrixsim": 1}[self.backend]
+
+    def describe(self) -> str:
+        """The engine and the timing, as evaluation results name them."""
+        n = self.steps_per_action
+        torque = "recomputed every step" if self.pd_every_substep and n > 1 else "held"
+        return f"{self.backend}: {n} × {self.control_dt / n * 1000:g} ms physics step(s) per action, torque {torque}"
 
 
 class ObservationConfig(Frozen):

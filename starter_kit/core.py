@@ -1,6 +1,8 @@
-"""The batched VBot navigation env: N independent MuJoCo worlds stepped by `mujoco.batch.Batch`.
+"""The batched VBot navigation env: N independent worlds over one physics seam (`starter_kit.physics`:
+MuJoCo's `mujoco.batch.Batch` or MotrixSim, the judges' engine).
 
-One class serves every env id; what differs (terrain, task, limits) comes from `EnvConfig`.
+One class serves every env id and both backends; what differs (terrain, task, limits, backend)
+comes from `EnvConfig`.
 The hot path is vectorised numpy over all worlds: PD control, observation, termination and
 reward. Python loops run only over the few worlds that reset in a step.
 """
@@ -10,16 +12,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import mujoco
-import mujoco.batch as mjb
 import numpy as np
 
 from starter_kit import observation as obs_mod
 from starter_kit import symmetry
 from starter_kit.config import EnvConfig
+from starter_kit.physics import make_physics
 from starter_kit.rotations import quat_to_mat, world_to_body, yaw_of, yaw_quat
-from starter_kit.scene import (
-    BODY_GEOMS, FOOT_GEOMS, JOINT_NAMES, LEG_BODIES, LEGS, build_model, default_joint_pose, torque_limits,
-)
+from starter_kit.scene import BODY_GEOMS, FOOT_GEOMS, JOINT_NAMES, build_spec, compile_model, default_joint_pose, torque_limits
 from starter_kit.state import RewardFn, StepState
 from starter_kit.tasks import TaskInputs, make_task
 from starter_kit.terrain import make_arena
@@ -100,10 +100,11 @@ class VBotEnv:
         self.max_episode_steps = cfg.episode_steps
 
         self.arena = make_arena(cfg)
-        self.model = build_model(cfg, self.arena)
+        spec = build_spec(cfg, self.arena)
+        self.model = compile_model(spec)
         self.arena.after_compile(self.model)
         self.task = make_task(cfg.task, num_envs, self.arena, self.dt)
-        self.batch = mjb.Batch(self.model, num_envs, cfg.sim.nthread or owned_cpus())
+        self.physics = make_physics(cfg.sim.backend, spec, self.model, num_envs, cfg.sim.nthread or owned_cpus())
         self._bind()
         self._init_constants()
         self._init_buffers()
@@ -113,10 +114,8 @@ class VBotEnv:
     # ---------------------------------------------------------------- set-up
 
     def _bind(self) -> None:
-        b = self.batch
-        self.qpos, self.qvel, self.ctrl = b.bind("qpos"), b.bind("qvel"), b.bind("ctrl")
-        self.sensordata = b.bind("sensordata")
-        self.geom_xpos = b.bind("geom_xpos")
+        p = self.physics
+        self.qpos, self.qvel, self.ctrl = p.qpos, p.qvel, p.ctrl
 
     def _init_constants(self) -> None:
         m, cfg = self.model, self.cfg
@@ -124,24 +123,9 @@ class VBotEnv:
         self.torque_limit = torque_limits(cfg)
         self.joint_limits = np.array([m.joint(j).range for j in JOINT_NAMES])
         self.foot_geom_ids = np.array([m.geom(g).id for g in FOOT_GEOMS])
-
-        def adr(name: str) -> slice:
-            s = m.sensor(name)
-            return slice(int(s.adr[0]), int(s.adr[0] + s.dim[0]))
-
-        self._foot_force_adr = np.r_[tuple(adr(f"{leg}_foot_contact") for leg in LEGS)]
-        self._body_contact_adr = np.array([adr(f"{g}_contact").start for g in BODY_GEOMS])
-        self._leg_contact_adr = np.array([adr(f"{b}_contact").start for b in LEG_BODIES])
-        self._ball_touch_adr = np.array([adr(f"ball_{k}_touch").start for k in range(getattr(self.arena, "ball_count", 0))],
-                                        dtype=int)
-        self.home_key = m.keyframe("home").id
         self.base_body = m.body("base").id
         self.base_mass0 = float(m.body_mass[self.base_body])
-        colliding = np.flatnonzero((m.geom_contype != 0) | (m.geom_conaffinity != 0))
-        on_robot = m.body_rootid[m.geom_bodyid[colliding]] == m.body_rootid[self.base_body]
-        self._robot_geoms, self._world_geoms = colliding[on_robot], colliding[~on_robot]
-        self._world_friction0 = m.geom_friction[self._world_geoms, 0].copy()
-        assert set(BODY_GEOMS) <= {m.geom(i).name for i in self._robot_geoms}
+        assert all(m.body_rootid[m.geom(g).bodyid[0]] == self.base_body for g in BODY_GEOMS)
         self.cos_tilt_limit = float(np.cos(np.deg2rad(cfg.termination.tilt_limit_deg)))
         rz = cfg.randomization
         self._push_every = None if rz.push_interval_s is None else max(1, round(rz.push_interval_s / self.dt))
@@ -165,7 +149,6 @@ class VBotEnv:
         self.event_steps = {name: np.full(n, -1, np.int64) for name in self.task.event_names}
         self.spawn_pose = z(3)
         self.spawn_heading_error = z()
-        self.warnings_seen = np.zeros(n, np.int64)
         self.diverged_total = 0
         self.obs = {name: np.zeros((n, dim), np.float32) for name, dim in self.observation_dims().items()}
 
@@ -208,8 +191,7 @@ class VBotEnv:
         ids = np.asarray(ids, dtype=np.int64)
         if ids.size == 0:
             return
-        b = self.batch
-        b.reset(ids, keyframe=self.home_key, stage=mujoco.mjtStage.mjSTAGE_NONE)
+        self.physics.reset(ids)
         spawn = np.array([self.task.spawn(self.rngs[i]) for i in ids])
         self._randomize(ids)
         self.qpos[ids, 0:2] = spawn[:, :2]
@@ -219,7 +201,7 @@ class VBotEnv:
         self.qvel[ids] = 0.0
         self.ctrl[ids] = 0.0
         self.arena.reset_dynamic(self, ids)
-        b.forward(ids)
+        self.physics.forward(ids)
         self.spawn_pose[ids] = spawn
         self.task.reset(ids, [self.rngs[i] for i in ids])
         for arr in (self.filtered, self.prev_joint_vel, self.feet_air_time, self.episode_return):
@@ -233,8 +215,7 @@ class VBotEnv:
             sums[ids] = 0.0
         for steps in self.event_steps.values():
             steps[ids] = -1
-        self.prev_foot_pos[ids] = self.geom_xpos[ids][:, self.foot_geom_ids]
-        self.warnings_seen[ids] = b.warning[ids, :, 1].sum(axis=1)
+        self.prev_foot_pos[ids] = self.physics.foot_pos()[ids]
         kin = self._kinematics(ids)
         self.prev_distance[ids] = kin["distance"]
         self.min_distance[ids] = kin["distance"]
@@ -243,17 +224,13 @@ class VBotEnv:
 
     def _randomize(self, ids: np.ndarray) -> None:
         """Domain randomisation at reset (each hook off unless configured)."""
-        rz, b = self.cfg.randomization, self.batch
+        rz = self.cfg.randomization
         if rz.terrain_friction_scale is not None:  # the world's side: the robot's 0.4 is below it (max rule)
-            fr = b.expand("geom_friction")
             lo, hi = rz.terrain_friction_scale.low, rz.terrain_friction_scale.high
-            scale = np.array([self.rngs[i].uniform(lo, hi) for i in ids])
-            fr[np.ix_(ids, self._world_geoms, [0])] = scale[:, None, None] * self._world_friction0[None, :, None]
+            self.physics.scale_world_friction(ids, np.array([self.rngs[i].uniform(lo, hi) for i in ids]))
         if rz.added_base_mass is not None:
-            mass = b.expand("body_mass")
             dm = np.array([self.rngs[i].uniform(rz.added_base_mass.low, rz.added_base_mass.high) for i in ids])
-            mass[ids, self.base_body] = self.base_mass0 + dm
-            b.set_const(ids)
+            self.physics.set_body_mass(ids, self.base_body, self.base_mass0 + dm)
 
     # ---------------------------------------------------------------- step
 
@@ -306,22 +283,17 @@ class VBotEnv:
         """Apply the control law and advance one control period; failed worlds are flagged."""
         sim = self.cfg.sim
         self._sim_failed = np.zeros(self.num_envs, bool)
-        calls = (1, sim.substeps) if not sim.pd_every_substep else (sim.substeps, 1)
+        n = sim.steps_per_action
+        calls = (1, n) if not sim.pd_every_substep else (n, 1)
         for _ in range(calls[0]):
             tau = self._pd(target_q)
-            try:
-                self.batch.step(nstep=calls[1])
-            except mjb.SimulationError as err:  # those worlds kept their old state: reset them
-                self._sim_failed[err.ids] = True
+            self._sim_failed |= self.physics.step(calls[1])  # those worlds are reset as diverged
         return tau
 
     def _diverged(self) -> np.ndarray:
         """Worlds whose physics blew up: MuJoCo errors or warnings, non-finite or absurd state."""
         limit = self.cfg.termination.divergence_speed
         bad = ~(np.abs(self.qvel).max(axis=1) <= limit) | ~np.isfinite(self.qpos[:, :3]).all(axis=1)
-        warnings = self.batch.warning[:, :, 1].sum(axis=1)
-        bad |= warnings > self.warnings_seen  # e.g. bad qacc: MuJoCo silently reset that world
-        self.warnings_seen = warnings
         bad |= self._sim_failed
         if bad.any():
             self.diverged_total += int(bad.sum())
@@ -345,10 +317,11 @@ class VBotEnv:
     def _state(self, actions, prev_filtered, torques, diverged) -> StepState:
         kin = self._kinematics(slice(None))
         self._last_kin = kin
-        cfg, sd, qpos, qvel = self.cfg, self.sensordata, kin["qpos"], kin["qvel"]
+        cfg, qpos, qvel = self.cfg, kin["qpos"], kin["qvel"]
         joint_vel = qvel[:, V]
-        foot_pos = self.geom_xpos[:, self.foot_geom_ids]
-        foot_force = -sd[:, self._foot_force_adr].reshape(-1, 4, 3)  # sensor gives the foot's push
+        foot_pos = self.physics.foot_pos().copy()
+        touch = self.physics.contacts()
+        foot_force = touch.foot_force
         contact = np.einsum("nfi,nfi->nf", foot_force, foot_force) > FOOT_CONTACT_NEWTONS**2
         # a one-step loss of contact is chatter, not a swing: filter over two steps (as legged_gym)
         contact_filt = contact | self.prev_contact
@@ -365,7 +338,7 @@ class VBotEnv:
         # over a void (off the course's edge) there is no surface: report 1 m, never ±inf into a reward
         ground = np.where(np.isfinite(ground), ground, qpos[:, 2] - 1.0)
         foot_ground = np.where(np.isfinite(foot_ground), foot_ground, foot_pos[:, :, 2] - 1.0)
-        body_contact = (sd[:, self._body_contact_adr] > 0).any(axis=1)
+        body_contact = touch.body
         base_height = qpos[:, 2] - ground
         term = cfg.termination
         upright = -kin["gravity"][:, 2]
@@ -382,8 +355,7 @@ class VBotEnv:
         self.arrival_speed[first_arrival] = np.hypot(qvel[first_arrival, 0], qvel[first_arrival, 1])
         stop_ready = reached & (np.abs(kin["yaw_rate"]) < cfg.observation.stop_yaw_rate)
         body_xy = (np.einsum("nij,kj->nki", kin["rot"], BODY_POINTS) + qpos[:, None, :3])[..., :2]
-        ball_touch = (sd[:, self._ball_touch_adr] > 0).any(axis=1) if self._ball_touch_adr.size else \
-            np.zeros(self.num_envs, bool)
+        ball_touch = touch.balls.any(axis=1)
         events, advanced = self.task.update(TaskInputs(qpos[:, :3], body_xy, kin["yaw"],
                                                        upright >= self.cos_tilt_limit, ball_touch))
         for name, first in events.items():
@@ -400,7 +372,7 @@ class VBotEnv:
             action=actions, filtered_action=self.filtered.copy(), prev_filtered_action=prev_filtered,
             foot_pos=foot_pos, foot_vel=foot_vel, foot_height=foot_pos[:, :, 2] - foot_ground,
             foot_force=foot_force, foot_contact=contact, feet_air_time=air_time, feet_first_contact=first_contact,
-            body_contact=body_contact, leg_contact=sd[:, self._leg_contact_adr] > 0,
+            body_contact=body_contact, leg_contact=touch.legs,
             command=kin["command"], target=self.task.target().copy(), target_error=kin["target_error"],
             distance=kin["distance"], prev_distance=self.prev_distance.copy(), min_distance=self.min_distance.copy(),
             heading_error=kin["heading_error"], reached=reached, stop_ready=stop_ready,
@@ -468,13 +440,19 @@ class VBotEnv:
 
     # ---------------------------------------------------------------- helpers
 
+    def observe(self) -> dict[str, np.ndarray]:
+        """The observation groups of the worlds' current state, e.g. after the caller wrote qpos and
+        qvel and called `physics.forward()` (a teleport); the env's memory (filter, targets) is kept."""
+        kin = self._kinematics(slice(None))
+        stop_ready = kin["reached"] & (np.abs(kin["yaw_rate"]) < self.cfg.observation.stop_yaw_rate)
+        self._write_obs(slice(None), kin, stop_ready)
+        return self.obs
+
     def set_progress(self, fraction: float) -> None:
         """Training progress in [0, 1], passed to rewards through StepState (phased weights)."""
         self.progress = float(np.clip(fraction, 0.0, 1.0))
 
     def world(self, i: int) -> tuple[mujoco.MjModel, mujoco.MjData]:
         """A forwarded copy of world i, to render or inspect."""
-        model = self.batch.get_model(i)
-        data = self.batch.get_data(i)
-        mujoco.mj_forward(model, data)
+        model, data = self.physics.world(i)
         return model, data

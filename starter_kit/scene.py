@@ -39,7 +39,7 @@ def torque_limits(cfg: EnvConfig) -> np.ndarray:
 def build_spec(cfg: EnvConfig, arena: Arena) -> mujoco.MjSpec:
     """The editable scene: robot from the hand-written MJCF, terrain from the arena."""
     spec = mujoco.MjSpec.from_file(str(VBOT_XML))
-    spec.option.timestep = cfg.sim.control_dt / cfg.sim.substeps
+    spec.option.timestep = cfg.sim.control_dt / cfg.sim.steps_per_action
     spec.option.integrator = _INTEGRATORS[cfg.sim.integrator]
     spec.option.cone = _CONES[cfg.sim.cone]
     spec.option.impratio = cfg.sim.impratio
@@ -56,7 +56,12 @@ def build_spec(cfg: EnvConfig, arena: Arena) -> mujoco.MjSpec:
 
 def build_model(cfg: EnvConfig, arena: Arena) -> mujoco.MjModel:
     """Compile the scene and check that the joint order is the official one."""
-    model = build_spec(cfg, arena).compile()
+    return compile_model(build_spec(cfg, arena))
+
+
+def compile_model(spec: mujoco.MjSpec) -> mujoco.MjModel:
+    """Compile a scene spec and check that the joint order is the official one."""
+    model = spec.compile()
     names = tuple(model.joint(model.actuator_trnid[i, 0]).name for i in range(model.nu))
     if names != JOINT_NAMES:
         raise RuntimeError(f"actuator order {names} differs from the official {JOINT_NAMES}")

@@ -237,13 +237,13 @@ def test_domain_randomisation_hooks():
     env = make_env(FLAT, num_envs=4, seed=0, randomization={
         "terrain_friction_scale": {"low": 0.5, "high": 0.6}, "added_base_mass": {"low": 1.0, "high": 2.0},
         "push_interval_s": 0.02, "push_velocity": 1.0})
-    mass = env.batch.expanded("body_mass")[:, env.base_body]
+    mass = env.physics.batch.expanded("body_mass")[:, env.base_body]
     assert ((mass >= env.base_mass0 + 1.0) & (mass <= env.base_mass0 + 2.0)).all() and np.ptp(mass) > 0
     assert not env.qvel[:, :2].any()
     env.step(zeros(env))  # step 1 of every 2: the push lands at its end (robot still airborne)
     assert np.abs(env.qvel[:, :2]).max() > 0.1
     default = make_env(FLAT, num_envs=2)
-    assert default.batch.expanded("body_mass") is None and default._push_every is None
+    assert default.physics.batch.expanded("body_mass") is None and default._push_every is None
 
 
 def _foot_contact_frictions(env, world: int) -> list[float]:

@@ -17,7 +17,7 @@ import torch                            # reads it at load
 from starter_kit import make_env
 env = make_env("vbot_navigation_section001", num_envs=2, seed=0)
 print(json.dumps({"omp": os.environ["OMP_NUM_THREADS"], "wait": os.environ["OMP_WAIT_POLICY"],
-                  "torch": torch.get_num_threads(), "batch": env.batch.nthread}))
+                  "torch": torch.get_num_threads(), "batch": env.physics.batch.nthread}))
 """
 
 

@@ -127,6 +127,7 @@ class EvalResult(BaseModel):
     missed_centre: list[Failure] = []  # missed_centre(); empty in evaluations stored before it
     falls_by_turn_side: dict[str, int] = {}  # fall_turn_sides(); empty in evaluations stored before it
     env_overrides: dict = {}  # what the evaluation changed in the env (e.g. shorter episodes); {} = as trained
+    simulator: str = "mujoco"  # the engine and its timing (SimConfig.describe); evaluations stored before it: MuJoCo
     mirrored: bool = False  # the policy was played in the left-right mirror (symmetry.mirrored_policy)
     course: CourseResult | None = None
     env_steps: int  # of this evaluation
@@ -325,5 +326,6 @@ def evaluate(checkpoint: Path, env_id: str | None = None, episodes: int = 1000, 
     return EvalResult(
         checkpoint=str(checkpoint), env_id=env_id, trained_on=meta.env_id, reward_id=meta.reward_id, seed=seed,
         env_steps=int(ep.length.sum()), wall_s=time.monotonic() - start, trained_env_steps=meta.env_steps,
-        course=course, env_overrides=env_overrides or {}, mirrored=mirror, **summarize(ep, env.dt),
+        course=course, env_overrides=env_overrides or {}, mirrored=mirror, simulator=cfg.sim.describe(),
+        **summarize(ep, env.dt),
     )

@@ -1,0 +1,31 @@
+# The stage-1 walker for the judges' simulator: the shipped walker fine-tuned in MotrixSim with the
+# organisers' robot and the judges' timing (one 10 ms step per action, torque held), with its own
+# reward and control law. Every evaluation of the stage, promotion included, runs in MotrixSim.
+name: judge_flat
+seed: 3
+trial_timeout_s: 900
+ppo: {actor_hidden_dims: [256, 128, 64], critic_hidden_dims: [256, 128, 64], num_learning_epochs: 8,
+      num_mini_batches: 4, value_loss_coef: 2.0, entropy_coef: 0.0, desired_kl: 0.008, min_noise_std: 0.05}
+stages:
+  - name: flat
+    env_id: vbot_navigation_section001
+    reward: flat_nav_v22
+    env_overrides:
+      sim: {backend: motrixsim, substeps: 1}
+      control: {action_clip: null}
+      observation: {height_scan: true}
+    train_overrides:
+      task: {spawn_radius: [6.0, 11.5], facing_away_share: 0.3}
+      termination: {episode_seconds: 30.0}
+      randomization: {push_interval_s: 4.0, push_velocity: 0.4}
+    initial_checkpoint: starter_kit_schedule/pretrained/flat_walker_kit_fast.pt
+    warm_start: {lr_multiplier: 0.3}
+    steps_per_trial: 8000000
+    num_envs: 256
+    trials: 1
+    promotion: {metric: official_mean, threshold: 19.9, max_fall_rate: 0.0, patience: 1}
+    budget_share: 1.0
+    eval_episodes: 50
+    eval_every: 100
+    top_k: 1
+    reeval_episodes: 200

@@ -1,0 +1,101 @@
+"""MotrixSim, the judges' engine, behind the physics seam: the scene it loads, the same observation
+for the same state in both engines, the judges' timing, and a short evaluation in it."""
+
+import os
+import xml.etree.ElementTree as ET
+
+import numpy as np
+import pytest
+
+from starter_kit import env_config, make_env
+from starter_kit.physics.motrix_mjcf import TERRAIN_BODY, motrix_mjcf
+from starter_kit.physics.motrix import TO_WXYZ, TO_XYZW, _swap_quats
+from starter_kit.scene import build_spec
+from starter_kit.terrain import make_arena
+
+from conftest import FLAT
+
+PRETRAINED = "starter_kit_schedule/pretrained/flat_walker_kit_fast.pt"
+
+
+@pytest.mark.parametrize("env_id", [FLAT, "vbot_navigation_section01", "vbot_navigation_section03"])
+def test_the_scene_translation_loads_and_keeps_the_robot(env_id):
+    import motrixsim
+
+    cfg = env_config(env_id)
+    text = motrix_mjcf(build_spec(cfg, make_arena(cfg)).to_xml())
+    root = ET.fromstring(text)
+    contacts = root.find("sensor").findall("contact")
+    assert all(c.get("body2") == TERRAIN_BODY and c.get("body1") for c in contacts) and len(contacts) == 8
+    assert not root.find("worldbody").findall("geom")  # every world geom moved into the terrain body
+    assert 'colorspace="auto"' not in text and "\n" not in "".join(h.get("elevation", "") for h in root.iter("hfield"))
+    model = motrixsim.load_mjcf_str(text)
+    masses = {link.name: link.mass for link in model.get_body("base").links}
+    assert masses["FR_foot"] == pytest.approx(0.0388, abs=1e-4)  # not doubled by the visual sphere
+    assert sum(masses.values()) == pytest.approx(16.428, abs=1e-3)
+
+
+def test_quaternion_order_round_trip():
+    q = np.random.default_rng(0).normal(size=(3, 26))
+    starts = np.array([0, 19])
+    xyzw = _swap_quats(q.copy(), starts, TO_XYZW)
+    np.testing.assert_array_equal(xyzw[:, 3:7], q[:, [4, 5, 6, 3]])
+    np.testing.assert_array_equal(_swap_quats(xyzw, starts, TO_WXYZ), q)
+
+
+def test_the_same_state_gives_the_same_observation_in_both_engines():
+    kw = dict(num_envs=6, seed=4, observation={"height_scan": True, "privileged_critic": True})
+    mj = make_env(FLAT, **kw)
+    mx = make_env(FLAT, sim={"backend": "motrixsim"}, **kw)
+    rng = np.random.default_rng(0)
+    for _ in range(40):  # a moving, tilted, turning state of MuJoCo's
+        mj.step(rng.uniform(-1, 1, (6, 12)))
+    mx.qpos[:], mx.qvel[:], mx.filtered[:] = mj.qpos, mj.qvel, mj.filtered
+    mx.physics.forward()
+    mj.physics.forward()  # MuJoCo's geom positions after a step are those its last substep started from
+    a, b = mj.observe(), mx.observe()
+    assert np.abs(a["policy"][:, 21:33]).max() > 0.05  # joint velocities: a state in motion
+    for group in a:
+        np.testing.assert_allclose(b[group], a[group], atol=2e-5, rtol=1e-5, err_msg=group)  # float32
+    np.testing.assert_allclose(mx.physics.foot_pos(), mj.physics.foot_pos(), atol=1e-5)
+
+
+def test_motrixsim_is_stepped_as_the_judges_step_it():
+    sim = env_config(FLAT, sim={"backend": "motrixsim"}).sim
+    assert sim.steps_per_action == 1 and not sim.pd_every_substep  # one 10 ms step per action, torque held
+    assert sim.describe() == "motrixsim: 1 × 10 ms physics step(s) per action, torque held"
+    assert env_config(FLAT, sim={"backend": "motrixsim", "substeps": 2}).sim.steps_per_action == 2  # chosen: kept
+    assert env_config(FLAT).sim.steps_per_action == 2
+    assert env_config(FLAT).sim.describe().startswith("mujoco: 2 × 5 ms")
+
+
+def test_standing_and_contacts_in_motrixsim():
+    env = make_env(FLAT, num_envs=3, seed=1, sim={"backend": "motrixsim"})
+    for _ in range(300):
+        r = env.step(np.zeros((3, 12)))
+    assert not r.terminated.any()
+    assert 0.255 <= r.state.base_height.min() and r.state.base_height.max() <= 0.29
+    assert r.state.foot_contact.all() and not r.state.body_contact.any() and not r.state.leg_contact.any()
+    np.testing.assert_allclose(r.state.foot_force[..., 2].sum(axis=1), 16.428 * 9.81, rtol=0.02)
+    env.qpos[0, 2] = 0.05  # the body in the ground: a fall, read from MotrixSim's contacts
+    r = env.step(np.zeros((3, 12)))
+    assert r.terminated[0] and r.state.body_contact[0]
+
+
+def test_randomisation_hooks_reach_motrixsim():
+    env = make_env(FLAT, num_envs=2, seed=0, sim={"backend": "motrixsim"},
+                   randomization={"added_base_mass": {"low": 5.0, "high": 5.0}})
+    for _ in range(200):
+        r = env.step(np.zeros((2, 12)))
+    np.testing.assert_allclose(r.state.foot_force[..., 2].sum(axis=1), (16.428 + 5.0) * 9.81, rtol=0.02)
+
+
+def test_a_ten_dog_forty_second_evaluation_in_motrixsim():
+    from starter_kit_schedule.trainer.evaluate import evaluate
+
+    result = evaluate(PRETRAINED, episodes=10, seed=3, env_overrides={"sim": {"backend": "motrixsim"}})
+    assert result.simulator.startswith("motrixsim: 1 × 10 ms")
+    assert result.episodes == 10 and result.official is not None
+    assert result.reach_centre_rate >= 0.9  # it walks there in the judges' engine (standing is another matter)
+    lengths = result.env_steps / 10
+    assert lengths > 900  # episodes run on after the arrival at ~7 s, until a fall or 40 s
