@@ -16,7 +16,8 @@ Status = Literal["candidate", "champion", "rejected"]
 
 
 class _Frozen(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    # a NaN weight makes every reward NaN, and a released variant is write-once: refuse it up front
+    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)
 
 
 class TermWeight(_Frozen):

@@ -6,6 +6,7 @@ nothing behind, and an existing variant is never overwritten.
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Any
 
@@ -14,6 +15,18 @@ import yaml
 from reward_library.config import RewardConfig, RewardConfigError, Status, parse_reward_config
 from reward_library.library import load_variant, read_variant_file, variant_files, variants_dir
 from starter_kit.atomic import atomic_open
+
+
+_FAMILY_PART = re.compile(r"[A-Za-z0-9_-][A-Za-z0-9_.-]*")
+
+
+def _family_folder(root: Path, family: str) -> Path:
+    """A family is a folder inside the library: `../x` or an absolute path would write outside it."""
+    parts = Path(family).parts
+    if not parts or Path(family).is_absolute() or any(not _FAMILY_PART.fullmatch(p) for p in parts):
+        raise RewardConfigError(f"family {family!r}: expected a folder name inside the reward library {root} "
+                                "(letters, digits, _ . -; no '..', no absolute path)")
+    return root / family
 
 
 def _atomic_write(path: Path, text: str) -> None:
@@ -75,6 +88,7 @@ def new_variant(name: str, parent: str, sets: list[str] = (), removes: list[str]
     if name in files:
         raise RewardConfigError(f"reward variant {name!r} already exists ({files[name]}); variants are write-once")
     base = load_variant(parent, root)
+    folder = _family_folder(root, family) if family is not None else files[parent].parent
     data = base.model_dump(mode="json")
     data = apply_sets(data, list(sets), list(removes))
     data.update(name=name, based_on=parent, status="candidate", notes=note, content_hash=None)
@@ -82,13 +96,13 @@ def new_variant(name: str, parent: str, sets: list[str] = (), removes: list[str]
         data["hypothesis"] = hypothesis
     if envs:
         data["envs"] = list(envs)
-    folder = root / family if family else files[parent].parent
     return _release(parse_reward_config(data, source=f"new variant {name}"), folder, root)
 
 
 def archive_variant(name: str, reward_data: dict, family: str, note: str = "", root: Path | None = None) -> Path:
     """Archive the exact reward a trial ran with (from its resolved config) as a new variant."""
     root = root or variants_dir()
+    folder = _family_folder(root, family)
     files = variant_files(root)
     if name in files:
         raise RewardConfigError(f"reward variant {name!r} already exists ({files[name]}); variants are write-once")
@@ -96,7 +110,7 @@ def archive_variant(name: str, reward_data: dict, family: str, note: str = "", r
     parent = data.get("name")
     data.update(name=name, based_on=parent if parent in files else data.get("based_on"), status="candidate",
                 content_hash=None, notes=note or f"archived from a trial that ran {parent}")
-    return _release(parse_reward_config(data, source=f"archived variant {name}"), root / family, root)
+    return _release(parse_reward_config(data, source=f"archived variant {name}"), folder, root)
 
 
 def _release(cfg: RewardConfig, folder: Path, root: Path) -> Path:

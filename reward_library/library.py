@@ -10,16 +10,21 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
-import yaml
-
 from reward_library.config import RewardConfig, RewardConfigError, parse_reward_config
+from reward_library.yaml_files import YamlFileError, read_yaml
 
 SHIPPED_DIR = Path(__file__).parent / "variants"
 
 
 def variants_dir() -> Path:
     """The archive in use: the shipped one, or the folder MOTRIX_REWARD_LIBRARY names (a team's own)."""
-    return Path(os.environ.get("MOTRIX_REWARD_LIBRARY", SHIPPED_DIR))
+    named = os.environ.get("MOTRIX_REWARD_LIBRARY")
+    if not named:
+        return SHIPPED_DIR
+    if not Path(named).is_dir():  # a missing folder would list no variants and look like an empty library
+        what = "a file, not a folder" if Path(named).exists() else "no such folder"
+        raise RewardConfigError(f"MOTRIX_REWARD_LIBRARY={named}: {what}")
+    return Path(named)
 
 
 class VariantNotFound(RewardConfigError):
@@ -39,11 +44,9 @@ def variant_files(root: Path | None = None) -> dict[str, Path]:
 def read_variant_file(path: Path) -> RewardConfig:
     """Parse and check one variant file: YAML, schema, name = file stem, recorded hash."""
     try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as err:
-        mark = getattr(err, "problem_mark", None)
-        where = f" line {mark.line + 1}" if mark else ""
-        raise RewardConfigError(f"{path}:{where}: malformed YAML ({getattr(err, 'problem', err)})") from None
+        data = read_yaml(path)
+    except YamlFileError as err:
+        raise RewardConfigError(str(err)) from None
     if not isinstance(data, dict):
         raise RewardConfigError(f"{path}: expected a mapping of reward config keys, got {type(data).__name__}")
     cfg = parse_reward_config(data, source=str(path))

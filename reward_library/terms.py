@@ -18,9 +18,9 @@ from starter_kit.state import StepState
 
 
 class Params(BaseModel):
-    """Base for a term's typed parameters (frozen, unknown keys rejected)."""
+    """Base for a term's typed parameters (frozen, unknown keys rejected, finite numbers)."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)
 
 
 class NoParams(Params):

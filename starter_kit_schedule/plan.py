@@ -10,7 +10,6 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Literal
 
-import yaml
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
 
 PLANS_DIR = Path(__file__).parent / "plans"
@@ -22,7 +21,8 @@ class PlanError(ValueError):
 
 
 class _Frozen(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    # NaN passes no bound and infinity many: both would only fail once trials run
+    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)
 
 
 class Param(_Frozen):
@@ -131,11 +131,15 @@ class Plan(_Frozen):
         raise PlanError(f"plan {self.name!r} has no stage {name!r}; stages: {', '.join(s.name for s in self.stages)}")
 
 
-def _first_error(err: ValidationError, source: str) -> PlanError:
+def _first_error(err: ValidationError, source: str, prefix: str = "", known: tuple[str, ...] = ()) -> PlanError:
+    """One line naming the source, the key (under prefix) and the value; `known`: the keys allowed
+    where an unknown one was written."""
     e = err.errors()[0]
-    key = ".".join(str(p) for p in e["loc"])
+    key = ".".join([prefix] * bool(prefix) + [str(p) for p in e["loc"]])
     msg = e["msg"].removeprefix("Value error, ")
-    return PlanError(f"{source}: key {key!r}: {msg}" + (f" (got {e['input']!r})" if "input" in e and key else ""))
+    got = f" (got {e['input']!r})" if "input" in e and key and e["type"] != "extra_forbidden" else ""
+    hint = f"; known: {', '.join(known)}" if e["type"] == "extra_forbidden" and known else ""
+    return PlanError(f"{source}: key {key!r}: {msg}{got}{hint}")
 
 
 def load_plan(name_or_path: str | Path) -> Plan:
@@ -148,18 +152,27 @@ def load_plan(name_or_path: str | Path) -> Plan:
             raise PlanError(f"unknown plan {str(name_or_path)!r}; shipped: {known} (or give a YAML file)")
     if not path.is_file():
         raise PlanError(f"plan file {path} does not exist")
+    from reward_library.yaml_files import YamlFileError, read_yaml
+
     try:
-        data = yaml.safe_load(path.read_text())
-    except yaml.YAMLError as err:
-        raise PlanError(f"{path}: malformed YAML ({getattr(err, 'problem', err)})") from None
+        data = read_yaml(path)
+    except YamlFileError as err:
+        raise PlanError(str(err)) from None
     if not isinstance(data, dict):
         raise PlanError(f"{path}: expected a mapping with name, stages, ...")
     try:
         plan = Plan.model_validate(data)
     except ValidationError as err:
         raise _first_error(err, str(path)) from None
-    check_references(plan, str(path))
+    check_plan(plan, str(path))
     return plan
+
+
+def check_plan(plan: Plan, source: str) -> None:
+    """Everything a trial would find wrong, found before a campaign is written: references, the PPO
+    defaults, each stage's env settings, and the train config of every searched value's ends."""
+    check_references(plan, source)
+    check_train_configs(plan, source)
 
 
 def check_references(plan: Plan, source: str) -> None:
@@ -179,6 +192,67 @@ def check_references(plan: Plan, source: str) -> None:
             raise PlanError(f"{source}: key 'stages.{i}.reward': {err}") from None
 
 
+def _search_points(stage: Stage) -> list[dict[str, Any]]:
+    """Parameter sets that take every searched value to its ends (a range's low and high, every
+    choice): all at their first value, then each moved alone (a full grid would grow as a product)."""
+    values: dict[str, list] = {}
+    for key, p in stage.search.items():
+        if p.kind in ("float", "int"):
+            cast = float if p.kind == "float" else int
+            values[key] = [cast(p.low), cast(p.high)]
+        else:
+            values[key] = list(p.choices) if p.kind == "categorical" else [p.value]
+    base = {k: v[0] for k, v in values.items()}
+    return [base, *({**base, k: v} for k, vs in values.items() for v in vs[1:])]
+
+
+def check_train_configs(plan: Plan, source: str) -> None:
+    """The PPO defaults, each stage's env overrides (training and evaluation), reward.<term> names,
+    seed parameters, and the TrainConfig each corner of the search space resolves to must all hold."""
+    from reward_library.library import load_variant
+    from starter_kit.config import EnvConfigError
+    from starter_kit.registry import env_config, merge_overrides
+    from starter_kit_schedule.trainer.config import PPOConfig
+    from starter_kit_schedule.trials import train_config
+
+    try:
+        PPOConfig.model_validate(plan.ppo)
+    except ValidationError as err:
+        raise _first_error(err, source, "ppo", tuple(PPOConfig.model_fields)) from None
+    for i, s in enumerate(plan.stages):
+        at = f"{source}: key 'stages.{i}"
+        terms = load_variant(s.reward).terms
+        for key in s.search:
+            if key.startswith("reward.") and key.removeprefix("reward.") not in terms:
+                raise PlanError(f"{at}.search.{key}': reward variant {s.reward!r} has no term "
+                                f"{key.removeprefix('reward.')!r}; terms: {', '.join(terms)}")
+        for j, params in enumerate(s.seed_params):
+            if unknown := [k for k in params if k not in s.search]:
+                raise PlanError(f"{at}.seed_params.{j}.{unknown[0]}': not a search parameter of the stage; "
+                                f"searched: {', '.join(s.search) or '(none)'}")
+        env = plan.stage_env_overrides(s)
+        for key, overrides in (("env_overrides", env), ("train_overrides", merge_overrides(env, s.train_overrides))):
+            try:
+                env_config(s.env_id, **overrides)
+            except EnvConfigError as err:
+                raise PlanError(f"{at}.{key}': {err}") from None
+        points = _search_points(s)
+        for params in [*points, *({**points[0], **p} for p in s.seed_params)]:
+            try:  # a stand-in warm-start path: only the warm start's LR is checked here
+                train_config(plan, s, params, seed=0, steps=s.steps_per_trial, run_dir=Path("."),
+                             deadline_s=None, warm_checkpoint=Path("warm_start.pt"), warm_base_lr=None)
+            except (ValueError, TypeError) as err:  # pydantic's ValidationError, or a weight that is no number
+                shown = ", ".join(f"{k}={v!r}" for k, v in params.items())
+                if isinstance(err, ValidationError):
+                    e = err.errors()[0]
+                    why = (f"key {'.'.join(str(p) for p in e['loc'])!r}: {e['msg'].removeprefix('Value error, ')} "
+                           f"(got {e.get('input')!r})")
+                else:
+                    why = str(err)
+                raise PlanError(f"{at}' ({s.name}): its train config is invalid"
+                                + (f" at {shown}" if shown else "") + f": {why}") from None
+
+
 REPO_ROOT = Path(__file__).resolve().parent.parent
 
 
@@ -187,6 +261,9 @@ def resolve_checkpoint(path: str) -> Path:
     return p if p.is_absolute() else REPO_ROOT / p
 
 
-def plan_from_json(data: dict) -> Plan:
+def plan_from_json(data: dict, source: str = "the plan stored with the campaign") -> Plan:
     """The plan snapshot stored with a campaign (resume reads this, never the file again)."""
-    return Plan.model_validate(data)
+    try:
+        return Plan.model_validate(data)
+    except ValidationError as err:
+        raise _first_error(err, source) from None

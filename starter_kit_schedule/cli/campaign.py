@@ -15,10 +15,27 @@ from starter_kit_schedule.cli.common import UserError, app, console, fmt_seconds
 DB_HELP = "campaign database URL (default: sqlite:///runs/automl.db, or $MOTRIX_DB)"
 
 
-def _store(db: Optional[str]):
-    from starter_kit_schedule.db.store import Store
+def _store(db: Optional[str], readonly: bool = False, create: bool = False, campaign: Optional[str] = None,
+           none: str = "no campaign"):
+    """The campaign database, opened only once the rest of the input is checked: read-only for
+    commands that only look; only starting a campaign may create it. Where there is no database
+    file, the campaign asked for (or `none`) is what the message leads with."""
+    from starter_kit_schedule.db.store import NoDatabase, Store
 
-    return Store(db)
+    try:
+        return Store(db, readonly=readonly, create=create)
+    except NoDatabase as err:
+        raise NoDatabase(f"{f'unknown campaign {campaign!r}' if campaign else none}: {err}") from None
+
+
+def _stored_plan(store, camp):
+    """A campaign's plan snapshot, checked as a plan file would be (a corrupt one is bad input)."""
+    from starter_kit_schedule.plan import check_plan, plan_from_json
+
+    source = f"campaign {camp.id!r} (database {store.shown}): its stored plan"
+    plan = plan_from_json(camp.plan, source)
+    check_plan(plan, source)
+    return plan
 
 
 def _reporter():
@@ -42,25 +59,25 @@ def _reporter():
 def start_campaign(mode: str, plan: str, budget_hours: float, hp_trials: Optional[int], stage: Optional[str],
                    env: Optional[str], campaign: Optional[str], db: Optional[str], warm_from: Optional[Path],
                    checkpoint: Optional[Path], episodes: int, seed: Optional[int]) -> None:
-    from starter_kit_schedule.plan import PlanError, load_plan
-    from starter_kit_schedule.scheduler import CampaignError, Scheduler, create_campaign
+    """`automl --mode ...`: check the plan and every flag, then open the database, write, and run."""
+    from starter_kit_schedule.plan import load_plan
+    from starter_kit_schedule.scheduler import Scheduler, check_campaign_input, create_campaign
 
     if mode == "eval":
         if checkpoint is None:
             raise UserError("--mode eval needs --checkpoint PATH")
-        from starter_kit_schedule.cli.training import eval_cmd
+        from starter_kit_schedule.cli.training import run_eval
 
-        return eval_cmd(checkpoint=checkpoint, env=env, episodes=episodes, seed=0, as_json=False)
-    try:
-        p = load_plan(plan)
-    except PlanError as err:
-        raise UserError(str(err)) from None
+        return run_eval(checkpoint, env, episodes=episodes, seed=0 if seed is None else seed)
+    p = load_plan(plan)
     updates = {}
     if hp_trials is not None:
         if hp_trials < 1:
             raise UserError(f"--hp-trials must be at least 1, got {hp_trials}")
         updates["stages"] = tuple(s.model_copy(update={"trials": hp_trials}) for s in p.stages)
     if seed is not None:
+        if seed < 0:
+            raise UserError(f"--seed must be at least 0, got {seed}")
         updates["seed"] = seed
     p = p.model_copy(update=updates)
     if env is not None and stage is None:
@@ -70,13 +87,11 @@ def start_campaign(mode: str, plan: str, budget_hours: float, hp_trials: Optiona
                             + ", ".join(f"{s.name} ({s.env_id})" for s in p.stages))
         stage = matches[0]
     campaign = campaign or f"{p.name}-{time.strftime('%Y%m%d-%H%M%S')}"
-    store = _store(db)
-    try:
-        create_campaign(store, p, mode, budget_hours, campaign, Path("runs/campaigns") / campaign, stage, warm_from)
-        console.print(f"campaign {campaign} (database {store.url}); `automl status {campaign}` to follow it")
-        Scheduler(store, campaign, _reporter()).run()
-    except CampaignError as err:
-        raise UserError(str(err)) from None
+    check_campaign_input(p, mode, budget_hours, campaign, stage, warm_from)
+    store = _store(db, create=True)
+    create_campaign(store, p, mode, budget_hours, campaign, Path("runs/campaigns") / campaign, stage, warm_from)
+    console.print(f"campaign {campaign} (database {store.shown}); `automl status {campaign}` to follow it")
+    Scheduler(store, campaign, _reporter()).run()
 
 
 @app.callback(invoke_without_command=True)
@@ -104,8 +119,9 @@ def root(
     if mode is None:
         console.print(ctx.get_help())
         raise typer.Exit(0)
-    user_errors(start_campaign)(mode, plan, budget_hours, hp_trials, stage, env, campaign, db, warm_from,
-                                checkpoint, episodes, seed)
+    user_errors(start_campaign)(mode=mode, plan=plan, budget_hours=budget_hours, hp_trials=hp_trials, stage=stage,
+                                env=env, campaign=campaign, db=db, warm_from=warm_from, checkpoint=checkpoint,
+                                episodes=episodes, seed=seed)
 
 
 @app.command()
@@ -114,22 +130,20 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
            db: Optional[str] = typer.Option(None, help=DB_HELP)) -> None:
     """Continue a campaign from the database alone: its stored plan, budget clock and trials."""
     from starter_kit_schedule.db import repo
-    from starter_kit_schedule.scheduler import CampaignError, Scheduler
+    from starter_kit_schedule.scheduler import Scheduler
 
-    store = _store(db)
+    store = _store(db, campaign=campaign, none="no campaign to resume")
     with store.session() as s:
         camp = repo.campaign(s, campaign) if campaign else repo.latest_campaign(s)
         if camp is None:
             known = ", ".join(c.id for c in repo.campaigns(s)) or "(none)"
             raise UserError(f"unknown campaign {campaign!r}; known: {known}" if campaign else "no campaign to resume")
         campaign = camp.id
-    try:
-        sched = Scheduler(store, campaign, _reporter())
-        n = sched.recover()
-        console.print(f"resuming {campaign}" + (f"; {n} interrupted trial(s) re-queued" if n else ""))
-        sched.run()
-    except CampaignError as err:
-        raise UserError(str(err)) from None
+        _stored_plan(store, camp)
+    sched = Scheduler(store, campaign, _reporter())
+    n = sched.recover()
+    console.print(f"resuming {campaign}" + (f"; {n} interrupted trial(s) re-queued" if n else ""))
+    sched.run()
 
 
 def _write_report(store, r: dict, html_out: Optional[Path], png: Optional[Path], videos: bool) -> None:
@@ -170,7 +184,7 @@ def status(campaign: Optional[str] = typer.Argument(None, help="default: the new
     """The campaign report: stages and champions, trials, budget spent/left, warnings."""
     from starter_kit_schedule.status import report
 
-    store = _store(db)
+    store = _store(db, readonly=True, campaign=campaign, none="no campaigns")
     try:
         r = report(store, campaign)
     except LookupError as err:
@@ -218,8 +232,40 @@ def promote(campaign: str, stage: str = typer.Option(..., help="stage name"),
 
     if (trial is None) == (checkpoint is None):
         raise UserError("give exactly one of --trial N or --checkpoint PATH")
-    result = pin_champion(_store(db), campaign, stage, trial, checkpoint)
+    store = _store(db, campaign=campaign)
+    _check_pin(store, campaign, stage, trial, checkpoint)
+    result = pin_champion(store, campaign, stage, trial, checkpoint)
     console.print(result)
+
+
+def _check_pin(store, campaign: str, stage: str, trial: Optional[int], checkpoint: Optional[Path]) -> None:
+    """Everything promote would stop at after it has written (the checkpoint file's trial row goes in
+    before the evaluation), checked first: campaign, stored plan, stage, trial, checkpoint and its fit."""
+    from starter_kit_schedule.db import repo
+    from starter_kit_schedule.scheduler import CampaignError
+
+    with store.session() as s:
+        camp = repo.campaign(s, campaign)
+        if camp is None:
+            known = ", ".join(c.id for c in repo.campaigns(s)) or "(none)"
+            raise CampaignError(f"unknown campaign {campaign!r}; known: {known}")
+        plan = _stored_plan(store, camp)
+        cfg = plan.stage(stage)
+        st = repo.stage(s, campaign, stage)
+        if trial is not None:
+            t = repo.trial(s, trial)
+            if t is None or st is None or t.stage_id != st.id:
+                raise CampaignError(f"trial {trial} is not a trial of stage {stage!r} of campaign {campaign!r}")
+            ck = repo.final_checkpoint(s, trial)
+            checkpoint = None if ck is None else Path(ck.path)
+    if checkpoint is not None:
+        from starter_kit import make_env
+        from starter_kit_schedule.cli.training import checked_checkpoint
+        from starter_kit_schedule.trainer.checkpoint import check_compatible
+
+        meta, env_cfg = checked_checkpoint(checkpoint, cfg.env_id, plan.stage_env_overrides(cfg))
+        sim = make_env(env_cfg.env_id, num_envs=1, seed=0, config=env_cfg)
+        check_compatible(meta, sim.observation_dims(), 12, env_cfg.env_id, checkpoint)
 
 
 @app.command()
@@ -229,7 +275,7 @@ def checkpoints(campaign: str, db: Optional[str] = typer.Option(None, help=DB_HE
     """List a campaign's checkpoints with their evaluations; --gc frees disk."""
     from starter_kit_schedule.manual import collect_garbage, list_checkpoints
 
-    store = _store(db)
+    store = _store(db, readonly=not gc, campaign=campaign)
     rows = list_checkpoints(store, campaign)
     if gc:
         freed, kept = collect_garbage(store, campaign)

@@ -4,9 +4,12 @@ from __future__ import annotations
 
 import contextlib
 import functools
+import json
+import math
 import signal
 import sys
 import threading
+from pathlib import Path
 from typing import Callable
 
 import typer
@@ -14,6 +17,7 @@ from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 import starter_kit  # noqa: F401  (sets MUJOCO_GL before mujoco loads, registers env ids)
+from starter_kit.threads import owned_cpus
 
 app = typer.Typer(help="MotrixArena S1: simulate, train, evaluate and run AutoML campaigns.", no_args_is_help=True,
                   pretty_exceptions_enable=False)
@@ -40,23 +44,71 @@ class UserError(Exception):
     """Bad input from the user: printed as one line, exit code 2."""
 
 
-def user_errors(fn: Callable) -> Callable:
-    """Turn known bad-input errors into a one-line message on stderr and exit code 2."""
+def bad_input_errors() -> tuple[type[Exception], ...]:
+    """The project's documented error types, each meaning bad input: the one list user_errors maps.
+    Imported when an error is met, so that loading the CLI does not import the scheduler's Optuna."""
     from reward_library.config import RewardConfigError
+    from reward_library.yaml_files import YamlFileError
+    from starter_kit.physics import PhysicsError
     from starter_kit.registry import EnvConfigError, UnknownEnvError
+    from starter_kit.threads import CpuConfigError
+    from starter_kit_schedule.db.store import StoreError
+    from starter_kit_schedule.plan import PlanError
+    from starter_kit_schedule.scheduler import CampaignError
     from starter_kit_schedule.trainer.checkpoint import CheckpointError
 
-    known = (UserError, UnknownEnvError, EnvConfigError, RewardConfigError, CheckpointError, FileNotFoundError)
+    return (UserError, UnknownEnvError, EnvConfigError, RewardConfigError, YamlFileError, CheckpointError, PlanError,
+            CampaignError, StoreError, PhysicsError, CpuConfigError, FileNotFoundError)
+
+
+def one_line(err: BaseException) -> str:
+    """An error's message on one line (a wrapped library message may span several)."""
+    lines = [line.strip() for line in str(err).splitlines() if line.strip()]
+    return "; ".join(lines) or type(err).__name__
+
+
+def _refuse_non_finite(kwargs: dict) -> None:
+    # click's float ranges let NaN through (every comparison with it is false), and inf reaches the work
+    for name, value in kwargs.items():
+        if isinstance(value, float) and not math.isfinite(value):
+            raise UserError(f"--{name.rstrip('_').replace('_', '-')}: expected a finite number, got {value}")
+
+
+def user_errors(fn: Callable) -> Callable:
+    """Turn known bad-input errors into a one-line message on stderr and exit code 2; float options
+    must be finite. Wraps every command that reads user input."""
 
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
         try:
+            _refuse_non_finite(kwargs)
+            owned_cpus()  # a bad MOTRIX_CPUS is refused before any work, not where a pool is sized
             return fn(*args, **kwargs)
-        except known as err:
-            typer.echo(f"error: {err}", err=True)
-            raise typer.Exit(2)
+        except Exception as err:
+            if not isinstance(err, bad_input_errors()):
+                raise
+            typer.echo(f"error: {one_line(err)}", err=True)
+            raise typer.Exit(2) from None
 
     return wrapper
+
+
+def read_json_object(path: Path, what: str) -> dict:
+    """A JSON object from a file (a run folder's resolved_config.json); a missing, non-UTF-8, malformed
+    or non-object file is a UserError that names it and `what` asked for it."""
+    try:
+        data = json.loads(Path(path).read_bytes().decode("utf-8"))
+    except FileNotFoundError:
+        raise UserError(f"{what}: no {Path(path).name} there ({path})") from None
+    except OSError as err:
+        raise UserError(f"{what}: cannot read {path} ({err.strerror or err})") from None
+    except UnicodeDecodeError:
+        raise UserError(f"{what}: {path} is not UTF-8 text") from None
+    except ValueError as err:
+        raise UserError(f"{what}: {path} is not valid JSON ({err})") from None
+    if not isinstance(data, dict):
+        raise UserError(f"{what}: {path} holds a JSON {type(data).__name__}, expected an object")
+    return data
 
 
 class StopRequest:

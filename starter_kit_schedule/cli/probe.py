@@ -15,11 +15,9 @@ from starter_kit_schedule.cli.common import UserError, app, console, progress_ba
 
 def _check_stage1(checkpoint: Path, env: str | None) -> None:
     """Refuse a checkpoint the probe cannot play before any episode of any checkpoint runs."""
-    from starter_kit_schedule.trainer.checkpoint import load_checkpoint
-    from starter_kit_schedule.trainer.evaluate import eval_env_config
+    from starter_kit_schedule.cli.training import checked_checkpoint
 
-    meta = load_checkpoint(checkpoint)[0]
-    cfg = eval_env_config(meta, env)
+    cfg = checked_checkpoint(checkpoint, env)[1]
     if cfg.task.kind != "centre":
         raise UserError(f"--checkpoint {checkpoint}: runs in {cfg.env_id}, a {cfg.task.kind} task; the probe needs "
                         "a stage-1 env (walk to the centre), e.g. --env vbot_navigation_section001")

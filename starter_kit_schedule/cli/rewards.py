@@ -9,7 +9,7 @@ from typing import List, Optional
 import typer
 from rich.table import Table
 
-from starter_kit_schedule.cli.common import UserError, app, console, user_errors
+from starter_kit_schedule.cli.common import UserError, app, console, read_json_object, user_errors
 
 reward_app = typer.Typer(help="The reward library: versioned variants, lineage, diff and audit.",
                          no_args_is_help=True)
@@ -43,6 +43,7 @@ def reward_show(name: str, db: Optional[str] = typer.Option(None, help="campaign
     from reward_library.diff import CONTROL_DT
     from reward_library.library import lineage
 
+    store = _results_store(db)  # a bad database is refused before anything is shown
     chain = lineage(name)
     cfg = chain[0]
     console.print(f"[bold]{cfg.name}[/bold] ({cfg.status}) id {cfg.reward_id}")
@@ -58,21 +59,36 @@ def reward_show(name: str, db: Optional[str] = typer.Option(None, help="campaign
         table.add_row(key, tw.term_of(key), f"{tw.weight:g}", f"{cfg.effective_weight(key, CONTROL_DT):.4g}",
                       json.dumps(tw.params) if tw.params else "")
     console.print(table)
-    _show_results(name, db)
+    if store is not None:
+        _show_results(name, store)
 
 
-def _show_results(name: str, db: Optional[str]) -> None:
+def _results_store(db: Optional[str]):
+    """The campaign database to link results from, read-only; None when no --db is given and the
+    default database file does not exist (yet)."""
+    from sqlalchemy.engine import make_url
+    from sqlalchemy.exc import ArgumentError
+
+    from starter_kit_schedule.db.store import Store, default_url, sqlite_path
+
+    if db is None:
+        try:
+            path = sqlite_path(make_url(default_url()))
+        except ArgumentError:  # a malformed MOTRIX_DB: Store says so below
+            path = None
+        if path is not None and not path.exists():
+            return None
+    return Store(db, readonly=True)
+
+
+def _show_results(name: str, store) -> None:
     """The trials that trained with this variant, linked from the campaign database (not copied)."""
     from starter_kit_schedule.db import repo
-    from starter_kit_schedule.db.store import Store, default_url
 
-    url = db or default_url()
-    if url.startswith("sqlite:///") and not Path(url.removeprefix("sqlite:///")).is_file():
-        return
-    store = Store(url)
     with store.session() as s:
         trials = repo.results_for_reward(s, name)
         rows = [(t.stage.campaign_id, t.stage.name, t.id, t.status, t.score, t.reward_id) for t in trials]
+    url = store.shown
     if not rows:
         console.print(f"no recorded trials used {name} (database {url})")
         return
@@ -147,7 +163,10 @@ def reward_archive(
     resolved = run / "resolved_config.json"
     if not resolved.is_file():
         raise UserError(f"--run {run}: no resolved_config.json there (not a run folder)")
-    path = archive_variant(name, json.loads(resolved.read_text())["reward"], family, note=note)
+    reward = read_json_object(resolved, f"--run {run}").get("reward")
+    if not isinstance(reward, dict):
+        raise UserError(f"--run {run}: {resolved} has no 'reward' object (the reward the trial ran with)")
+    path = archive_variant(name, reward, family, note=note)
     console.print(f"wrote {path}")
 
 
@@ -181,8 +200,11 @@ def reward_audit(
     earns as much as walking to the target and stopping."""
     from reward_library.audit import audit
     from reward_library.library import load_variant
+    from starter_kit.registry import env_config
 
-    report = audit(load_variant(name), env, seconds=seconds)
+    cfg = load_variant(name)
+    env_config(env)  # an unknown env id is refused before any world is built
+    report = audit(cfg, env, seconds=seconds)
     if as_json:
         typer.echo(json.dumps({"reward_id": report.reward_id, "env_id": env, "flagged": report.flagged,
                                "rows": [r.__dict__ for r in report.rows]}))

@@ -100,6 +100,7 @@ def bench_env(
     from starter_kit.bench import env_throughput
 
     ns = _sizes(sizes)
+    starter_kit.env_config(env)  # an unknown env id is refused before any world is built
     table = Table(title=f"{env}: control steps/s (random actions ±0.3), {steps} steps")
     for col in ("worlds", "full env step", "raw physics", "ratio"):
         table.add_column(col, justify="right")

@@ -10,24 +10,26 @@ from pathlib import Path
 from typing import Optional
 
 import typer
-import yaml
 from pydantic import ValidationError
 from rich.table import Table
 
-from starter_kit_schedule.cli.common import UserError, app, console, progress_bar, stop_on_signals, user_errors
+from starter_kit_schedule.cli.common import (UserError, app, console, progress_bar, read_json_object, stop_on_signals,
+                                             user_errors)
 
 
 def parse_sets(sets: list[str]) -> dict:
     """`KEY.SUB=VALUE` pairs (values read as YAML) → a nested dict to merge into a config."""
+    from reward_library.yaml_files import YamlFileError, load_yaml
+
     out: dict = {}
     for item in sets:
         key, sep, raw = item.partition("=")
         if not sep or not key or any(not part for part in key.split(".")):
             raise UserError(f"--set {item!r}: expected KEY=VALUE, e.g. ppo.min_noise_std=0.2")
         try:
-            value = yaml.safe_load(raw)
-        except yaml.YAMLError:
-            raise UserError(f"--set {item!r}: the value is not valid YAML") from None
+            value = load_yaml(raw, f"--set {item!r}")
+        except YamlFileError as err:
+            raise UserError(f"{err} (the value is read as YAML)") from None
         *parents, leaf = key.split(".")
         node = out
         for part in parents:
@@ -40,6 +42,7 @@ def parse_sets(sets: list[str]) -> dict:
 
 def _load_train_config(path: Path | None, overrides: dict, sets: dict | None = None):
     """TrainConfig from an optional YAML file, `--set` keys, then the named flags; errors name file and key."""
+    from reward_library.yaml_files import read_yaml
     from starter_kit.registry import merge_overrides
     from starter_kit_schedule.trainer.config import TrainConfig
 
@@ -47,10 +50,7 @@ def _load_train_config(path: Path | None, overrides: dict, sets: dict | None = N
     if path is not None:
         if not path.is_file():
             raise UserError(f"config file {path} does not exist")
-        try:
-            data = yaml.safe_load(path.read_text()) or {}
-        except yaml.YAMLError as err:
-            raise UserError(f"{path}: malformed YAML ({getattr(err, 'problem', err)})") from None
+        data = read_yaml(path) or {}
         if not isinstance(data, dict):
             raise UserError(f"{path}: expected a mapping of train config keys")
     data = merge_overrides(data, sets or {})
@@ -60,7 +60,29 @@ def _load_train_config(path: Path | None, overrides: dict, sets: dict | None = N
     except ValidationError as err:
         e = err.errors()[0]
         key = ".".join(str(p) for p in e["loc"])
-        raise UserError(f"{path or 'train config'}: key {key!r}: {e['msg']} (got {e.get('input')!r})") from None
+        raise UserError(f"{path or 'train config'}: key {key!r}: {e['msg'].removeprefix('Value error, ')} "
+                        f"(got {e.get('input')!r})") from None
+
+
+def _check_train_inputs(cfg, fresh: bool) -> None:
+    """What the trainer would refuse after it has built its worlds (or, for a warm start with a bad
+    checkpoint, trained with): reward variant and weights, env id and overrides, the checkpoints the
+    run reads, and a run folder that is a folder. Checked before anything is built or written."""
+    from reward_library.library import load_variant
+    from starter_kit.registry import env_config
+    from starter_kit_schedule.trainer.checkpoint import check_references, load_checkpoint
+    from starter_kit_schedule.trainer.trainer import with_weights
+
+    with_weights(load_variant(cfg.reward), cfg.reward_weights)
+    env_config(cfg.env_id, **cfg.env_overrides)
+    reads = [cfg.distill.teacher] if cfg.distill is not None else []
+    if fresh and cfg.warm_start is not None:  # a resume goes on from its own checkpoint, not the warm start
+        reads.append(cfg.warm_start.checkpoint)
+    for path in reads:
+        check_references(load_checkpoint(path)[0], path, cfg.env_id, reward=False)
+    run_dir = Path(cfg.run_dir)
+    if run_dir.exists() and not run_dir.is_dir():
+        raise UserError(f"--run-dir {run_dir} is a file, not a folder")
 
 
 @app.command()
@@ -95,6 +117,7 @@ def train(
         resolved = resume / "resolved_config.json"
         if not resolved.is_file():
             raise UserError(f"--resume {resume}: no resolved_config.json there (not a run folder)")
+        from starter_kit_schedule.trainer.checkpoint import load_checkpoint
         from starter_kit_schedule.trainer.config import TrainConfig
 
         changing = [flag for flag, value in (("--env", env), ("--steps", steps), ("--seed", seed),
@@ -104,15 +127,20 @@ def train(
         if changing:
             raise UserError(f"--resume {resume} continues the run as it was configured; {', '.join(changing)} "
                             "would change it (only --deadline-minutes may go with --resume)")
-        stored = json.loads(resolved.read_text())["train"]
+        stored = read_json_object(resolved, f"--resume {resume}").get("train")
+        if not isinstance(stored, dict):
+            raise UserError(f"--resume {resume}: {resolved} has no 'train' object (the run's config); "
+                            "it is incomplete or not written by `automl train`")
         if deadline_minutes is not None:  # not part of the config hash: a new budget, the same run
             stored["deadline_s"] = deadline_minutes * 60
         try:
             cfg = TrainConfig.model_validate(stored)
         except ValidationError as err:
             e = err.errors()[0]
-            raise UserError(f"--resume {resume}: {'.'.join(map(str, e['loc']))} {e['msg']} "
-                            f"(got {e.get('input')!r})") from None
+            raise UserError(f"--resume {resume}: {resolved} key 'train.{'.'.join(map(str, e['loc']))}': "
+                            f"{e['msg'].removeprefix('Value error, ')} (got {e.get('input')!r})") from None
+        load_checkpoint(resume / "checkpoints" / "latest.pt")  # there, and its metadata sound
+        _check_train_inputs(cfg, fresh=False)
         trainer = Trainer(cfg, resume=True)
     else:
         ws = None
@@ -141,6 +169,7 @@ def train(
         cfg = cfg.model_copy(update={"run_dir": run_dir})
         if (run_dir / "checkpoints" / "latest.pt").exists():
             raise UserError(f"run folder {run_dir} already holds a run; use --resume {run_dir} or another --run-dir")
+        _check_train_inputs(cfg, fresh=True)
         trainer = Trainer(cfg)
     console.print(f"run folder: {cfg.run_dir}  (tensorboard --logdir {cfg.run_dir})")
     for change in trainer.warm_start_control_changes:
@@ -172,19 +201,21 @@ def train(
         raise typer.Exit(1)
 
 
+SIM_HELP = "physics engine: mujoco, or motrixsim (the judges' engine, stepped with their timing)"
 ENV_SET_HELP = ("KEY=VALUE env override for these episodes, dotted (termination.episode_seconds=3 with "
                 "task.facing_away_share=1.0 probes the launch that fails)")
 
 
-def _env_overrides(sets: list[str] | None, checkpoint: Path, env: str | None) -> dict:
-    """`--set` env overrides, checked against the env the checkpoint runs in before any work starts."""
-    from starter_kit_schedule.trainer.checkpoint import load_checkpoint
+def checked_checkpoint(path: Path, env: str | None, overrides: dict | None = None, reward: bool = True):
+    """A checkpoint's metadata and the env it will run in, checked before any work starts: the env id
+    and reward variant it names (errors say they came from it), the settings its policy needs, and
+    the caller's env overrides. Returns (meta, env config)."""
+    from starter_kit_schedule.trainer.checkpoint import check_references, load_checkpoint
     from starter_kit_schedule.trainer.evaluate import eval_env_config
 
-    overrides = parse_sets(sets or [])
-    if overrides:
-        eval_env_config(load_checkpoint(checkpoint)[0], env, overrides)
-    return overrides
+    meta = load_checkpoint(path)[0]
+    check_references(meta, path, env, reward)
+    return meta, eval_env_config(meta, env, overrides or {})
 
 
 def _overrides_note(overrides: dict) -> str:
@@ -203,7 +234,8 @@ def _eval_table(r) -> Table:
     from starter_kit_schedule.trainer.evaluate import FALL_PHASES
 
     t = Table(title=f"{r.env_id}: {r.episodes} held-out episodes (seed {r.seed}) of {r.checkpoint}"
-              + _overrides_note(r.env_overrides) + (", played in the mirror" if r.mirrored else ""))
+              + _overrides_note(r.env_overrides) + (", played in the mirror" if r.mirrored else "")
+              + f"\nsimulator {r.simulator}")
     t.add_column("metric")
     t.add_column("value", justify="right")
     pct = lambda v: f"{v:.1%}"  # noqa: E731
@@ -264,11 +296,35 @@ def eval_cmd(
     set_: Optional[list[str]] = typer.Option(None, "--set", help=ENV_SET_HELP),
     mirror: bool = typer.Option(False, "--mirror", help="play the policy in the left-right mirror: a lopsided "
                                 "policy's falls change side with it, an asymmetry of the physics' do not"),
+    sim: str = typer.Option("mujoco", help=SIM_HELP),
 ) -> None:
     """Evaluate a checkpoint on held-out seeds with deterministic actions."""
+    run_eval(checkpoint, env, episodes, seed, as_json, set_ or [], mirror, sim)
+
+
+
+def sim_overrides(sim: str, overrides: dict) -> dict:
+    """--sim NAME as the env override sim.backend (under any --set sim.* keys)."""
+    from starter_kit.physics import BACKENDS
+    from starter_kit.registry import merge_overrides
+
+    if sim not in BACKENDS:
+        raise UserError(f"--sim {sim!r}: known: {', '.join(BACKENDS)}")
+    return merge_overrides(overrides, {"sim": {"backend": sim}}) if sim != "mujoco" else overrides
+
+
+def run_eval(checkpoint: Path, env: str | None, episodes: int = 1000, seed: int = 0, as_json: bool = False,
+             sets: list[str] = (), mirror: bool = False, sim: str = "mujoco") -> None:
+    """The body of `automl eval`, shared with `automl --mode eval` (a command is never called as a function:
+    typer's option defaults are not values)."""
     from starter_kit_schedule.trainer.evaluate import evaluate
 
-    overrides = _env_overrides(set_, checkpoint, env)
+    if episodes < 1:
+        raise UserError(f"--episodes must be at least 1, got {episodes}")
+    if seed < 0:
+        raise UserError(f"--seed must be at least 0, got {seed}")
+    overrides = sim_overrides(sim, parse_sets(list(sets)))
+    checked_checkpoint(checkpoint, env, overrides)
     if as_json:
         result = evaluate(checkpoint, env, episodes=episodes, seed=seed, env_overrides=overrides, mirror=mirror)
         typer.echo(result.model_dump_json())
@@ -325,7 +381,9 @@ def rank(
 
     saved = _saved_iterations(run_dir)
     chosen = pick_checkpoints(list(saved), last, every)
-    overrides = _env_overrides(set_, saved[chosen[0]], env)
+    overrides = parse_sets(set_ or [])
+    for it in chosen:
+        checked_checkpoint(saved[it], env, overrides)
     results = []
     with contextlib.nullcontext() if as_json else progress_bar() as bar:  # --json keeps stdout to the JSON
         task = None if bar is None else bar.add_task("rank", total=len(chosen) * episodes, rate="episodes", extra="")
@@ -358,6 +416,7 @@ def play(
     env: Optional[str] = typer.Option(None, help="env id (default: the one it was trained on)"),
     seconds: float = typer.Option(10.0, min=0.1),
     seed: int = typer.Option(0, min=0, help="held-out evaluation seed of the episode"),
+    sim: str = typer.Option("mujoco", help=SIM_HELP),
 ) -> None:
     """Render a checkpoint's policy to an MP4 (deterministic actions, robot-following camera)."""
     from starter_kit import make_env
@@ -366,8 +425,10 @@ def play(
     from starter_kit_schedule.trainer.evaluate import eval_env_config, eval_env_seed
     from starter_kit_schedule.trainer.trainer import load_policy
 
+    overrides = sim_overrides(sim, {})
+    checked_checkpoint(checkpoint, env, overrides, reward=False)  # a video needs no reward
     meta, policy = load_policy(checkpoint)
-    cfg = eval_env_config(meta, env)
+    cfg = eval_env_config(meta, env, overrides)
     sim = make_env(cfg.env_id, num_envs=1, seed=eval_env_seed(seed), config=cfg)
     check_compatible(meta, sim.observation_dims(), 12, sim.cfg.env_id, checkpoint)
     summary = record_episode(sim, policy, video, seconds=seconds)

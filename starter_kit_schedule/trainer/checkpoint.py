@@ -8,16 +8,30 @@ from pathlib import Path
 from typing import Any
 
 import torch
-from pydantic import BaseModel, ConfigDict
+from pydantic import BaseModel, ConfigDict, NonNegativeInt, PositiveInt, ValidationError, field_validator
 
 from starter_kit.atomic import atomic_open
+from starter_kit.config import EnvConfigError
 from starter_kit.registry import env_config
+from starter_kit_schedule.trainer.config import check_activation
 
 OBS_LAYOUT = "motrix-s1-official-54"  # the first 54 numbers follow spec §3
 
 
 class CheckpointError(Exception):
     """A checkpoint that is missing, unreadable, or made for another env."""
+
+
+def _train_config_object(text: str) -> str:
+    """train_config_json must hold a JSON object whose env_overrides (if any) is one: lineage, replay
+    and the policy's env overrides read it."""
+    try:
+        data = json.loads(text)
+    except ValueError as err:
+        raise ValueError(f"not JSON ({err})") from None
+    if not isinstance(data, dict) or not isinstance(data.get("env_overrides", {}), dict):
+        raise ValueError("expected a JSON object of train config keys (env_overrides an object)")
+    return text
 
 
 class Leg(BaseModel):
@@ -30,8 +44,8 @@ class Leg(BaseModel):
     env_id: str
     reward_id: str
     seed: int
-    iteration: int
-    env_steps: int
+    iteration: NonNegativeInt
+    env_steps: NonNegativeInt
     git_revision: str
     created: float
     run_started: float | None  # when the leg's run first started training (None: before this was kept)
@@ -40,24 +54,26 @@ class Leg(BaseModel):
     averaged_from: tuple[str, ...] = ()
     symmetrized_from: str | None = None
 
+    _config = field_validator("train_config_json")(_train_config_object)
+
 
 class CheckpointMeta(BaseModel):
     model_config = ConfigDict(frozen=True, extra="forbid")
 
     env_id: str
     obs_layout: str
-    obs_dims: dict[str, int]
-    num_actions: int
+    obs_dims: dict[str, PositiveInt]
+    num_actions: PositiveInt
     config_hash: str
     env_config_hash: str
     reward_id: str
-    iteration: int
-    env_steps: int
+    iteration: NonNegativeInt
+    env_steps: NonNegativeInt
     seed: int
     git_revision: str
     created: float
-    actor_hidden_dims: tuple[int, ...]
-    critic_hidden_dims: tuple[int, ...]
+    actor_hidden_dims: tuple[PositiveInt, ...]
+    critic_hidden_dims: tuple[PositiveInt, ...]
     activation: str
     obs_normalization: bool
     obs_groups: dict[str, list[str]]
@@ -69,6 +85,10 @@ class CheckpointMeta(BaseModel):
     run_started: float | None = None  # when the run first started training (time.time(); kept over resumes)
     lineage: tuple[Leg, ...] = ()  # the legs this run was warm-started through, oldest first (see lineage.py)
     lineage_gap: str | None = None  # why the lineage stops short of a run from scratch, if it does
+
+    # checked here, not where the networks are rebuilt: eval, play and warm starts read these first
+    _activation = field_validator("activation")(check_activation)
+    _config = field_validator("train_config_json")(_train_config_object)
 
     def train_config(self) -> dict[str, Any]:
         """The resolved training config the checkpoint's run was made with, as plain data."""
@@ -111,9 +131,40 @@ def load_checkpoint(path: Path) -> tuple[CheckpointMeta, dict[str, Any]]:
         raise CheckpointError(f"checkpoint {path} has no metadata: not written by this project")
     try:
         meta = CheckpointMeta.model_validate(payload.pop("meta"))
-    except Exception as err:
-        raise CheckpointError(f"checkpoint {path} has invalid metadata ({str(err).splitlines()[0]})") from None
+    except ValidationError as err:
+        e = err.errors()[0]
+        key = ".".join(str(p) for p in e["loc"])
+        got = repr(e.get("input"))
+        got = got if len(got) <= 80 else got[:77] + "..."
+        raise CheckpointError(f"checkpoint {path} has invalid metadata: key {key!r}: "
+                              f"{e['msg'].removeprefix('Value error, ')} (got {got})") from None
     return meta, payload
+
+
+def check_references(meta: CheckpointMeta, path: Path | str, env_id: str | None = None, reward: bool = True) -> None:
+    """Refuse a checkpoint whose metadata names an env id, env settings or reward variant this project
+    lacks, saying that the name came from the checkpoint (env_id: the env the user picked instead)."""
+    import starter_kit
+
+    if env_id is None and meta.env_id not in starter_kit.known_env_ids():
+        raise CheckpointError(f"checkpoint {path}: its metadata names env id {meta.env_id!r}, unknown here "
+                              f"(known: {', '.join(starter_kit.known_env_ids())}); pick one with --env")
+    target = env_id or meta.env_id
+    if target in starter_kit.known_env_ids():  # an unknown --env is the caller's to report
+        try:
+            env_config(target, **policy_overrides(meta))
+        except EnvConfigError as err:
+            raise CheckpointError(f"checkpoint {path}: the env settings its policy needs do not fit {target} "
+                                  f"({err})") from None
+    if reward:
+        from reward_library.library import VariantNotFound, load_variant, variants_dir
+
+        name = meta.reward_id.split("@")[0]
+        try:
+            load_variant(name)
+        except VariantNotFound:
+            raise CheckpointError(f"checkpoint {path}: its metadata names reward variant {name!r}, which the "
+                                  f"reward library {variants_dir()} does not have") from None
 
 
 def check_compatible(meta: CheckpointMeta, obs_dims: dict[str, int], num_actions: int, env_id: str,

@@ -12,13 +12,24 @@ import json
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, ConfigDict, Field, PositiveInt, field_validator, model_validator
 
 MAX_TRAIN_SEED = 2**31 - 1  # evaluation seeds live above this, so they are never trained on
+# rsl-rl's resolve_nn_activation names (checked against it in tests): a misspelt one used to pass
+# validation and fail in the worker, or in eval, long after the config was accepted
+ACTIVATIONS = ("elu", "selu", "relu", "crelu", "lrelu", "tanh", "sigmoid", "softplus", "gelu", "swish", "mish",
+               "identity")
+
+
+def check_activation(name: str) -> str:
+    if name.lower() not in ACTIVATIONS:
+        raise ValueError(f"unknown activation {name!r}; known: {', '.join(ACTIVATIONS)}")
+    return name
 
 
 class _Frozen(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    # NaN and infinity pass gt/ge bounds (or are bounds-free) and only fail deep inside torch
+    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)
 
 
 class PPOConfig(_Frozen):
@@ -34,8 +45,8 @@ class PPOConfig(_Frozen):
     value_loss_coef: float = Field(2.0, ge=0)
     entropy_coef: float = Field(0.0, ge=0)
     max_grad_norm: float = Field(1.0, gt=0)
-    actor_hidden_dims: tuple[int, ...] = (256, 128, 64)
-    critic_hidden_dims: tuple[int, ...] = (256, 128, 64)
+    actor_hidden_dims: tuple[PositiveInt, ...] = (256, 128, 64)
+    critic_hidden_dims: tuple[PositiveInt, ...] = (256, 128, 64)
     activation: str = "elu"
     init_noise_std: float = Field(1.0, gt=0)
     min_noise_std: float = Field(1e-6, gt=0, description="floor of the action noise (rsl-rl's std_range); a few "
@@ -43,6 +54,11 @@ class PPOConfig(_Frozen):
     obs_normalization: bool = True
     symmetry_augmentation: bool = Field(False, description="train on every mini-batch and its left-right mirror "
                                         "(rsl-rl's Symmetry extension; starter_kit.symmetry has the maps)")
+
+    @field_validator("activation")
+    @classmethod
+    def _known_activation(cls, name: str) -> str:
+        return check_activation(name)
 
 
 class WarmStart(_Frozen):
