@@ -67,6 +67,9 @@ class SimConfig(Frozen):
     integrator: Literal["Euler", "implicitfast", "RK4"] = "implicitfast"
     cone: Literal["elliptic", "pyramidal"] = "elliptic"
     impratio: float = Field(100.0, ge=1)
+    # MuJoCo's constraint solver (Newton): iterations and tolerance (MotrixSim: PGS, 100, 1e-4)
+    iterations: int = Field(100, ge=1, le=1000)
+    tolerance: float = Field(1e-8, ge=0, lt=1)
     nthread: int = Field(0, ge=0, description="Batch threads; 0 = the cores this process owns (starter_kit.threads)")
     # the engine: MuJoCo (training), or MotrixSim, which the judges run (float32 PGS, pyramidal
     # friction; it ignores integrator, cone and impratio)

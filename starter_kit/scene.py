@@ -43,6 +43,8 @@ def build_spec(cfg: EnvConfig, arena: Arena) -> mujoco.MjSpec:
     spec.option.integrator = _INTEGRATORS[cfg.sim.integrator]
     spec.option.cone = _CONES[cfg.sim.cone]
     spec.option.impratio = cfg.sim.impratio
+    spec.option.iterations = cfg.sim.iterations
+    spec.option.tolerance = cfg.sim.tolerance
     spec.visual.global_.offwidth = 1920
     spec.visual.global_.offheight = 1080
     arena.build(spec)

@@ -61,6 +61,10 @@ def test_the_same_state_gives_the_same_observation_in_both_engines():
 
 
 def test_motrixsim_is_stepped_as_the_judges_step_it():
+    env = make_env(FLAT, num_envs=1, sim={"backend": "motrixsim", "iterations": 4, "tolerance": 1e-3})
+    opts = env.physics.m.options  # MuJoCo's solver settings do not reach the judges' engine
+    assert opts.max_iterations == 100 and opts.solver_tolerance == pytest.approx(1e-4)
+    assert opts.timestep == pytest.approx(0.01)
     sim = env_config(FLAT, sim={"backend": "motrixsim"}).sim
     assert sim.steps_per_action == 1 and not sim.pd_every_substep  # one 10 ms step per action, torque held
     assert sim.describe() == "motrixsim: 1 × 10 ms physics step(s) per action, torque held"

@@ -23,6 +23,8 @@ from starter_kit.physics.motrix_mjcf import TERRAIN_BODY, motrix_mjcf
 from starter_kit.scene import BODY_GEOMS, FOOT_GEOMS, LEG_BODIES, LEGS
 
 SANE_SPEED = 100.0  # |qvel| beyond this before a step: a world about to take the batch down with it
+# the judges' solver, whatever MuJoCo's options say (MotrixSim reads MJCF `tolerance` as its square)
+SOLVER_ITERATIONS, SOLVER_TOLERANCE = 100, 1e-4
 
 
 def _import_motrixsim():
@@ -55,6 +57,7 @@ class MotrixPhysics(Physics):
         except (RuntimeError, ValueError) as err:
             raise PhysicsError(f"MotrixSim refused the scene: {err}") from None
         self.model, self.num_envs = model, num_envs
+        m.options.max_iterations, m.options.solver_tolerance = SOLVER_ITERATIONS, SOLVER_TOLERANCE
         m.reports.contact_forces = True  # the feet's contact forces are read from link wrenches
         self.d = ms.SceneData(m, batch=[num_envs])
         self._check_masses(model)
