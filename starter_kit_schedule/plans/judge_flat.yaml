@@ -19,8 +19,8 @@ stages:
       termination: {episode_seconds: 30.0}
       randomization: {push_interval_s: 4.0, push_velocity: 0.4}
     initial_checkpoint: starter_kit_schedule/pretrained/flat_walker_kit_fast.pt
-    warm_start: {lr_multiplier: 0.3}
-    steps_per_trial: 8000000
+    warm_start: {lr_multiplier: 0.05, schedule: adaptive}
+    steps_per_trial: 5000000
     num_envs: 256
     trials: 1
     promotion: {metric: official_mean, threshold: 19.9, max_fall_rate: 0.0, patience: 1}
