@@ -68,6 +68,9 @@ class Promotion(_Frozen):
     min_steps: int = Field(0, ge=0, description="env steps the champion must have trained for")
     patience: int = Field(1, ge=0, description="retrain-the-best rounds before giving up")
     max_fall_rate: float = Field(1.0, ge=0, le=1)
+    sim: Literal["mujoco", "motrixsim"] | None = Field(
+        None, description="the engine every held-out evaluation of the stage runs in (motrixsim: the judges' engine "
+                          "and timing); None: the stage's own env")
 
 
 class Stage(_Frozen):
@@ -122,6 +125,14 @@ class Plan(_Frozen):
         out = {k: dict(v) if isinstance(v, dict) else v for k, v in stage.env_overrides.items()}
         if stage.difficulty is not None:
             out.setdefault("terrain", {})["difficulty"] = stage.difficulty
+        return out
+
+    def eval_env_overrides(self, stage: Stage) -> dict[str, Any]:
+        """The env of the stage's held-out evaluations (trial scores, re-evaluation, promotion): its env
+        overrides, in the engine its promotion rule names."""
+        out = self.stage_env_overrides(stage)
+        if stage.promotion.sim is not None:
+            out["sim"] = {**out.get("sim", {}), "backend": stage.promotion.sim}
         return out
 
     def stage(self, name: str) -> Stage:

@@ -61,7 +61,7 @@ def symmetric_robot(env):
     world drifts from the mirror through those alone; with them removed, only a wrong map can."""
     import mujoco
 
-    m, b = env.model, env.batch
+    m, b = env.model, env.physics.batch
     base = m.body("base").id
     R = np.zeros(9)
     mujoco.mju_quat2Mat(R, m.body_iquat[base])
