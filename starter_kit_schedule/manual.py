@@ -35,7 +35,7 @@ def pin_champion(store: Store, campaign_id: str, stage_name: str, trial_id: int 
             path = Path(checkpoint_path)
             ck_id = record_external(s, st.id, path).id
     result = evaluate(path, cfg.env_id, episodes=cfg.reeval_episodes, seed=REEVAL_SEED_OFFSET + ck_id,
-                      env_overrides=plan.stage_env_overrides(cfg))
+                      env_overrides=plan.eval_env_overrides(cfg))
     data = result.model_dump(mode="json")
     value = metric_value(data, cfg.promotion.metric)
     with store.session() as s:

@@ -263,7 +263,7 @@ def _check_pin(store, campaign: str, stage: str, trial: Optional[int], checkpoin
         from starter_kit_schedule.cli.training import checked_checkpoint
         from starter_kit_schedule.trainer.checkpoint import check_compatible
 
-        meta, env_cfg = checked_checkpoint(checkpoint, cfg.env_id, plan.stage_env_overrides(cfg))
+        meta, env_cfg = checked_checkpoint(checkpoint, cfg.env_id, plan.eval_env_overrides(cfg))
         sim = make_env(env_cfg.env_id, num_envs=1, seed=0, config=env_cfg)
         check_compatible(meta, sim.observation_dims(), 12, env_cfg.env_id, checkpoint)
 

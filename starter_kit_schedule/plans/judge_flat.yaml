@@ -23,7 +23,7 @@ stages:
     steps_per_trial: 5000000
     num_envs: 256
     trials: 1
-    promotion: {metric: official_mean, threshold: 19.9, max_fall_rate: 0.0, patience: 1}
+    promotion: {metric: official_mean, threshold: 19.9, max_fall_rate: 0.0, patience: 1, sim: motrixsim}
     budget_share: 1.0
     eval_episodes: 50
     eval_every: 100
