@@ -6,6 +6,7 @@ No I/O here: the scheduler reads rows, calls these, and records what they return
 from __future__ import annotations
 
 from dataclasses import dataclass
+from datetime import datetime
 from typing import Literal, Sequence
 
 EVAL_OVERHEAD = 0.15  # share of a trial's time kept for its evaluations *(ours)*
@@ -35,6 +36,15 @@ def stage_budget(total_s: float, spent_s: float, shares: Sequence[float], index:
     left = max(total_s - spent_s, 0.0)
     rest = sum(shares[index:])
     return left * shares[index] / rest if rest > 0 else 0.0
+
+
+def unclocked_s(clock_at: datetime | None, last_beat: datetime | None) -> float:
+    """Seconds a killed orchestrator's trial ran that its clock never charged: from the moment the
+    clock last ran to (clock_at) until the trial's last heartbeat; 0 when either is unknown or the
+    beat is older. The clock then runs to that beat, so a second recovery adds nothing."""
+    if clock_at is None or last_beat is None:
+        return 0.0
+    return max((last_beat - clock_at).total_seconds(), 0.0)
 
 
 def trial_deadline(stage_left_s: float, trials_left: int) -> float:

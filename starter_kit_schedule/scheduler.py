@@ -10,7 +10,9 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -19,11 +21,15 @@ from starter_kit_schedule import search
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
 from starter_kit_schedule.db.store import Store
-from starter_kit_schedule.decisions import decide_promotion, metric_value, stage_budget, trial_deadline
+from starter_kit_schedule.decisions import (decide_promotion, metric_value, stage_budget, trial_deadline,
+                                            unclocked_s)
 from starter_kit_schedule.plan import Plan, PlanError, plan_from_json
 
 MIN_TRIAL_S = 20.0  # do not start a trial with less budget than this
 POLL_S = 1.0
+CHARGE_S = 5.0  # while a stage runs, its clock is persisted this often: the most a SIGKILL can lose
+# a worker that dies of these was killed from outside (OOM killer, an operator): its trial is re-run
+KILL_SIGNALS = (signal.SIGKILL, signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
 REEVAL_SEED_OFFSET = 20_000  # fresh seeds for re-evaluating the top trials
 
 
@@ -45,13 +51,26 @@ def stages_to_run(plan: Plan, mode: str, target: str | None) -> list[str]:
     return [s.name for s in plan.stages]
 
 
-def create_campaign(store: Store, plan: Plan, mode: str, budget_hours: float, campaign_id: str, run_root: Path,
-                    target_stage: str | None = None, warm_from: Path | None = None) -> str:
-    """Validate everything first, then write the campaign, its plan snapshot and its stages."""
-    if budget_hours <= 0:
-        raise CampaignError(f"--budget-hours must be positive, got {budget_hours}")
+CAMPAIGN_ID = r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}"  # a folder under runs/campaigns, a 64-character key
+
+
+def check_campaign_input(plan: Plan, mode: str, budget_hours: float, campaign_id: str,
+                         target_stage: str | None = None, warm_from: Path | None = None) -> list[str]:
+    """Everything a new campaign is checked for before anything is written (the CLI calls this before
+    it opens the database): mode, a finite positive budget, the name, the stages, --warm-from and its
+    metadata. Returns the names of the stages to run."""
+    import math
+    import re
+
+    from starter_kit_schedule.trainer.checkpoint import CheckpointError, check_references, load_checkpoint
+
+    if not math.isfinite(budget_hours) or budget_hours <= 0:
+        raise CampaignError(f"--budget-hours must be a positive number of hours, got {budget_hours}")
     if mode not in ("stage", "full", "hp-search"):
         raise CampaignError(f"unknown mode {mode!r}; known: stage, full, hp-search, eval")
+    if not re.fullmatch(CAMPAIGN_ID, campaign_id):
+        raise CampaignError(f"campaign name {campaign_id!r}: expected up to 64 letters, digits, '_', '.' or '-', "
+                            "starting with a letter or digit (it names a folder under runs/campaigns)")
     try:
         names = stages_to_run(plan, mode, target_stage)
     except PlanError as err:
@@ -61,8 +80,25 @@ def create_campaign(store: Store, plan: Plan, mode: str, budget_hours: float, ca
             and plan.stages[first].initial_checkpoint is None):
         raise CampaignError(f"stage {names[0]!r} warm-starts from the previous stage's champion, and a new campaign "
                             f"has none: give --warm-from CHECKPOINT (or run --mode full)")
-    if warm_from is not None and not Path(warm_from).is_file():
-        raise CampaignError(f"--warm-from {warm_from}: no such checkpoint")
+    if warm_from is not None:
+        if first == 0:
+            raise CampaignError(f"--warm-from {warm_from}: stage {names[0]!r} is the plan's first; there is no "
+                                "previous stage whose champion it could stand in for")
+        if not Path(warm_from).is_file():
+            raise CampaignError(f"--warm-from {warm_from}: no such checkpoint")
+        try:  # its metadata is what the campaign's warm starts will read
+            check_references(load_checkpoint(Path(warm_from))[0], warm_from, plan.stages[first].env_id, reward=False)
+        except CheckpointError as err:
+            raise CampaignError(f"--warm-from: {err}") from None
+    return names
+
+
+def create_campaign(store: Store, plan: Plan, mode: str, budget_hours: float, campaign_id: str, run_root: Path,
+                    target_stage: str | None = None, warm_from: Path | None = None) -> str:
+    """Validate everything first, then write the campaign, its plan snapshot, its stages and a
+    --warm-from champion in one transaction."""
+    names = check_campaign_input(plan, mode, budget_hours, campaign_id, target_stage, warm_from)
+    first = next(i for i, s in enumerate(plan.stages) if s.name == names[0])
     with store.session() as s:
         if repo.campaign(s, campaign_id) is not None:
             raise CampaignError(f"campaign {campaign_id!r} exists; use `automl resume {campaign_id}`")
@@ -70,13 +106,16 @@ def create_campaign(store: Store, plan: Plan, mode: str, budget_hours: float, ca
                         plan=plan.model_dump(mode="json"), seed=plan.seed, budget_s=budget_hours * 3600.0,
                         run_root=str(run_root), status="running")
         s.add(camp)
-        for i, st in enumerate(plan.stages):
-            s.add(Stage(campaign_id=campaign_id, index=i, name=st.name, env_id=st.env_id,
-                        status="pending" if st.name in names else "skipped"))
+        stages = [Stage(campaign_id=campaign_id, index=i, name=st.name, env_id=st.env_id,
+                        status="pending" if st.name in names else "skipped") for i, st in enumerate(plan.stages)]
+        s.add_all(stages)
         repo.add_event(s, campaign_id, "created", f"campaign {campaign_id}: {mode}, {budget_hours:g} h, "
                        f"stages {', '.join(names)}", warm_from=str(warm_from) if warm_from else None)
-    if warm_from is not None:
-        _register_external_champion(store, campaign_id, first, Path(warm_from))
+        if warm_from is not None:  # the stage before the first plays champion, so warm starts and lineage stay here
+            s.flush()
+            prev = stages[first - 1]
+            prev.champion_checkpoint_id = record_external(s, prev.id, Path(warm_from)).id
+            prev.decision = f"external champion {warm_from}"
     return campaign_id
 
 
@@ -116,6 +155,8 @@ class Scheduler:
         self.campaign_id = campaign_id
         self.report = reporter or Reporter()
         self._tick = time.monotonic()
+        self._stage_id: int | None = None  # the stage whose clock runs
+        self._clock_lock = threading.RLock()
         with store.session() as s:
             camp = repo.campaign(s, campaign_id)
             if camp is None:
@@ -132,17 +173,18 @@ class Scheduler:
             names = [st.name for st in camp.stages if st.status != "skipped"]
             camp.status = "running"
         status = "completed"
-        for name in names:
-            with self.store.session() as s:
-                st = repo.stage(s, self.campaign_id, name)
-                done = st.status in ("promoted", "stopped")
-                outcome = st.status
-            if not done:
-                outcome = self.run_stage(name)
-            if outcome != "promoted":
-                status = "stopped"
-                self._event("campaign_stopped", f"stage {name} ended {outcome}; later stages need its champion")
-                break
+        with self._clock():
+            for name in names:
+                with self.store.session() as s:
+                    st = repo.stage(s, self.campaign_id, name)
+                    done = st.status in ("promoted", "stopped")
+                    outcome = st.status
+                if not done:
+                    outcome = self.run_stage(name)
+                if outcome != "promoted":
+                    status = "stopped"
+                    self._event("campaign_stopped", f"stage {name} ended {outcome}; later stages need its champion")
+                    break
         with self.store.session() as s:
             camp = repo.campaign(s, self.campaign_id)
             camp.status = status
@@ -153,23 +195,53 @@ class Scheduler:
 
     def recover(self) -> int:
         """After a crash: trials left running by a dead process are killed if alive, marked failed
-        and their parameters re-queued. Returns how many."""
-        count = 0
+        and their parameters re-queued. The clock is charged up to their last heartbeat, what the
+        dead orchestrator had not charged yet; the time from there to now ran nothing. Trials that
+        finished unseen are told to Optuna. Returns how many were re-queued."""
         with self.store.session() as s:
-            for t in repo.running_trials(s, self.campaign_id):
+            camp = repo.campaign(s, self.campaign_id)
+            lost = repo.running_trials(s, self.campaign_id)
+            for t in lost:
                 _kill(t.pid)
-                t.status, t.finished_at = "failed", utcnow()
-                t.error = "orchestrator died while the trial ran; re-queued"
-                was_search, t.kind = t.kind == "search", "lost"  # not counted: its parameters run again
-                st = t.stage
-                if t.optuna_number is not None and was_search:
-                    study = self._study(st)
-                    search.finish(study, t.optuna_number, "failed")
-                    search.enqueue(study, dict(t.params), again=True)
-                repo.add_event(s, self.campaign_id, "trial_requeued", f"trial {t.id} failed with the orchestrator; "
-                               "its parameters are queued again", level="warning")
-                count += 1
-        return count
+            clock, tails = repo.as_utc(camp.clock_at), []
+            for t in lost:
+                s.refresh(t)  # its last heartbeat, now that it beats no more
+                beat = repo.as_utc(t.heartbeat_at)
+                if (tail := unclocked_s(clock, beat)) > 0:
+                    tails.append((t.stage_id, tail, beat))
+                    clock = beat
+            self._tell_finished(s, camp)  # Optuna before this session writes: a write holds the file's lock
+            for t in lost:
+                self._requeue(s, t, "orchestrator died while the trial ran; re-queued")
+            for stage_id, tail, beat in tails:
+                repo.charge(s, self.campaign_id, stage_id, tail, beat)
+        return len(lost)
+
+    def _tell_finished(self, s, camp: Campaign) -> None:
+        """Trials that ended after the orchestrator died (or before it told Optuna) are told now,
+        so that the search knows every result."""
+        for st in camp.stages:
+            done = [t for t in st.trials if t.kind == "search" and t.status in repo.TERMINAL
+                    and t.optuna_number is not None]
+            if st.status != "running" or not done:
+                continue
+            study = self._study(st)
+            running = set(search.running_numbers(study))
+            for t in done:
+                if t.optuna_number in running:
+                    search.finish(study, t.optuna_number, t.status, t.score)
+
+    def _requeue(self, s, t: Trial, why: str, study=None) -> None:
+        """A trial whose process was killed says nothing about its parameters: it is failed and not
+        counted ("lost"), and a search trial's parameters are queued again."""
+        t.status, t.finished_at, t.error = "failed", utcnow(), why
+        was_search, t.kind = t.kind == "search", "lost"
+        if t.optuna_number is not None and was_search:
+            study = study or self._study(t.stage)
+            search.finish(study, t.optuna_number, "failed")
+            search.enqueue(study, dict(t.params), again=True)
+        again = "; its parameters are queued again" if was_search else ""
+        repo.add_event(s, self.campaign_id, "trial_requeued", f"trial {t.id}: {why}{again}", level="warning")
 
     # ------------------------------------------------------------ a stage
 
@@ -182,7 +254,11 @@ class Scheduler:
             st.budget_s = self._stage_budget(s, st)
             prev = self._previous_champion(s, st)
             stage_id, fresh = st.id, not repo.stage_trials(s, st.id)
-        self._tick = time.monotonic()  # time before a stage starts (e.g. between runs) is not its
+            st.campaign.clock_at = utcnow()  # the clock starts (again) here: time before it is not its
+            repo.add_event(s, self.campaign_id, "stage_started", f"stage {name}: clock started at "
+                           f"{st.spent_s:.0f} s of {st.budget_s:.0f} s")
+        with self._clock_lock:
+            self._tick, self._stage_id = time.monotonic(), stage_id
         self.report.line(f"stage {name}: {cfg.env_id}, {cfg.trials} trials, budget {st.budget_s / 60:.1f} min")
         study = self._study_for(stage_id)
         if fresh:
@@ -261,7 +337,7 @@ class Scheduler:
                     reeval = [e.score for e in ck.evaluations if e.kind == "reeval"]
                     candidates.append((t.id, ck.id, ck.path, reeval[-1] if reeval else None))
         best, best_score = None, -float("inf")
-        overrides = self.plan.stage_env_overrides(cfg)
+        overrides = self.plan.eval_env_overrides(cfg)  # in the engine the promotion rule names
         for trial_id, ck_id, path, value in candidates:
             if value is None:  # not re-evaluated yet (a resumed campaign keeps the earlier result)
                 result = evaluate(Path(path), cfg.env_id, episodes=cfg.reeval_episodes,
@@ -281,7 +357,9 @@ class Scheduler:
         return best
 
     def _end_stage(self, stage_id: int, status: str, reason: str) -> str:
-        self._charge(stage_id)
+        with self._clock_lock:
+            self._charge(stage_id)
+            self._stage_id = None
         with self.store.session() as s:
             st = s.get(Stage, stage_id)
             st.status, st.decision, st.finished_at = status, reason, utcnow()
@@ -311,7 +389,7 @@ class Scheduler:
         """Launch the worker process and watch it: heartbeat, intermediate evaluations → pruner."""
         with self.store.session() as s:
             t = repo.trial(s, trial_id)
-            run_dir = Path(t.run_dir)
+            run_dir, stage_id = Path(t.run_dir), t.stage_id
             timeout = self.plan.trial_timeout_s
         run_dir.mkdir(parents=True, exist_ok=True)
         log = open(run_dir / "worker.log", "ab")
@@ -351,10 +429,12 @@ class Scheduler:
         elapsed = time.monotonic() - started
         with self.store.session() as s:
             t = repo.trial(s, trial_id)
-            if t.status not in repo.TERMINAL:
+            if t.status not in repo.TERMINAL and -proc.returncode in KILL_SIGNALS:
+                self._requeue(s, t, f"worker killed by signal {-proc.returncode}; re-queued", study)
+            elif t.status not in repo.TERMINAL:
                 t.status, t.finished_at = "failed", utcnow()
                 t.error = t.error or f"worker exited with code {proc.returncode} without finishing the trial"
-            status, score, stage_id = t.status, t.score, t.stage_id
+            status, score = t.status, t.score
         self._charge(stage_id)
         if study is not None and number is not None:
             search.finish(study, number, status, score)
@@ -364,14 +444,40 @@ class Scheduler:
 
     # ------------------------------------------------------------ helpers
 
-    def _charge(self, stage_id: int) -> None:
-        """Add the wall time since the last charge to the stage and the campaign clock (persisted,
-        so the clock survives a resume; trials, evaluations and overheads all count)."""
-        now = time.monotonic()
-        elapsed, self._tick = now - self._tick, now
-        with self.store.session() as s:
-            s.get(Stage, stage_id).spent_s += elapsed
-            repo.campaign(s, self.campaign_id).spent_s += elapsed
+    def _charge(self, stage_id: int | None = None) -> None:
+        """Add the wall time since the last charge to the stage (default: the one whose clock runs)
+        and the campaign clock (persisted, so the clock survives a resume; trials, evaluations and
+        overheads all count). The tick moves only once the charge is committed: no second is
+        charged twice or dropped."""
+        with self._clock_lock:
+            stage_id = stage_id or self._stage_id
+            if stage_id is None:
+                return
+            now, at = time.monotonic(), utcnow()
+            with self.store.session() as s:
+                repo.charge(s, self.campaign_id, stage_id, now - self._tick, at)
+            self._tick = now
+
+    @contextmanager
+    def _clock(self):
+        """While the campaign runs, a thread charges the running stage every CHARGE_S whatever the
+        loop is doing (a worker starting, a re-evaluation), so a SIGKILL loses at most that much."""
+        stop = threading.Event()
+
+        def tick() -> None:
+            while not stop.wait(CHARGE_S):
+                try:
+                    self._charge()
+                except Exception as err:  # the next charge includes this time: keep ticking
+                    self.report.line(f"clock: could not charge ({err})")
+
+        thread = threading.Thread(target=tick, name="campaign-clock", daemon=True)
+        thread.start()
+        try:
+            yield
+        finally:
+            stop.set()
+            thread.join()
 
     def _mode(self) -> str:
         with self.store.session() as s:

@@ -36,6 +36,8 @@ def run_trial(store: Store, trial_id: int) -> str:
 
     with store.session() as s:
         t = repo.trial(s, trial_id)
+        if t.status in repo.TERMINAL:  # given up (re-queued by a resume) before this process got going
+            return t.status
         st, camp = t.stage, t.stage.campaign
         plan = plan_from_json(camp.plan)
         stage = plan.stage(st.name)
@@ -45,7 +47,7 @@ def run_trial(store: Store, trial_id: int) -> str:
         cfg = train_config(plan, stage, dict(t.params), t.seed, t.steps, Path(t.run_dir), t.deadline_s, warm_path,
                            warm_base_lr, retrain=t.kind == "retrain")
         t.status, t.pid, t.started_at, t.heartbeat_at = "running", os.getpid(), utcnow(), utcnow()
-        env_overrides = plan.stage_env_overrides(stage)
+        env_overrides = plan.eval_env_overrides(stage)  # held-out evaluations: in the promotion rule's engine
         t_params = dict(t.params)
     metric = stage.promotion.metric
     scores: list[float] = []
@@ -61,6 +63,7 @@ def run_trial(store: Store, trial_id: int) -> str:
             ck = repo.add_checkpoint(s, trial_id, str(path), trainer.iteration, trainer.env_steps,
                                      "final" if kind == "final" else "periodic", meta.model_dump(mode="json"))
             repo.add_evaluation(s, ck.id, kind, stage.env_id, result.seed, result.episodes, metric, value, data)
+            repo.heartbeat(s, trial_id)  # an evaluation is work too: a resume charges up to the last beat
         scores.append(value)
         return value
 

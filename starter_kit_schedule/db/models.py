@@ -32,6 +32,8 @@ class Campaign(Base):
     seed: Mapped[int] = mapped_column(Integer)
     budget_s: Mapped[float] = mapped_column(Float)
     spent_s: Mapped[float] = mapped_column(Float, default=0.0)  # the clock, survives resume
+    # when the clock last ran up to (wall clock): recover() charges a killed trial's later heartbeats
+    clock_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True))
     run_root: Mapped[str] = mapped_column(Text)
     message: Mapped[str | None] = mapped_column(Text)
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from datetime import datetime, timezone
 
-from sqlalchemy import select
+from sqlalchemy import select, update
 from sqlalchemy.orm import Session
 
 from starter_kit_schedule.db.models import Campaign, Checkpoint, Evaluation, Event, Stage, Trial, utcnow
@@ -100,12 +100,25 @@ def heartbeat(s: Session, trial_id: int, iteration: int | None = None, env_steps
     return bool(t.stop_requested)
 
 
+def as_utc(at: datetime | None) -> datetime | None:
+    """A stored moment as an aware UTC datetime (SQLite hands back naive ones)."""
+    return at.replace(tzinfo=timezone.utc) if at is not None and at.tzinfo is None else at
+
+
 def seconds_since(at: datetime | None) -> float:
     if at is None:
         return float("inf")
-    if at.tzinfo is None:  # SQLite hands back naive datetimes
-        at = at.replace(tzinfo=timezone.utc)
-    return (utcnow() - at).total_seconds()
+    return (utcnow() - as_utc(at)).total_seconds()
+
+
+def charge(s: Session, campaign_id: str, stage_id: int, seconds: float, until: datetime) -> None:
+    """Add `seconds` to the stage's and the campaign's clock, which now runs up to `until`. The adds
+    are done in SQL, so they hold whatever the session loaded before."""
+    s.execute(update(Stage).where(Stage.id == stage_id).values(spent_s=Stage.spent_s + seconds),
+              execution_options={"synchronize_session": "fetch"})
+    s.execute(update(Campaign).where(Campaign.id == campaign_id)
+              .values(spent_s=Campaign.spent_s + seconds, clock_at=until),
+              execution_options={"synchronize_session": "fetch"})
 
 
 def results_for_reward(s: Session, reward_name: str) -> list[Trial]:

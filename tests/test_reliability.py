@@ -1,0 +1,92 @@
+"""Crash recovery and concurrency, small: the budget clock across SIGKILLs, trials neither lost nor
+counted twice, no lock errors with several writers on one SQLite file. `automl bench reliability`
+runs the same at full size."""
+
+import random
+from datetime import datetime, timedelta, timezone
+
+import pytest
+
+from starter_kit_schedule import reliability as rel
+from starter_kit_schedule.db import repo
+from starter_kit_schedule.db.models import Trial
+from starter_kit_schedule.db.store import Store
+from starter_kit_schedule.decisions import unclocked_s
+from starter_kit_schedule.plan import load_plan
+from starter_kit_schedule.scheduler import CHARGE_S, Scheduler, create_campaign
+
+KILLS = 3  # of the orchestrator, and as many of a worker
+SEED = 33  # of the kill moments: a failure is replayed by the same seed
+
+
+def test_unclocked_time_is_the_beats_after_the_last_charge():
+    t0 = datetime(2026, 1, 1, tzinfo=timezone.utc)
+    assert unclocked_s(t0, t0 + timedelta(seconds=42.5)) == 42.5
+    assert unclocked_s(t0, t0 - timedelta(seconds=3)) == 0.0  # the clock already ran past the beat
+    assert unclocked_s(None, t0) == unclocked_s(t0, None) == 0.0
+
+
+def test_recover_charges_a_dead_trial_up_to_its_last_heartbeat_once(tmp_path):
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, load_plan("smoke"), "full", 0.25, "c", tmp_path / "runs")
+    t0 = datetime.now(timezone.utc) - timedelta(minutes=5)
+    with store.session() as s:
+        camp = repo.campaign(s, "c")
+        flat = camp.stages[0]
+        flat.status, camp.clock_at = "running", t0
+        repo.charge(s, "c", flat.id, 60.0, t0)  # what the dead orchestrator had charged
+        s.add(Trial(stage_id=flat.id, kind="retrain", params={}, reward_variant="flat_nav_v3", seed=1, steps=1,
+                    status="running", heartbeat_at=t0 + timedelta(seconds=42)))
+    sched = Scheduler(store, "c")
+    assert sched.recover() == 1
+    assert sched.recover() == 0  # a second resume finds nothing left to charge
+    with store.session() as s:
+        camp = repo.campaign(s, "c")
+        assert camp.spent_s == pytest.approx(102.0) and camp.stages[0].spent_s == pytest.approx(102.0)
+        (t,) = camp.stages[0].trials
+        assert t.status == "failed" and t.kind == "lost" and "re-queued" in t.error
+
+
+@pytest.fixture(scope="module")
+def killed(tmp_path_factory):
+    """One campaign whose orchestrator is SIGKILLed and resumed, and one whose workers are
+    SIGKILLed, at random moments while a worker trains; both at once on one database."""
+    work = tmp_path_factory.mktemp("kills")
+    db = f"sqlite:///{work / 'automl.db'}"
+    rng = random.Random(SEED)
+    worker_plan = rel.smoke_plan(work / "smoke.yaml", max_consecutive_failures=KILLS + 1)  # kills are no failures
+    runs = rel.run_pair(db, work, [
+        {"name": "orchestrator", "target": "orchestrator", "moments": rel.kill_moments(rng, KILLS, 80.0),
+         "training": True, "timeout_s": 600.0},
+        {"name": "worker", "target": "worker", "moments": rel.kill_moments(rng, KILLS, 80.0),
+         "training": True, "plan": worker_plan, "timeout_s": 600.0}])
+    return {r.name: r for r in runs}, work
+
+
+@pytest.mark.parametrize("target", ["orchestrator", "worker"])
+def test_killed_campaigns_complete_with_every_trial_once(killed, target):
+    run = killed[0][target]
+    assert run.kills == KILLS, run
+    assert run.problems == [] and run.status == "completed", run
+    assert run.completed_trials == 4 and run.lost_trials == 0 and run.double_trials == 0, run
+    assert run.lock_errors == 0, run  # two campaigns, their workers and resumes wrote one file at once
+    assert rel.integrity(killed[1] / "automl.db") == "ok"
+
+
+def test_the_clock_holds_across_killed_orchestrators(killed):
+    """Charged as time passes, and up to the orphaned worker's last beat on resume: a kill loses at
+    most CHARGE_S, and a resume charges no more than the orphan ran after the kill."""
+    runs = killed[0]
+    o = runs["orchestrator"]
+    assert len(o.segments) == KILLS + 1
+    assert -CHARGE_S * KILLS - 2.0 <= o.clock_error_s <= o.orphan_s + 2.0, (o.clock_s, o.running_s, o.orphan_s)
+    w = runs["worker"]  # its orchestrator never died: the clock is the wall time while a stage ran
+    assert abs(w.clock_error_s) <= 3.0, (w.clock_s, w.running_s)
+
+
+def test_concurrent_writers_lose_no_rows_and_meet_no_lock(tmp_path):
+    db = f"sqlite:///{tmp_path / 'automl.db'}"
+    run = rel.concurrent_writers(db, tmp_path, writers=3, seconds=5.0)
+    assert run.problems == [] and run.commits > 300, run
+    assert run.lock_errors == 0 and run.lost_rows == 0, run
+    assert rel.integrity(tmp_path / "automl.db") == "ok"
