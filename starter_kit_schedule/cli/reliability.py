@@ -41,10 +41,16 @@ def bench_reliability(
     console.print(f"runs and database under {work}")
 
     began = time.monotonic()
+
+    def record(**more) -> None:  # every campaign's figures as they come, for an audit (or a run cut short)
+        runs = [{**vars(r), "wall_s": r.wall_s, "running_s": r.running_s, "clock_error_s": r.clock_error_s}
+                for r in control + killed["orchestrator"] + killed["worker"]]
+        (work / "runs.json").write_text(json.dumps({"seed": seed, "campaigns": runs, **more}, indent=1))
+
+    killed: dict[str, list] = {"orchestrator": [], "worker": []}
     control = rel.run_pair(db, work, [{"name": f"control-{i}"} for i in range(campaigns)])
     span = min(r.wall_s for r in control)  # kill moments fall within one undisturbed run
     worker_plan = rel.smoke_plan(work / "smoke_killed_workers.yaml", max_consecutive_failures=per_campaign + 1)
-    killed: dict[str, list] = {"orchestrator": [], "worker": []}
     # moments after a campaign has completed kill nothing: campaigns run (two at once, on one
     # database) until each target has had its kills
     for i in range(3 * math.ceil(kills / per_campaign)):
@@ -59,13 +65,12 @@ def bench_reliability(
         for r in rel.run_pair(db, work, jobs):
             killed[r.target].append(r)
             console.print(f"  {r.name}: {r.kills} kills, {r.status}" + "".join(f"; {p}" for p in r.problems))
+        record()
     writes = rel.concurrent_writers(db, work, writers, seconds)
     checks = {"campaigns": rel.integrity(db_file),
               **{p.parent.name: rel.integrity(p) for p in sorted((work / "runs" / "campaigns").glob("*/optuna.db"))}}
     elapsed = time.monotonic() - began
-    every = [{**vars(r), "wall_s": r.wall_s, "running_s": r.running_s, "clock_error_s": r.clock_error_s}
-             for r in control + killed["orchestrator"] + killed["worker"]]
-    (work / "runs.json").write_text(json.dumps({"seed": seed, "campaigns": every, "writers": vars(writes)}, indent=1))
+    record(writers=vars(writes), integrity=checks)
 
     table = Table(title=f"reliability, smoke plan (seed {seed}; {elapsed / 60:.1f} min in all)")
     table.add_column("scenario")
