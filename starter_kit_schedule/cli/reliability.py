@@ -49,11 +49,11 @@ def bench_reliability(
 
     killed: dict[str, list] = {"orchestrator": [], "worker": []}
     control = rel.run_pair(db, work, [{"name": f"control-{i}"} for i in range(campaigns)])
-    span = min(r.wall_s for r in control)  # kill moments fall within one undisturbed run
+    span = min(r.wall_s for r in control)  # kill moments fall within the shortest run seen so far
     worker_plan = rel.smoke_plan(work / "smoke_killed_workers.yaml", max_consecutive_failures=per_campaign + 1)
     # moments after a campaign has completed kill nothing: campaigns run (two at once, on one
     # database) until each target has had its kills
-    for i in range(3 * math.ceil(kills / per_campaign)):
+    for i in range(5 * math.ceil(kills / per_campaign)):
         jobs = []
         for target in killed:
             n = min(per_campaign, kills - sum(r.kills for r in killed[target]))
@@ -64,6 +64,7 @@ def bench_reliability(
             break
         for r in rel.run_pair(db, work, jobs):
             killed[r.target].append(r)
+            span = min(span, r.wall_s)
             console.print(f"  {r.name}: {r.kills} kills, {r.status}" + "".join(f"; {p}" for p in r.problems))
         record()
     writes = rel.concurrent_writers(db, work, writers, seconds)
