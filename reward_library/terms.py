@@ -365,6 +365,14 @@ def stand_still(s: StepState, sigma: float, include_yaw: bool) -> np.ndarray:
 
 
 @term("task")
+def feet_off_ground_after_arrival(s: StepState) -> np.ndarray:
+    """Once the dog has arrived (the env's latch): the number of feet off the ground. Why: walkers
+    "stand" by trotting in place (0–2 feet down, roll rate 2–4 rad/s); MuJoCo's elliptic cone holds
+    that, MotrixSim's pyramidal PGS tips it over 5–20 s after arrival. Four feet down is the stand."""
+    return (~s.foot_contact).sum(axis=1) * s.arrived
+
+
+@term("task")
 def pose_at_target(s: StepState) -> np.ndarray:
     """At the target: Σ |q − default| (stand square when done)."""
     return np.abs(s.joint_pos - s.default_joint_pos).sum(axis=1) * s.reached

@@ -155,6 +155,12 @@ def test_task_terms():
     np.testing.assert_allclose(term("stagnation", slow, min_speed=0.2), [1.0, 0.0])
 
 
+def test_feet_off_ground_after_arrival_counts_lifted_feet_once_arrived():
+    contact = np.array([[True, False, True, False], [False, False, False, True], [True] * 4])
+    s = state(3, foot_contact=contact, arrived=np.array([True, False, True]))
+    np.testing.assert_allclose(term("feet_off_ground_after_arrival", s), [2.0, 0.0, 0.0])
+
+
 def test_penalty_terms_are_never_negative():
     rng = np.random.default_rng(0)
     s = state(8, projected_gravity=rng.normal(size=(8, 3)), lin_vel_world=rng.normal(size=(8, 3)),
@@ -167,5 +173,5 @@ def test_penalty_terms_are_never_negative():
     for name in ("orientation", "lin_vel_z", "ang_vel_xy", "base_height", "torques", "joint_vel", "joint_acc",
                  "action_rate", "action_excess", "foot_slip", "foot_clearance", "termination", "leg_collision", "joint_limits",
                  "pose_at_target", "stagnation", "yaw_rate_excess", "tilt_excess", "arrival_speed_excess",
-                 "drift_after_arrival"):
+                 "drift_after_arrival", "feet_off_ground_after_arrival"):
         assert (term(name, s) >= 0).all(), name

@@ -1,0 +1,98 @@
+name: flat_nav_v23
+based_on: flat_nav_v22
+content_hash: d2d17effaf4937cf
+status: candidate
+hypothesis: 'In MotrixSim the v22 walkers (shipped fast walker, judge-flat-2''s candidate) fall 5-20 s
+  after arriving: they stand by trotting in place, 0-2 feet down and roll rate 2-4 rad/s (scratch probe
+  over 100 MotrixSim episodes of the candidate), which MotrixSim''s pyramidal PGS tips over. Charging
+  each lifted foot once arrived makes a four-footed stand pay ~2/s more than the trot, so the stand stops
+  stepping.'
+notes: v22 + feet_off_ground_after_arrival (-1 per lifted foot per second once arrived; nothing else)
+tags:
+- flat
+- navigation
+envs:
+- vbot_navigation_section001
+scale_by_dt: true
+clip_negative: false
+terms:
+  progress:
+    weight: 4.0
+  approach_velocity:
+    weight: 8.0
+    params:
+      max_speed: 1.6
+      gain: 1.0
+      sigma: 0.5
+      align_exponent: 2.0
+      align_min_distance: 1.0
+  heading:
+    weight: 0.3
+    params:
+      sigma: 0.5
+      min_distance: 0.5
+  fine_position:
+    weight: 1.0
+    params:
+      sigma: 0.05
+  stand_still:
+    weight: 4.0
+    params:
+      sigma: 0.1
+  pose_at_target:
+    weight: -0.5
+  centre_bonus:
+    weight: 10.0
+    term: task_event
+    params:
+      event: centre
+  fence_bonus:
+    weight: 2.0
+    term: task_event
+    params:
+      event: inner_fence
+  orientation:
+    weight: -12.0
+  lin_vel_z:
+    weight: -1.0
+  ang_vel_xy:
+    weight: -0.02
+  base_height:
+    weight: -50.0
+    params:
+      target: 0.26
+  torques:
+    weight: -2.0e-05
+  joint_acc:
+    weight: -1.0e-08
+  action_rate:
+    weight: -0.1
+  feet_air_time:
+    weight: 0.5
+    params:
+      target: 0.1
+      max_time: 0.5
+      min_speed: 0.3
+  foot_slip:
+    weight: -0.05
+  leg_collision:
+    weight: -1.0
+  joint_limits:
+    weight: -2.0
+    params:
+      soft_fraction: 0.9
+  alive:
+    weight: 1.0
+  termination:
+    weight: -300.0
+  action_excess:
+    weight: -0.1
+  yaw_rate_excess:
+    weight: -1.0
+    params:
+      max_rate: 1.5
+  drift_after_arrival:
+    weight: -5.0
+  feet_off_ground_after_arrival:
+    weight: -1.0
+phases: []
