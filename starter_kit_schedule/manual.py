@@ -13,7 +13,10 @@ from starter_kit_schedule.scheduler import REEVAL_SEED_OFFSET, CampaignError, re
 
 def pin_champion(store: Store, campaign_id: str, stage_name: str, trial_id: int | None,
                  checkpoint_path: Path | None) -> str:
-    """Evaluate the chosen checkpoint on the stage's env (fresh seeds), then make it the champion."""
+    """Evaluate the chosen checkpoint on the stage's env (fresh seeds), then make it the champion.
+    Nothing is written until the evaluation has succeeded: a file that does not fit the stage leaves
+    the campaign as it was."""
+    from starter_kit_schedule.trainer.checkpoint import load_checkpoint
     from starter_kit_schedule.trainer.evaluate import evaluate
 
     with store.session() as s:
@@ -33,15 +36,19 @@ def pin_champion(store: Store, campaign_id: str, stage_name: str, trial_id: int 
             ck_id, path = ck.id, Path(ck.path)
         else:
             path = Path(checkpoint_path)
-            ck_id = record_external(s, st.id, path).id
-    result = evaluate(path, cfg.env_id, episodes=cfg.reeval_episodes, seed=REEVAL_SEED_OFFSET + ck_id,
+            load_checkpoint(path)  # a broken file is refused before anything runs
+            ck_id = None
+        seed_id = ck_id if ck_id is not None else repo.next_checkpoint_id(s)  # the id the file will get
+    result = evaluate(path, cfg.env_id, episodes=cfg.reeval_episodes, seed=REEVAL_SEED_OFFSET + seed_id,
                       env_overrides=plan.eval_env_overrides(cfg))
     data = result.model_dump(mode="json")
     value = metric_value(data, cfg.promotion.metric)
     with store.session() as s:
+        st = repo.stage(s, campaign_id, stage_name)
+        if ck_id is None:
+            ck_id = record_external(s, st.id, path).id
         repo.add_evaluation(s, ck_id, "manual", cfg.env_id, result.seed, result.episodes, cfg.promotion.metric, value,
                             data)
-        st = repo.stage(s, campaign_id, stage_name)
         st.champion_checkpoint_id = ck_id
         st.status, st.decision = "promoted", f"pinned by hand: {cfg.promotion.metric} {value:.3g}"
         repo.add_event(s, campaign_id, "pinned", f"stage {stage_name}: champion pinned by hand ({path}), "

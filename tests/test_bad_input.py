@@ -78,6 +78,7 @@ BAD_METAS = {  # checkpoint file → metadata changes
     "ck_bad_json.pt": {"train_config_json": "{not json"},
     "ck_bad_env.pt": {"env_id": "vbot_moon"},
     "ck_bad_reward.pt": {"reward_id": "nope_v9@0123456789abcdef"},
+    "ck_other_layout.pt": {"obs_layout": "someone-elses-v1"},  # loads, but fits no env of ours
 }
 
 
@@ -226,6 +227,10 @@ def _rows():
                                        "--db", good], "ck_garbage.pt")
     row("promote-checkpoint-bad-size", ["promote", "c1", "--stage", "flat", "--checkpoint", "{world}/ck_bad_size.pt",
                                        "--db", good], "ck_bad_size.pt", "actor_hidden_dims")
+    # found out only by the evaluation: the campaign is left as it was (no external trial)
+    row("promote-checkpoint-other-layout", ["promote", "c1", "--stage", "flat", "--checkpoint",
+                                            "{world}/ck_other_layout.pt", "--db", good], "ck_other_layout.pt",
+        "someone-elses-v1")
     row("promote-missing-checkpoint", ["promote", "c1", "--stage", "flat", "--checkpoint", "{tmp}/nope.pt",
                                        "--db", good], "nope.pt")
     row("checkpoints-unknown-campaign", ["checkpoints", "ghost", "--db", good], "ghost")
@@ -547,9 +552,8 @@ def test_read_only_commands_leave_the_database_file_as_it_was(world, tmp_path, m
     _sql(path, "PRAGMA journal_mode=DELETE")
     before = path.read_bytes()
     url = f"sqlite:///{path}"
-    # (`checkpoints c1` itself fails in repo.campaign_checkpoints' ambiguous join; an unknown campaign
-    # still opens the database as the listing does)
     for argv, code in ((["status", "c1", "--db", url], 0), (["status", "c1", "--db", url, "--json"], 0),
+                       (["checkpoints", "c1", "--db", url], 0),
                        (["reward", "show", "flat_nav_v3", "--db", url], 0), (["checkpoints", "ghost", "--db", url], 2)):
         res = CliRunner().invoke(app, argv)
         assert res.exit_code == code, (argv, res.output)

@@ -224,3 +224,23 @@ def test_promote_pins_a_checkpoint_file_after_evaluating_it(tmp_path):
         assert champion.trial.params == {"learning_rate": pytest.approx(3e-4)}  # what a warm start goes on from
         manual = [e for e in champion.evaluations if e.kind == "manual"]
         assert len(manual) == 1 and manual[0].score > 0.5  # the walker reaches a centre 2 m away
+
+
+def test_pin_champion_writes_nothing_when_the_evaluation_refuses_the_file(tmp_path, monkeypatch):
+    """The external trial goes in with its evaluation, not before it."""
+    from starter_kit_schedule.manual import pin_champion
+    from starter_kit_schedule.trainer import evaluate as evaluate_mod
+
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, walker_stage_plan(), "stage", 0.1, "pin", tmp_path / "runs")
+
+    def refuse(*args, **kwargs):
+        raise RuntimeError("does not fit the stage's env")
+
+    monkeypatch.setattr(evaluate_mod, "evaluate", refuse)
+    with pytest.raises(RuntimeError, match="does not fit"):
+        pin_champion(store, "pin", "flat", None, ROOT / WALKER)
+    with store.session() as s:
+        st = repo.campaign(s, "pin").stages[0]
+        assert st.trials == [] and st.champion_checkpoint_id is None
+        assert repo.campaign_checkpoints(s, "pin") == []

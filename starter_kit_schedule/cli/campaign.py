@@ -239,8 +239,8 @@ def promote(campaign: str, stage: str = typer.Option(..., help="stage name"),
 
 
 def _check_pin(store, campaign: str, stage: str, trial: Optional[int], checkpoint: Optional[Path]) -> None:
-    """Everything promote would stop at after it has written (the checkpoint file's trial row goes in
-    before the evaluation), checked first: campaign, stored plan, stage, trial, checkpoint and its fit."""
+    """Everything promote would stop at, checked before the evaluation runs (minutes): campaign,
+    stored plan, stage, trial, checkpoint and its fit. pin_champion writes only after it."""
     from starter_kit_schedule.db import repo
     from starter_kit_schedule.scheduler import CampaignError
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from datetime import datetime, timezone
 
-from sqlalchemy import select, update
+from sqlalchemy import func, select, update
 from sqlalchemy.orm import Session
 
 from starter_kit_schedule.db.models import Campaign, Checkpoint, Evaluation, Event, Stage, Trial, utcnow
@@ -37,12 +37,12 @@ def stage_trials(s: Session, stage_id: int) -> list[Trial]:
 
 
 def running_trials(s: Session, campaign_id: str) -> list[Trial]:
-    q = select(Trial).join(Stage).where(Stage.campaign_id == campaign_id, Trial.status.in_(("running", "queued")))
+    q = select(Trial).join(Stage, Trial.stage_id == Stage.id).where(Stage.campaign_id == campaign_id, Trial.status.in_(("running", "queued")))
     return list(s.scalars(q))
 
 
 def trial_evaluations(s: Session, trial_id: int, kinds: tuple[str, ...] = ("intermediate", "final")) -> list[Evaluation]:
-    q = (select(Evaluation).join(Checkpoint).where(Checkpoint.trial_id == trial_id, Evaluation.kind.in_(kinds))
+    q = (select(Evaluation).join(Checkpoint, Evaluation.checkpoint_id == Checkpoint.id).where(Checkpoint.trial_id == trial_id, Evaluation.kind.in_(kinds))
          .order_by(Evaluation.id))
     return list(s.scalars(q))
 
@@ -52,8 +52,16 @@ def checkpoint(s: Session, checkpoint_id: int) -> Checkpoint | None:
 
 
 def campaign_checkpoints(s: Session, campaign_id: str) -> list[Checkpoint]:
-    q = select(Checkpoint).join(Trial).join(Stage).where(Stage.campaign_id == campaign_id).order_by(Checkpoint.id)
+    # explicit join conditions: trials and checkpoints reference each other both ways (a trial's
+    # warm-start checkpoint), so an implied join is ambiguous
+    q = (select(Checkpoint).join(Trial, Checkpoint.trial_id == Trial.id).join(Stage, Trial.stage_id == Stage.id)
+         .where(Stage.campaign_id == campaign_id).order_by(Checkpoint.id))
     return list(s.scalars(q))
+
+
+def next_checkpoint_id(s: Session) -> int:
+    """The id the next checkpoint row gets, barring another writer in between."""
+    return (s.scalar(select(func.max(Checkpoint.id))) or 0) + 1
 
 
 def final_checkpoint(s: Session, trial_id: int) -> Checkpoint | None:
