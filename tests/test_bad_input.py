@@ -455,7 +455,7 @@ def test_bad_input_is_one_line_exit_2_and_writes_nothing(argv, culprit, env, wor
     assert sorted(p.name for p in world.parent.iterdir()) == around, "a refused command wrote outside its folders"
 
 
-USAGE_ROWS = [  # typer's own refusals (exit 2, a boxed message naming the option): no traceback
+USAGE_ROWS = [  # typer's own refusals: one line naming the command and the option, exit 2
     pytest.param(["env", "list", "extra"], "extra", id="env-list-extra-argument"),
     pytest.param(["bench", "timestep", "--steps", "10"], "--steps", id="bench-timestep-steps"),
     pytest.param(["bench", "course", "--num-envs", "0"], "--num-envs", id="bench-course-num-envs"),
@@ -466,6 +466,9 @@ USAGE_ROWS = [  # typer's own refusals (exit 2, a boxed message naming the optio
     pytest.param(["probe", "--checkpoint", str(WALKER), "--min-error", "nan"], "--min-error", id="probe-min-error-nan"),
     pytest.param(["reward", "audit", "flat_nav_v3", "--seconds", "nan"], "--seconds", id="reward-audit-seconds-nan"),
     pytest.param(["env", "render", "--seconds", "nan"], "--seconds", id="env-render-seconds-nan"),
+    pytest.param(["eval"], "--checkpoint", id="eval-missing-checkpoint"),
+    pytest.param(["evl"], "evl", id="unknown-command"),
+    pytest.param(["reward", "shwo", "x"], "shwo", id="unknown-subcommand"),
 ]
 
 
@@ -473,8 +476,16 @@ USAGE_ROWS = [  # typer's own refusals (exit 2, a boxed message naming the optio
 def test_usage_errors_exit_2_without_traceback(argv, culprit, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     res = CliRunner().invoke(app, argv)
-    assert res.exit_code == 2 and "Traceback" not in res.output and culprit in res.stderr, res.output
+    assert res.exit_code == 2 and "Traceback" not in res.output, res.output
+    lines = res.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: ") and culprit in lines[0], res.stderr
     assert not any(tmp_path.iterdir())
+
+
+def test_help_is_still_help():
+    for argv in ([], ["bench"], ["eval", "--help"]):
+        res = CliRunner().invoke(app, argv)
+        assert "Usage: " in res.output and "error:" not in res.output, (argv, res.output)
 
 
 def _command_paths(group, prefix=()) -> set[tuple[str, ...]]:

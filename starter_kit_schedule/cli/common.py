@@ -13,14 +13,41 @@ from pathlib import Path
 from typing import Callable
 
 import typer
+from typer._click.exceptions import ClickException, NoArgsIsHelpError
+from typer.exceptions import Abort
+from typer.core import TyperGroup
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeElapsedColumn, TimeRemainingColumn
 
 import starter_kit  # noqa: F401  (sets MUJOCO_GL before mujoco loads, registers env ids)
 from starter_kit.threads import owned_cpus
 
+class _OneLineUsageErrors(TyperGroup):
+    """The root group: typer's own refusals (a missing or out-of-range option, an unknown command)
+    as one line on stderr, exit code 2, like the project's bad-input errors; help stays help."""
+
+    def main(self, args=None, prog_name=None, complete_var=None, standalone_mode=True, **extra):
+        if not standalone_mode:
+            return super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        try:
+            rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+        except NoArgsIsHelpError as err:
+            err.show()
+            sys.exit(err.exit_code)
+        except ClickException as err:
+            ctx = getattr(err, "ctx", None)
+            where = f"{ctx.command_path}: " if ctx is not None else ""
+            hint = f" (see {ctx.command_path} --help)" if ctx is not None else ""
+            typer.echo(f"error: {where}{one_line(err.format_message())}{hint}", err=True)
+            sys.exit(err.exit_code)
+        except Abort:
+            typer.echo("aborted", err=True)
+            sys.exit(1)
+        sys.exit(rv if isinstance(rv, int) else 0)  # typer.Exit(n) comes back as n
+
+
 app = typer.Typer(help="MotrixArena S1: simulate, train, evaluate and run AutoML campaigns.", no_args_is_help=True,
-                  pretty_exceptions_enable=False)
+                  pretty_exceptions_enable=False, cls=_OneLineUsageErrors)
 console = Console(width=None if sys.stdout.isatty() else 140)
 
 
