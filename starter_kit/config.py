@@ -248,6 +248,9 @@ class Range(Frozen):
         return self
 
 
+MAX_ACTION_DELAY = 5  # control steps (50 ms): the buffer the env keeps
+
+
 class RandomizationConfig(Frozen):
     """Domain randomisation hooks; every one off (None) by default."""
 
@@ -256,8 +259,22 @@ class RandomizationConfig(Frozen):
     # ground's 1.0, so a scale below 0.4 / 1.0 bottoms out at the robot's 0.4.
     terrain_friction_scale: Range | None = None
     added_base_mass: Range | None = None  # kg added to the base, per world
+    # Per world, multiplies the PD torque before the torque limit (a weaker or stronger motor).
+    motor_strength_scale: Range | None = None
+    # Per world, control steps between a policy's action and the torque it commands (0 = the
+    # judges' timing), drawn uniformly from [low, high] at each reset and rounded to a whole step.
+    action_delay_steps: Range | None = None
     push_interval_s: float | None = Field(None, gt=0)
     push_velocity: float = Field(0.5, ge=0, description="max horizontal velocity kick, m/s")
+
+    @model_validator(mode="after")
+    def _physical(self) -> "RandomizationConfig":
+        if self.motor_strength_scale is not None and self.motor_strength_scale.low <= 0:
+            raise ValueError(f"motor_strength_scale.low must be > 0, got {self.motor_strength_scale.low}")
+        if self.action_delay_steps is not None and not 0 <= self.action_delay_steps.low <= self.action_delay_steps.high <= MAX_ACTION_DELAY:
+            raise ValueError(f"action_delay_steps must lie within [0, {MAX_ACTION_DELAY}] control steps, "
+                             f"got [{self.action_delay_steps.low}, {self.action_delay_steps.high}]")
+        return self
 
 
 class EnvConfig(Frozen):

@@ -16,7 +16,7 @@ import numpy as np
 
 from starter_kit import observation as obs_mod
 from starter_kit import symmetry
-from starter_kit.config import EnvConfig
+from starter_kit.config import MAX_ACTION_DELAY, EnvConfig
 from starter_kit.physics import make_physics
 from starter_kit.rotations import quat_to_mat, world_to_body, yaw_of, yaw_quat
 from starter_kit.scene import BODY_GEOMS, FOOT_GEOMS, JOINT_NAMES, build_spec, compile_model, default_joint_pose, torque_limits
@@ -134,6 +134,9 @@ class VBotEnv:
         n = self.num_envs
         z = lambda *s: np.zeros((n, *s))  # noqa: E731
         self.filtered = z(NUM_ACTIONS)
+        self.motor_strength = np.ones((n, 1))
+        self.action_delay = np.zeros(n, np.int64)
+        self.target_history = np.zeros((MAX_ACTION_DELAY + 1, n, NUM_ACTIONS))  # [k]: the target k steps ago
         self.prev_joint_vel = z(NUM_ACTIONS)
         self.prev_foot_pos = z(4, 3)
         self.feet_air_time = z(4)
@@ -206,6 +209,7 @@ class VBotEnv:
         self.task.reset(ids, [self.rngs[i] for i in ids])
         for arr in (self.filtered, self.prev_joint_vel, self.feet_air_time, self.episode_return):
             arr[ids] = 0.0
+        self.target_history[:, ids] = self.default_q  # a delayed world starts from the default pose
         self.prev_contact[ids] = True
         self.episode_step[ids] = 0
         self.steps_since_reached[ids] = 0
@@ -231,6 +235,12 @@ class VBotEnv:
         if rz.added_base_mass is not None:
             dm = np.array([self.rngs[i].uniform(rz.added_base_mass.low, rz.added_base_mass.high) for i in ids])
             self.physics.set_body_mass(ids, self.base_body, self.base_mass0 + dm)
+        if rz.motor_strength_scale is not None:
+            lo, hi = rz.motor_strength_scale.low, rz.motor_strength_scale.high
+            self.motor_strength[ids, 0] = [self.rngs[i].uniform(lo, hi) for i in ids]
+        if rz.action_delay_steps is not None:
+            lo, hi = rz.action_delay_steps.low, rz.action_delay_steps.high
+            self.action_delay[ids] = [round(self.rngs[i].uniform(lo, hi)) for i in ids]
 
     # ---------------------------------------------------------------- step
 
@@ -240,7 +250,7 @@ class VBotEnv:
         actions = raw if c.action_clip is None else np.clip(raw, -c.action_clip, c.action_clip)
         prev_filtered = self.filtered.copy()
         self.filtered = c.action_filter_new * actions + (1.0 - c.action_filter_new) * self.filtered
-        target_q = self.default_q + c.action_scale * self.filtered
+        target_q = self._delayed(self.default_q + c.action_scale * self.filtered)
         self.arena.step_dynamic(self)
         torques = self._physics(target_q)
         self.episode_step += 1
@@ -272,9 +282,19 @@ class VBotEnv:
             raise ValueError(f"actions contain NaN/inf in worlds {bad[:10].tolist()} (of {len(bad)})")
         return a
 
+    def _delayed(self, target_q: np.ndarray) -> np.ndarray:
+        """The PD target each world acts on: this step's, or (action_delay_steps) an older one."""
+        if self.cfg.randomization.action_delay_steps is None:
+            return target_q
+        self.target_history = np.roll(self.target_history, 1, axis=0)
+        self.target_history[0] = target_q
+        return self.target_history[self.action_delay, np.arange(self.num_envs)]
+
     def _pd(self, target_q: np.ndarray) -> np.ndarray:
         c = self.cfg.control
         tau = c.kp * (target_q - self.qpos[:, Q]) - c.kv * self.qvel[:, V]
+        if self.cfg.randomization.motor_strength_scale is not None:
+            tau *= self.motor_strength
         np.clip(tau, -self.torque_limit, self.torque_limit, out=tau)
         self.ctrl[:] = tau
         return tau

@@ -210,7 +210,7 @@ def test_bad_input_messages():
         make_env("vbot_navigation_sectoin001")
     with pytest.raises(EnvConfigError, match="task.spawn_radiuss.*known: .*spawn_radius"):
         env_config(FLAT, task={"spawn_radiuss": (1, 2)})
-    with pytest.raises(EnvConfigError, match="randomization.friction.*known: added_base_mass, .*terrain_friction_scale"):
+    with pytest.raises(EnvConfigError, match="randomization.friction.*known: .*added_base_mass, .*terrain_friction_scale"):
         env_config(FLAT, randomization={"friction": {"low": 0.5, "high": 1.0}})  # the hook's old name
     with pytest.raises(EnvConfigError, match="termination.episode_seconds"):
         env_config(FLAT, termination={"episode_seconds": -1})
@@ -316,3 +316,35 @@ def test_target_moves_put_a_new_target_in_the_observation_after_a_stop():
     for _ in range(40):
         fixed.step(zeros(fixed))
     np.testing.assert_array_equal(fixed.task.target(), np.zeros((4, 2)))  # the official task never moves it
+
+
+@pytest.mark.parametrize("backend", ["mujoco", "motrixsim"])
+def test_motor_strength_scale_scales_the_torque_and_the_robot_sags_under_a_weaker_motor(backend):
+    weak = make_env(FLAT, num_envs=2, seed=2, sim={"backend": backend},
+                    randomization={"motor_strength_scale": {"low": 0.5, "high": 0.5}})
+    nominal = make_env(FLAT, num_envs=2, seed=2, sim={"backend": backend})
+    first = [env.step(zeros(env)) for env in (weak, nominal)]
+    np.testing.assert_allclose(first[0].state.torques, 0.5 * first[1].state.torques, rtol=1e-6)  # same first state
+    for _ in range(150):
+        heights = [env.step(zeros(env)).state.base_height for env in (weak, nominal)]
+    assert (heights[0] < heights[1] - 0.005).all()  # half the stiffness: the knees give more under its weight
+
+
+def test_action_delay_steps_act_on_the_target_that_many_steps_late():
+    delayed = make_env(FLAT, num_envs=3, seed=4, randomization={"action_delay_steps": {"low": 2, "high": 2}})
+    prompt = make_env(FLAT, num_envs=3, seed=4)
+    kick = np.zeros((3, 12))
+    kick[:, 2] = 1.0  # one knee's target moves
+    change = {}
+    for name, env in (("delayed", delayed), ("prompt", prompt)):
+        for _ in range(60):  # standing still: the knee torque holds steady
+            before = env.step(zeros(env)).state.torques[:, 2]
+        change[name] = [np.abs(env.step(kick).state.torques[:, 2] - before).min() for _ in range(3)]
+    assert change["prompt"][0] > 5.0  # Nm: at once
+    assert max(change["delayed"][:2]) < 1.0 < 5.0 < change["delayed"][2]  # two control steps later
+    draws = make_env(FLAT, num_envs=64, seed=1, randomization={"action_delay_steps": {"low": 0, "high": 3}})
+    assert set(draws.action_delay.tolist()) == {0, 1, 2, 3}
+    with pytest.raises(EnvConfigError, match="action_delay_steps"):
+        env_config(FLAT, randomization={"action_delay_steps": {"low": 0, "high": 9}})
+    with pytest.raises(EnvConfigError, match="motor_strength_scale"):
+        env_config(FLAT, randomization={"motor_strength_scale": {"low": 0.0, "high": 1.0}})
