@@ -420,6 +420,8 @@ def _rows():
     row("bench-env-sizes-zero", ["bench", "env", "--sizes", "0"], "--sizes")
     row("bench-env-unknown-env", ["bench", "env", "--env", "vbot_moon", "--sizes", "8"], "vbot_moon")
     row("bench-train-sizes", ["bench", "train", "--sizes", "x"], "--sizes")
+    row("bench-train-unknown-engine", ["bench", "train", "--sizes", "8", "--sim", "bullet"], "--sim", "bullet",
+        "motrixsim")
     row("bench-share-unknown-case", ["bench", "share", "--case", "crowded"], "--case", "crowded")
     row("bench-sim-missing-checkpoint", ["bench", "sim", "--checkpoint", "{tmp}/gone.pt"], "gone.pt")
     row("bench-sim-unknown-candidate", ["bench", "sim", "--only", "ode"], "--only", "ode")

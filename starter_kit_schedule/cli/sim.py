@@ -151,16 +151,28 @@ def bench_timestep(steps: int = typer.Option(600, min=50)) -> None:
 def bench_train(
     sizes: str = typer.Option("256,1024", help="comma-separated numbers of worlds"),
     iterations: int = typer.Option(5, min=1),
+    sim: list[str] = typer.Option(["mujoco"], help="engines to train in, each at its default timing, side by "
+                                  "side; ratios are to the first (--sim mujoco --sim motrixsim)"),
 ) -> None:
     """End-to-end PPO training steps/s beside env-only and raw physics steps/s, same run."""
+    from starter_kit.physics import BACKENDS
     from starter_kit_schedule.trainer.bench import training_throughput
 
     ns = _sizes(sizes)
+    unknown = [s for s in sim if s not in BACKENDS]
+    if unknown:
+        raise UserError(f"--sim: unknown engine {unknown[0]!r}; known: {', '.join(BACKENDS)}")
     table = Table(title=f"training throughput (default PPO, {iterations} iterations of 24 steps per env)")
-    for col in ("worlds", "training steps/s", "env-only steps/s", "raw physics steps/s", "time in env", "time in update"):
+    for col in ("engine", "worlds", "training steps/s", f"× {sim[0]}", "env-only steps/s", "raw physics steps/s",
+                "time in env", "time in update"):
         table.add_column(col, justify="right")
+    first: dict[int, float] = {}
     for n in ns:
-        r = training_throughput(n, iterations)
-        table.add_row(str(n), f"{r.train_steps_per_s:,.0f}", f"{r.env_steps_per_s:,.0f}",
-                      f"{r.physics_steps_per_s:,.0f}", f"{r.env_share:.0%}", f"{r.update_share:.0%}")
+        for engine in sim:
+            r = training_throughput(n, iterations, backend=engine)
+            first.setdefault(n, r.train_steps_per_s)
+            figure = lambda v: "—" if v is None else f"{v:,.0f}"  # noqa: E731
+            table.add_row(engine, str(n), f"{r.train_steps_per_s:,.0f}", f"{r.train_steps_per_s / first[n]:.2f}",
+                          figure(r.env_steps_per_s), figure(r.physics_steps_per_s), f"{r.env_share:.0%}",
+                          f"{r.update_share:.0%}")
     console.print(table)

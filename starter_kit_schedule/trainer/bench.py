@@ -15,19 +15,22 @@ from starter_kit_schedule.trainer.trainer import train
 class TrainThroughputRow:
     num_envs: int
     train_steps_per_s: float  # env steps/s including PPO updates
-    env_steps_per_s: float  # the full env step alone (random actions)
-    physics_steps_per_s: float  # raw Batch.step on the same states
+    env_steps_per_s: float | None  # the full env step alone (random actions); MuJoCo rows only
+    physics_steps_per_s: float | None  # raw Batch.step on the same states; MuJoCo rows only
     env_share: float  # share of training wall time spent collecting rollouts
     update_share: float
 
 
 def training_throughput(num_envs: int, iterations: int = 5, env_id: str = "vbot_navigation_section001",
-                        seed: int = 0) -> TrainThroughputRow:
-    env_row = env_throughput(env_id, num_envs, steps=100)
+                        seed: int = 0, backend: str = "mujoco") -> TrainThroughputRow:
+    """backend: the engine the training steps (its own default timing). The env-only and raw-physics
+    columns replay MuJoCo states, so they are measured for MuJoCo only."""
+    env_row = env_throughput(env_id, num_envs, steps=100) if backend == "mujoco" else None
     with tempfile.TemporaryDirectory() as tmp:
         cfg = TrainConfig(env_id=env_id, num_envs=num_envs, seed=seed, run_dir=Path(tmp) / "bench",
-                          total_steps=num_envs * 24 * iterations, save_every=10**6)
+                          total_steps=num_envs * 24 * iterations, save_every=10**6,
+                          env_overrides={"sim": {"backend": backend}})
         result = train(cfg)
     wall = result.collect_s + result.update_s
-    return TrainThroughputRow(num_envs, result.env_steps / wall, env_row.env_steps_per_s,
-                              env_row.physics_steps_per_s, result.collect_s / wall, result.update_s / wall)
+    return TrainThroughputRow(num_envs, result.env_steps / wall, env_row and env_row.env_steps_per_s,
+                              env_row and env_row.physics_steps_per_s, result.collect_s / wall, result.update_s / wall)
