@@ -6,10 +6,13 @@ BIN := $(VENV)/bin
 
 .PHONY: install test main slow
 
+# motrix-deploy (automl export --format motrix-deploy) comes with --no-deps: it pins pydantic,
+# onnxruntime and gymnasium older than ours and runs on ours (see pyproject's export extra).
 $(BIN)/automl: pyproject.toml
 	$(PY) -m venv $(VENV)
 	$(BIN)/pip install -q torch==2.13.0
 	$(BIN)/pip install -q -e ".[test]"
+	$(BIN)/pip install -q --no-deps motrix-deploy==0.4.0 motrix-env-core==0.4.0
 	touch $(BIN)/automl
 
 install: $(BIN)/automl

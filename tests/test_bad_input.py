@@ -79,6 +79,9 @@ BAD_METAS = {  # checkpoint file → metadata changes
     "ck_bad_env.pt": {"env_id": "vbot_moon"},
     "ck_bad_reward.pt": {"reward_id": "nope_v9@0123456789abcdef"},
     "ck_other_layout.pt": {"obs_layout": "someone-elses-v1"},  # loads, but fits no env of ours
+    # loads and evaluates, but no export can deploy an actor that reads the critic's true state
+    "ck_privileged_actor.pt": {"obs_groups": {"actor": ["policy", "critic"], "critic": ["critic", "height_scan"]}},
+    "ck_gelu.pt": {"activation": "gelu"},  # an activation the kit's skrl models do not build
 }
 
 
@@ -157,7 +160,8 @@ def no_work(monkeypatch):
                          ("starter_kit.render", "flythrough"), ("reward_library.audit", "audit"),
                          ("starter_kit.bench", "env_throughput"),
                          ("starter_kit_schedule.trainer.bench", "training_throughput"),
-                         ("starter_kit_schedule.trainer.share", "sharing_study")):
+                         ("starter_kit_schedule.trainer.share", "sharing_study"),
+                         ("starter_kit_schedule.export", "run_export")):
         monkeypatch.setattr(f"{module}.{name}", work)
 
 
@@ -320,6 +324,26 @@ def _rows():
     row("lineage-replay-exists", ["lineage", "--checkpoint", str(WALKER), "--replay", "{world}/replay_exists"],
         "replay_exists")
     row("export-out-exists", ["export", "--checkpoint", str(WALKER), "--out", "{world}/a_file.txt"], "a_file.txt")
+    # the other formats: everything is checked before the policy runs to record observations
+    export = ["export", "--checkpoint", str(WALKER), "--out"]
+    row("export-unknown-format", [*export, "{tmp}/o.onnx", "--format", "tflite"], "--format", "'tflite'",
+        "motrix-deploy")
+    for fmt in ("onnx", "skrl", "motrix-deploy"):
+        row(f"export-{fmt}-privileged-actor", ["export", "--checkpoint", "{world}/ck_privileged_actor.pt", "--format",
+                                               fmt, "--out", "{tmp}/o"], "ck_privileged_actor.pt", "'critic'", fmt)
+    row("export-skrl-activation", ["export", "--checkpoint", "{world}/ck_gelu.pt", "--format", "skrl", "--out",
+                                   "{tmp}/o.pt"], "ck_gelu.pt", "'gelu'", "skrl")
+    row("export-onnx-out-exists", [*export, "{world}/a_file.txt", "--format", "onnx"], "a_file.txt", "--force")
+    row("export-skrl-out-is-folder", [*export, "{world}/replay_exists", "--format", "skrl", "--force"],
+        "replay_exists", "folder")
+    row("export-deploy-force-not-artifact", [*export, "{world}/replay_exists", "--format", "motrix-deploy", "--force"],
+        "replay_exists", "manifest.json")
+    row("export-onnx-missing-checkpoint", ["export", "--checkpoint", "{tmp}/gone.pt", "--format", "onnx", "--out",
+                                           "{tmp}/o.onnx"], "gone.pt")
+    row("export-deploy-garbage", ["export", "--checkpoint", "{world}/ck_garbage.pt", "--format", "motrix-deploy",
+                                  "--out", "{tmp}/o"], "ck_garbage.pt", "unreadable")
+    row("export-onnx-unknown-env", ["export", "--checkpoint", "{world}/ck_bad_env.pt", "--format", "onnx", "--out",
+                                    "{tmp}/o.onnx"], "ck_bad_env.pt", "vbot_moon")
     row("average-neither", ["average", "--out", "{tmp}/o.pt"], "--run-dir", "--checkpoint")
     row("average-garbage", ["average", "--out", "{tmp}/o.pt", "--checkpoint", str(WALKER), "--checkpoint",
                             "{world}/ck_garbage.pt"], "ck_garbage.pt")
@@ -469,6 +493,8 @@ USAGE_ROWS = [  # typer's own refusals: one line naming the command and the opti
     pytest.param(["reward", "audit", "flat_nav_v3", "--seconds", "nan"], "--seconds", id="reward-audit-seconds-nan"),
     pytest.param(["env", "render", "--seconds", "nan"], "--seconds", id="env-render-seconds-nan"),
     pytest.param(["eval"], "--checkpoint", id="eval-missing-checkpoint"),
+    pytest.param(["export", "--checkpoint", str(WALKER), "--out", "o.onnx", "--format", "onnx", "--steps", "0"],
+                 "--steps", id="export-steps-0"),
     pytest.param(["evl"], "evl", id="unknown-command"),
     pytest.param(["reward", "shwo", "x"], "shwo", id="unknown-subcommand"),
 ]

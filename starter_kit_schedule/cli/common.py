@@ -80,12 +80,13 @@ def bad_input_errors() -> tuple[type[Exception], ...]:
     from starter_kit.registry import EnvConfigError, UnknownEnvError
     from starter_kit.threads import CpuConfigError
     from starter_kit_schedule.db.store import StoreError
+    from starter_kit_schedule.export import ExportError
     from starter_kit_schedule.plan import PlanError
     from starter_kit_schedule.scheduler import CampaignError
     from starter_kit_schedule.trainer.checkpoint import CheckpointError
 
     return (UserError, UnknownEnvError, EnvConfigError, RewardConfigError, YamlFileError, CheckpointError, PlanError,
-            CampaignError, StoreError, PhysicsError, CpuConfigError, FileNotFoundError)
+            CampaignError, StoreError, PhysicsError, CpuConfigError, ExportError, FileNotFoundError)
 
 
 def one_line(err: BaseException) -> str:

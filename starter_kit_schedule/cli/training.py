@@ -442,20 +442,6 @@ def _refuse_existing(out: Path) -> None:
         raise UserError(f"{out} exists; refusing to overwrite it")
 
 
-@app.command("export")
-@user_errors
-def export_cmd(
-    checkpoint: Path = typer.Option(..., help="checkpoint file (.pt)"),
-    out: Path = typer.Option(..., help="where to write the weights-only copy"),
-) -> None:
-    """Write a shippable copy of a checkpoint: metadata, actor and critic (no optimizer state)."""
-    from starter_kit_schedule.trainer.checkpoint import export_weights
-
-    _refuse_existing(out)
-    path = export_weights(checkpoint, out)
-    console.print(f"wrote {path} ({path.stat().st_size / 1024:.0f} KB)")
-
-
 @app.command()
 @user_errors
 def average(
