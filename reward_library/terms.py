@@ -373,6 +373,14 @@ def feet_off_ground_after_arrival(s: StepState) -> np.ndarray:
 
 
 @term("task")
+def body_rates_after_arrival(s: StepState) -> np.ndarray:
+    """Once arrived: roll rate² + pitch rate² of the base. Why: the v22/v23 walkers' stands rock at
+    |roll rate| 2.7–3.4 rad/s on average in both engines (scratch probe, 50 worlds × 15 s); MuJoCo
+    holds that, MotrixSim tips 14 % of them within 15 s. A still stand does not rock."""
+    return _sq(s.ang_vel_body[:, :2]) * s.arrived
+
+
+@term("task")
 def pose_at_target(s: StepState) -> np.ndarray:
     """At the target: Σ |q − default| (stand square when done)."""
     return np.abs(s.joint_pos - s.default_joint_pos).sum(axis=1) * s.reached

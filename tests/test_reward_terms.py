@@ -161,6 +161,12 @@ def test_feet_off_ground_after_arrival_counts_lifted_feet_once_arrived():
     np.testing.assert_allclose(term("feet_off_ground_after_arrival", s), [2.0, 0.0, 0.0])
 
 
+def test_body_rates_after_arrival_charge_roll_and_pitch_once_arrived():
+    rates = np.array([[3.0, 1.0, 5.0], [3.0, 1.0, 5.0]])  # yaw (the last) is free: turning in place
+    s = state(ang_vel_body=rates, arrived=np.array([True, False]))
+    np.testing.assert_allclose(term("body_rates_after_arrival", s), [10.0, 0.0])
+
+
 def test_penalty_terms_are_never_negative():
     rng = np.random.default_rng(0)
     s = state(8, projected_gravity=rng.normal(size=(8, 3)), lin_vel_world=rng.normal(size=(8, 3)),
@@ -173,5 +179,5 @@ def test_penalty_terms_are_never_negative():
     for name in ("orientation", "lin_vel_z", "ang_vel_xy", "base_height", "torques", "joint_vel", "joint_acc",
                  "action_rate", "action_excess", "foot_slip", "foot_clearance", "termination", "leg_collision", "joint_limits",
                  "pose_at_target", "stagnation", "yaw_rate_excess", "tilt_excess", "arrival_speed_excess",
-                 "drift_after_arrival", "feet_off_ground_after_arrival"):
+                 "drift_after_arrival", "feet_off_ground_after_arrival", "body_rates_after_arrival"):
         assert (term(name, s) >= 0).all(), name
