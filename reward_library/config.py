@@ -7,20 +7,16 @@ import json
 from typing import Any, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import Field, ValidationError, model_validator
 
 from reward_library.terms import TERMS, known_terms
 from starter_kit.state import RewardOutput, StepState
+from starter_kit.validation import FrozenFinite, first_error
 
 Status = Literal["candidate", "champion", "rejected"]
 
 
-class _Frozen(BaseModel):
-    # a NaN weight makes every reward NaN, and a released variant is write-once: refuse it up front
-    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)
-
-
-class TermWeight(_Frozen):
+class TermWeight(FrozenFinite):
     """One configured term. The key names it; `term` picks the function when the key differs
     (e.g. two bonuses `centre_bonus` and `fence_bonus`, both `task_event`)."""
 
@@ -32,7 +28,7 @@ class TermWeight(_Frozen):
         return self.term or key
 
 
-class Phase(_Frozen):
+class Phase(FrozenFinite):
     """From training progress `at` on, these weights replace the base ones (e.g. stand → walk)."""
 
     at: float = Field(ge=0, le=1)
@@ -43,7 +39,7 @@ class RewardConfigError(ValueError):
     """A reward config that does not fit the term table; the message names the culprit."""
 
 
-class RewardConfig(_Frozen):
+class RewardConfig(FrozenFinite):
     name: str = Field(min_length=1, pattern=r"^[A-Za-z0-9_.-]+$")
     based_on: str | None = None
     status: Status = "candidate"
@@ -66,10 +62,8 @@ class RewardConfig(_Frozen):
             try:
                 TERMS[term_name].params.model_validate(tw.params)
             except ValidationError as err:
-                e = err.errors()[0]
-                param = ".".join(str(p) for p in e["loc"])
-                raise ValueError(f"{self.name}: term {key!r} parameter {param!r}: {e['msg']} "
-                                 f"(got {e.get('input')!r})") from None
+                e = first_error(err)
+                raise ValueError(f"{self.name}: term {key!r} parameter {e.key!r}: {e.msg}{e.got()}") from None
         for phase in self.phases:
             for term_name in phase.weights:
                 if term_name not in self.terms:
@@ -112,11 +106,8 @@ def parse_reward_config(data: dict, source: str = "<dict>") -> RewardConfig:
     try:
         return RewardConfig.model_validate(data)
     except ValidationError as err:
-        e = err.errors()[0]
-        key = ".".join(str(p) for p in e["loc"])
-        msg = e["msg"].removeprefix("Value error, ")
-        where = f" key {key!r}:" if key else ""
-        raise RewardConfigError(f"{source}:{where} {msg}" + (f" (got {e['input']!r})" if key else "")) from None
+        e = first_error(err)
+        raise RewardConfigError(f"{source}: {e.line()}" if e.key else f"{source}: {e.msg}") from None
 
 
 class CompositeReward:

@@ -12,15 +12,14 @@ from dataclasses import dataclass
 from typing import Callable, Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
 
 from starter_kit.state import StepState
+from starter_kit.validation import FrozenFinite
 
 
-class Params(BaseModel):
+class Params(FrozenFinite):
     """Base for a term's typed parameters (frozen, unknown keys rejected, finite numbers)."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)
 
 
 class NoParams(Params):

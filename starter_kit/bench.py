@@ -10,7 +10,6 @@ from __future__ import annotations
 import time
 from dataclasses import dataclass
 
-import mujoco
 import mujoco.batch as mjb
 import numpy as np
 
@@ -108,7 +107,3 @@ def timestep_study(num_envs: int = 128, steps: int = 600, seed: int = 0) -> list
         rows.append(TimestepRow(substeps, sim.control_dt / substeps, pd_each, stand, 1000 * np.percentile(pen, 99),
                                 1000 * pen.max(), speed, steps * num_envs / elapsed))
     return rows
-
-
-def mujoco_version() -> str:
-    return mujoco.__version__

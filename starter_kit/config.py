@@ -12,19 +12,14 @@ import json
 import math
 from typing import Annotated, Literal, Union
 
-from pydantic import BaseModel, ConfigDict, Field, model_validator
+from pydantic import BaseModel, Field, model_validator
 
 from starter_kit.terrain.course_geometry import CourseGeometry
+from starter_kit.validation import Frozen  # the base of every config: immutable, unknown keys are errors
 
 
 class EnvConfigError(ValueError):
     """An env config that does not fit the schema or the course; the message names the culprit."""
-
-
-class Frozen(BaseModel):
-    """Base for every config: immutable, unknown keys are errors."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid")
 
 
 def _require_ordered(model: BaseModel, *names: str, prefix: str = "") -> None:

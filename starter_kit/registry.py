@@ -13,6 +13,7 @@ from pydantic import ValidationError
 from starter_kit.config import EnvConfig, EnvConfigError
 from starter_kit.core import VBotEnv
 from starter_kit.state import RewardFn
+from starter_kit.validation import first_error
 
 _REGISTRY: dict[str, Callable[[], EnvConfig]] = {}
 
@@ -63,12 +64,10 @@ def env_config(env_id: str, **overrides: Any) -> EnvConfig:
     try:
         return EnvConfig.model_validate(merged)
     except ValidationError as err:
-        first = err.errors()[0]
-        path = _key_path(merged, first["loc"])
-        known = _known_keys(base, path[:-1]) if first["type"] == "extra_forbidden" else ""
-        raise EnvConfigError(
-            f"{env_id}: bad config key {'.'.join(path)!r}: {first['msg']} (got {first.get('input')!r}){known}"
-        ) from None
+        first = first_error(err)
+        path = _key_path(merged, first.loc)
+        known = _known_keys(base, path[:-1]) if first.type == "extra_forbidden" else ""
+        raise EnvConfigError(f"{env_id}: bad config key {'.'.join(path)!r}: {first.msg}{first.got()}{known}") from None
 
 
 def _known_keys(base: dict, section: list[str]) -> str:

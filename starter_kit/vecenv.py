@@ -12,6 +12,14 @@ from tensordict import TensorDict
 
 from starter_kit.core import EpisodeRecords, StepResult, VBotEnv
 
+# TensorBoard tags of the episode metrics, defined here where they are written (the trainer's
+# metrics module re-exports them beside its own)
+TERM_PREFIX = "Episode_Reward/"  # + reward term: mean episode sum
+EPISODE_PREFIX = "Episode/"  # + reached_<event>, fell, out_of_bounds, timed_out, diverged, final_distance
+SUCCESS_RATE = EPISODE_PREFIX + "reached_centre"
+FALL_RATE = EPISODE_PREFIX + "fell"
+EPISODE_OUTCOMES = ("fell", "out_of_bounds", "timed_out", "diverged", "final_distance")  # EpisodeRecords fields
+
 
 class RslVecEnv:
     """num_envs worlds of a VBotEnv seen as an rsl-rl VecEnv (device: cpu)."""
@@ -56,12 +64,9 @@ class RslVecEnv:
 def episode_log(ep: EpisodeRecords) -> dict[str, torch.Tensor]:
     """Per-episode metrics of the episodes that just ended, namespaced for TensorBoard."""
     t = lambda a: torch.as_tensor(np.asarray(a, dtype=np.float32))  # noqa: E731
-    log = {f"Episode_Reward/{k}": t(v) for k, v in ep.term_sums.items()}
+    log = {TERM_PREFIX + k: t(v) for k, v in ep.term_sums.items()}
     for name, steps in ep.event_steps.items():
-        log[f"Episode/reached_{name}"] = t(steps >= 0)
-    log["Episode/fell"] = t(ep.fell)
-    log["Episode/out_of_bounds"] = t(ep.out_of_bounds)
-    log["Episode/timed_out"] = t(ep.timed_out)
-    log["Episode/diverged"] = t(ep.diverged)
-    log["Episode/final_distance"] = t(ep.final_distance)
+        log[f"{EPISODE_PREFIX}reached_{name}"] = t(steps >= 0)
+    for name in EPISODE_OUTCOMES:
+        log[EPISODE_PREFIX + name] = t(getattr(ep, name))
     return log

@@ -9,6 +9,7 @@ from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.decisions import metric_value
 from starter_kit_schedule.plan import plan_from_json
 from starter_kit_schedule.scheduler import REEVAL_SEED_OFFSET, CampaignError, record_external
+from starter_kit_schedule.states import StageStatus, TrialKind
 
 
 def pin_champion(store: Store, campaign_id: str, stage_name: str, trial_id: int | None,
@@ -50,7 +51,7 @@ def pin_champion(store: Store, campaign_id: str, stage_name: str, trial_id: int 
         repo.add_evaluation(s, ck_id, "manual", cfg.env_id, result.seed, result.episodes, cfg.promotion.metric, value,
                             data)
         st.champion_checkpoint_id = ck_id
-        st.status, st.decision = "promoted", f"pinned by hand: {cfg.promotion.metric} {value:.3g}"
+        st.status, st.decision = StageStatus.PROMOTED, f"pinned by hand: {cfg.promotion.metric} {value:.3g}"
         repo.add_event(s, campaign_id, "pinned", f"stage {stage_name}: champion pinned by hand ({path}), "
                        f"{cfg.promotion.metric} {value:.3g}")
     return f"stage {stage_name}: champion {path} ({cfg.promotion.metric} {value:.3g} on {result.episodes} episodes)"
@@ -88,7 +89,7 @@ def collect_garbage(store: Store, campaign_id: str) -> tuple[int, int]:
         freed = 0
         for cks in by_trial.values():
             for ck in cks:
-                if ck.id in keep or ck.deleted or ck.trial.kind == "external":
+                if ck.id in keep or ck.deleted or ck.trial.kind == TrialKind.EXTERNAL:
                     continue
                 Path(ck.path).unlink(missing_ok=True)
                 ck.deleted = True

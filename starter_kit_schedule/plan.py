@@ -10,7 +10,9 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import Field, ValidationError, model_validator
+
+from starter_kit.validation import FrozenFinite, first_error
 
 PLANS_DIR = Path(__file__).parent / "plans"
 Metric = Literal["official_mean", "official_worst", "reach_rate", "course_mean", "finish_rate"]
@@ -20,12 +22,7 @@ class PlanError(ValueError):
     """A plan that does not load; the message names the file, key and value."""
 
 
-class _Frozen(BaseModel):
-    # NaN passes no bound and infinity many: both would only fail once trials run
-    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)
-
-
-class Param(_Frozen):
+class Param(FrozenFinite):
     """One search dimension: a float/int range (optionally log-scaled), a choice, or a fixed value."""
 
     kind: Literal["float", "int", "categorical", "fixed"]
@@ -54,13 +51,13 @@ SEARCHABLE = {"learning_rate", "entropy_coef", "num_learning_epochs", "num_mini_
               "clip_param", "desired_kl", "init_noise_std", "min_noise_std", "num_envs", "value_loss_coef"}
 
 
-class WarmStartRule(_Frozen):
+class WarmStartRule(FrozenFinite):
     lr_multiplier: float = Field(0.5, gt=0, le=1, description="× the previous champion's learning rate")
     freeze_normalizer: bool = False
     schedule: Literal["fixed", "adaptive"] = "fixed"
 
 
-class Promotion(_Frozen):
+class Promotion(FrozenFinite):
     """Held-out evaluation thresholds, with explicit units (see Metric)."""
 
     metric: Metric = "reach_rate"
@@ -73,7 +70,7 @@ class Promotion(_Frozen):
                           "and timing); None: the stage's own env")
 
 
-class Stage(_Frozen):
+class Stage(FrozenFinite):
     name: str = Field(pattern=r"^[a-z0-9_]+$")
     env_id: str
     difficulty: float | None = Field(None, ge=0, le=1, description="course difficulty (terrain.difficulty)")
@@ -104,7 +101,7 @@ class Stage(_Frozen):
         return self
 
 
-class Plan(_Frozen):
+class Plan(FrozenFinite):
     name: str
     seed: int = Field(0, ge=0)
     stages: tuple[Stage, ...] = Field(min_length=1)
@@ -145,12 +142,11 @@ class Plan(_Frozen):
 def _first_error(err: ValidationError, source: str, prefix: str = "", known: tuple[str, ...] = ()) -> PlanError:
     """One line naming the source, the key (under prefix) and the value; `known`: the keys allowed
     where an unknown one was written."""
-    e = err.errors()[0]
-    key = ".".join([prefix] * bool(prefix) + [str(p) for p in e["loc"]])
-    msg = e["msg"].removeprefix("Value error, ")
-    got = f" (got {e['input']!r})" if "input" in e and key and e["type"] != "extra_forbidden" else ""
-    hint = f"; known: {', '.join(known)}" if e["type"] == "extra_forbidden" and known else ""
-    return PlanError(f"{source}: key {key!r}: {msg}{got}{hint}")
+    e = first_error(err)
+    key = ".".join(p for p in (prefix, e.key) if p)
+    got = e.got() if key and e.type != "extra_forbidden" else ""
+    hint = f"; known: {', '.join(known)}" if e.type == "extra_forbidden" and known else ""
+    return PlanError(f"{source}: key {key!r}: {e.msg}{got}{hint}")
 
 
 def load_plan(name_or_path: str | Path) -> Plan:
@@ -254,12 +250,7 @@ def check_train_configs(plan: Plan, source: str) -> None:
                              deadline_s=None, warm_checkpoint=Path("warm_start.pt"), warm_base_lr=None)
             except (ValueError, TypeError) as err:  # pydantic's ValidationError, or a weight that is no number
                 shown = ", ".join(f"{k}={v!r}" for k, v in params.items())
-                if isinstance(err, ValidationError):
-                    e = err.errors()[0]
-                    why = (f"key {'.'.join(str(p) for p in e['loc'])!r}: {e['msg'].removeprefix('Value error, ')} "
-                           f"(got {e.get('input')!r})")
-                else:
-                    why = str(err)
+                why = first_error(err).line() if isinstance(err, ValidationError) else str(err)
                 raise PlanError(f"{at}' ({s.name}): its train config is invalid"
                                 + (f" at {shown}" if shown else "") + f": {why}") from None
 

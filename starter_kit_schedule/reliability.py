@@ -24,6 +24,7 @@ from pathlib import Path
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import Trial, utcnow
 from starter_kit_schedule.db.store import Store
+from starter_kit_schedule.states import CampaignStatus, StageStatus, TrialKind, TrialStatus
 
 AUTOML = Path(__file__).resolve().parent / "automl.py"
 LOCKED = "database is locked"
@@ -112,7 +113,7 @@ def _running_worker(store: Store, name: str, training: bool) -> int | None:
     with store.session() as s:
         camp = repo.campaign(s, name)
         for t in repo.running_trials(s, name) if camp else []:
-            if t.status == "running" and t.pid and (t.iteration >= 1 or not training):
+            if t.status == TrialStatus.RUNNING and t.pid and (t.iteration >= 1 or not training):
                 return t.pid
     return None
 
@@ -122,7 +123,7 @@ def _complete_ids(store: Store, name: str) -> set[int]:
         if repo.campaign(s, name) is None:
             return set()
         return {t.id for st in repo.campaign(s, name).stages for t in st.trials
-                if t.status == "complete" and t.kind == "search"}
+                if t.status == TrialStatus.COMPLETED and t.kind == TrialKind.SEARCH}
 
 
 def run_campaign(store: Store, name: str, workdir: Path, plan: str | Path = "smoke", target: str | None = None,
@@ -193,31 +194,32 @@ def _check(store: Store, run: CampaignRun, seen: set[int], workdir: Path) -> Non
         if camp is None:
             run.problems.append("no campaign row")
             return
-        run.status, run.clock_s = camp.status, camp.spent_s
-        if camp.status != "running":
+        run.status, run.clock_s = str(camp.status), camp.spent_s
+        if camp.status != CampaignStatus.RUNNING:
             run.finished_at = repo.as_utc(camp.updated_at).timestamp()
-        if camp.status != "completed":
+        if camp.status != CampaignStatus.COMPLETED:
             run.problems.append(f"campaign {camp.status}: {camp.message or ''}")
         plan = plan_from_json(camp.plan)
         root = workdir / camp.run_root  # relative to the orchestrator's working folder
         sched = Scheduler(store, run.name)
         sched.run_root = root
         for st in camp.stages:
-            search_trials = [t for t in st.trials if t.kind == "search"]
-            complete = [t for t in search_trials if t.status == "complete"]
+            search_trials = [t for t in st.trials if t.kind == TrialKind.SEARCH]
+            complete = [t for t in search_trials if t.status == TrialStatus.COMPLETED]
             run.completed_trials += len(complete)
             want = plan.stage(st.name).trials
-            if st.status != "promoted" or len(complete) != want or len(search_trials) != want:
+            if st.status != StageStatus.PROMOTED or len(complete) != want or len(search_trials) != want:
                 run.problems.append(f"stage {st.name}: {st.status}, {len(complete)} of {len(search_trials)} "
-                                    f"search trials complete, {want} planned")
-            run.double_trials += sum(t.kind == "lost" and t.status == "complete" for t in st.trials)
+                                    f"search trials completed, {want} planned")
+            run.double_trials += sum(t.kind == TrialKind.LOST and t.status == TrialStatus.COMPLETED for t in st.trials)
             told = [t for t in sched._study(st).trials if t.state.name == "COMPLETE"]
             if len(told) != len(complete):
                 run.double_trials += max(len(told) - len(complete), 0)
                 run.problems.append(f"stage {st.name}: Optuna has {len(told)} complete trials, the database "
                                     f"{len(complete)}")
             run.lock_errors += sum(LOCKED in (t.error or "") for t in st.trials)
-        now_complete = {t.id for st in camp.stages for t in st.trials if t.status == "complete" and t.kind == "search"}
+        now_complete = {t.id for st in camp.stages for t in st.trials
+                        if t.status == TrialStatus.COMPLETED and t.kind == TrialKind.SEARCH}
         run.lost_trials = len(seen - now_complete)
         run.clock_starts = [repo.as_utc(e.at).timestamp() for e in repo.events(s, run.name)
                             if e.kind == "stage_started"]
@@ -290,8 +292,9 @@ def write_hard(db: str, name: str, seconds: float, ready=lambda: None) -> dict:
         return True
 
     while time.monotonic() < end:
-        trial = Trial(stage_id=stage_id, kind="search", params={"learning_rate": 1e-3}, reward_variant="flat_nav_v3",
-                      seed=done["trials"], steps=1024, status="running", run_dir="-")
+        trial = Trial(stage_id=stage_id, kind=TrialKind.SEARCH, params={"learning_rate": 1e-3},
+                      reward_variant="flat_nav_v3", seed=done["trials"], steps=1024, status=TrialStatus.RUNNING,
+                      run_dir="-")
         if not tx(lambda s: s.add(trial)):
             continue
         done["trials"] += 1
@@ -318,7 +321,7 @@ def write_hard(db: str, name: str, seconds: float, ready=lambda: None) -> dict:
 
         def finish(s):
             t = repo.trial(s, trial.id)
-            t.status, t.score, t.finished_at = "complete", 0.5, utcnow()
+            t.status, t.score, t.finished_at = TrialStatus.COMPLETED, 0.5, utcnow()
 
         done["finished"] += tx(finish)
     store.dispose()
@@ -357,7 +360,7 @@ def concurrent_writers(db: str, workdir: Path, writers: int, seconds: float) -> 
                      "checkpoints": sum(len(t.checkpoints) for t in trials),
                      "evaluations": sum(len(c.evaluations) for t in trials for c in t.checkpoints),
                      "events": len(repo.events(s, r["name"])), "charges": round(camp.spent_s / 0.01),
-                     "finished": sum(t.status == "complete" for t in trials)}
+                     "finished": sum(t.status == TrialStatus.COMPLETED for t in trials)}
             for key, n in r["done"].items():
                 if found[key] != n:
                     run.lost_rows += abs(n - found[key])

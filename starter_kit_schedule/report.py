@@ -22,6 +22,7 @@ from starter_kit_schedule import search  # noqa: E402
 from starter_kit_schedule.db import repo  # noqa: E402
 from starter_kit_schedule.db.store import Store  # noqa: E402
 from starter_kit_schedule.plan import plan_from_json  # noqa: E402
+from starter_kit_schedule.states import StageStatus, TrialKind, TrialStatus  # noqa: E402
 from starter_kit_schedule.status import report as status_report  # noqa: E402
 
 STYLE = """
@@ -61,7 +62,8 @@ def _fmt(v, spec=".3g") -> str:
 
 def timeline_png(stages: list[dict]) -> bytes:
     fig, ax = plt.subplots(figsize=(8, 0.5 + 0.45 * len(stages)))
-    colours = {"promoted": "#3a7", "stopped": "#c55", "running": "#58c", "pending": "#bbb", "skipped": "#eee"}
+    colours = {StageStatus.PROMOTED: "#3a7", StageStatus.STOPPED: "#c55", StageStatus.RUNNING: "#58c",
+               StageStatus.PENDING: "#bbb", StageStatus.SKIPPED: "#eee"}
     left = 0.0
     for i, s in enumerate(stages):
         width = s["spent_s"] / 60
@@ -152,7 +154,8 @@ def build(store: Store, campaign_id: str | None, png_dir: Path | None = None,
         trials = [t for t in r["trials"] if t["stage"] == st["name"]]
         champ = st["champion"]
         if not trials:
-            sec.append(_missing("No trials yet." if st["status"] in ("pending", "running") else "No trials ran."))
+            sec.append(_missing("No trials yet." if st["status"] in (StageStatus.PENDING, StageStatus.RUNNING)
+                                else "No trials ran."))
         else:
             sec.append(_table(["trial", "kind", "status", "score", "peak", "env steps", "time", "effective LR",
                                "params", "error"], [[
@@ -162,7 +165,7 @@ def build(store: Store, campaign_id: str | None, png_dir: Path | None = None,
                 _fmt(t["effective_lr"], ".2e"), html.escape(", ".join(f"{k}={v:.3g}" if isinstance(v, float) else
                                                                       f"{k}={v}" for k, v in t["params"].items())),
                 html.escape(t["error"] or "")] for t in trials]))
-            if all(t["status"] == "failed" for t in trials if t["kind"] != "external"):
+            if all(t["status"] == TrialStatus.FAILED for t in trials if t["kind"] != TrialKind.EXTERNAL):
                 sec.append(_missing("Every trial of this stage failed: no learning curves and no champion."))
         if curves[st["name"]]:
             key = f"curves_{st['name']}"

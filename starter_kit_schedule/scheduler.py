@@ -24,6 +24,7 @@ from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.decisions import (decide_promotion, metric_value, stage_budget, trial_deadline,
                                             unclocked_s)
 from starter_kit_schedule.plan import Plan, PlanError, plan_from_json
+from starter_kit_schedule.states import TERMINAL, CampaignStatus, StageStatus, TrialKind, TrialStatus
 
 MIN_TRIAL_S = 20.0  # do not start a trial with less budget than this
 POLL_S = 1.0
@@ -104,10 +105,11 @@ def create_campaign(store: Store, plan: Plan, mode: str, budget_hours: float, ca
             raise CampaignError(f"campaign {campaign_id!r} exists; use `automl resume {campaign_id}`")
         camp = Campaign(id=campaign_id, mode=mode, target_stage=names[0] if mode == "stage" else None,
                         plan=plan.model_dump(mode="json"), seed=plan.seed, budget_s=budget_hours * 3600.0,
-                        run_root=str(run_root), status="running")
+                        run_root=str(run_root), status=CampaignStatus.RUNNING)
         s.add(camp)
         stages = [Stage(campaign_id=campaign_id, index=i, name=st.name, env_id=st.env_id,
-                        status="pending" if st.name in names else "skipped") for i, st in enumerate(plan.stages)]
+                        status=StageStatus.PENDING if st.name in names else StageStatus.SKIPPED)
+                  for i, st in enumerate(plan.stages)]
         s.add_all(stages)
         repo.add_event(s, campaign_id, "created", f"campaign {campaign_id}: {mode}, {budget_hours:g} h, "
                        f"stages {', '.join(names)}", warm_from=str(warm_from) if warm_from else None)
@@ -127,14 +129,14 @@ def configured_lr(meta) -> float:
 
 def record_external(s, stage_id: int, path: Path):
     """A checkpoint from outside the campaign (the shipped walker, a --warm-from or pinned file) as a
-    complete "external" trial of the stage with its final checkpoint; its params carry the LR its run
+    completed "external" trial of the stage with its final checkpoint; its params carry the LR its run
     was configured with, which a warm start or retrain from it goes on from."""
     from starter_kit_schedule.trainer.checkpoint import load_checkpoint
 
     meta, _ = load_checkpoint(path)
-    t = Trial(stage_id=stage_id, kind="external", params={"learning_rate": configured_lr(meta)},
+    t = Trial(stage_id=stage_id, kind=TrialKind.EXTERNAL, params={"learning_rate": configured_lr(meta)},
               reward_variant=meta.reward_id.split("@")[0], reward_id=meta.reward_id, seed=meta.seed,
-              steps=meta.env_steps, status="complete", run_dir=str(path.parent), env_steps=meta.env_steps)
+              steps=meta.env_steps, status=TrialStatus.COMPLETED, run_dir=str(path.parent), env_steps=meta.env_steps)
     s.add(t)
     s.flush()
     return repo.add_checkpoint(s, t.id, str(path), meta.iteration, meta.env_steps, "final", meta.model_dump(mode="json"))
@@ -167,28 +169,28 @@ class Scheduler:
 
     # ------------------------------------------------------------ the campaign
 
-    def run(self) -> str:
+    def run(self) -> CampaignStatus:
         with self.store.session() as s:
             camp = repo.campaign(s, self.campaign_id)
-            names = [st.name for st in camp.stages if st.status != "skipped"]
-            camp.status = "running"
-        status = "completed"
+            names = [st.name for st in camp.stages if st.status != StageStatus.SKIPPED]
+            camp.status = CampaignStatus.RUNNING
+        status = CampaignStatus.COMPLETED
         with self._clock():
             for name in names:
                 with self.store.session() as s:
                     st = repo.stage(s, self.campaign_id, name)
-                    done = st.status in ("promoted", "stopped")
+                    done = st.status in (StageStatus.PROMOTED, StageStatus.STOPPED)
                     outcome = st.status
                 if not done:
                     outcome = self.run_stage(name)
-                if outcome != "promoted":
-                    status = "stopped"
+                if outcome != StageStatus.PROMOTED:
+                    status = CampaignStatus.STOPPED
                     self._event("campaign_stopped", f"stage {name} ended {outcome}; later stages need its champion")
                     break
         with self.store.session() as s:
             camp = repo.campaign(s, self.campaign_id)
             camp.status = status
-            if self._budget_left(s) <= 0 and status == "stopped":
+            if self._budget_left(s) <= 0 and status == CampaignStatus.STOPPED:
                 camp.message = "budget used up"
         self.report.line(f"campaign {self.campaign_id}: {status}")
         return status
@@ -221,9 +223,9 @@ class Scheduler:
         """Trials that ended after the orchestrator died (or before it told Optuna) are told now,
         so that the search knows every result."""
         for st in camp.stages:
-            done = [t for t in st.trials if t.kind == "search" and t.status in repo.TERMINAL
+            done = [t for t in st.trials if t.kind == TrialKind.SEARCH and t.status in TERMINAL
                     and t.optuna_number is not None]
-            if st.status != "running" or not done:
+            if st.status != StageStatus.RUNNING or not done:
                 continue
             study = self._study(st)
             running = set(search.running_numbers(study))
@@ -234,22 +236,22 @@ class Scheduler:
     def _requeue(self, s, t: Trial, why: str, study=None) -> None:
         """A trial whose process was killed says nothing about its parameters: it is failed and not
         counted ("lost"), and a search trial's parameters are queued again."""
-        t.status, t.finished_at, t.error = "failed", utcnow(), why
-        was_search, t.kind = t.kind == "search", "lost"
+        t.status, t.finished_at, t.error = TrialStatus.FAILED, utcnow(), why
+        was_search, t.kind = t.kind == TrialKind.SEARCH, TrialKind.LOST
         if t.optuna_number is not None and was_search:
             study = study or self._study(t.stage)
-            search.finish(study, t.optuna_number, "failed")
+            search.finish(study, t.optuna_number, TrialStatus.FAILED)
             search.enqueue(study, dict(t.params), again=True)
         again = "; its parameters are queued again" if was_search else ""
         repo.add_event(s, self.campaign_id, "trial_requeued", f"trial {t.id}: {why}{again}", level="warning")
 
     # ------------------------------------------------------------ a stage
 
-    def run_stage(self, name: str) -> str:
+    def run_stage(self, name: str) -> StageStatus:
         cfg = self.plan.stage(name)
         with self.store.session() as s:
             st = repo.stage(s, self.campaign_id, name)
-            st.status = "running"
+            st.status = StageStatus.RUNNING
             st.started_at = st.started_at or utcnow()
             st.budget_s = self._stage_budget(s, st)
             prev = self._previous_champion(s, st)
@@ -266,8 +268,8 @@ class Scheduler:
         failures = 0
         while True:
             with self.store.session() as s:
-                trials = [t for t in repo.stage_trials(s, stage_id) if t.kind == "search"]  # not "lost" ones
-                finished = sum(t.status in repo.TERMINAL for t in trials)
+                trials = [t for t in repo.stage_trials(s, stage_id) if t.kind == TrialKind.SEARCH]  # not lost ones
+                finished = sum(t.status in TERMINAL for t in trials)
                 left = self._stage_left(s, stage_id)
             if finished >= cfg.trials:
                 break
@@ -275,18 +277,18 @@ class Scheduler:
                 self._event("budget", f"stage {name}: budget used up after {finished} trials", level="warning")
                 break
             number, params = search.ask(study, cfg.search)
-            trial_id = self._new_trial(stage_id, cfg, params, number, "search", cfg.steps_per_trial, prev,
+            trial_id = self._new_trial(stage_id, cfg, params, number, TrialKind.SEARCH, cfg.steps_per_trial, prev,
                                        trial_deadline(left, cfg.trials - finished))
             status = self._run_trial(trial_id, study, number)
-            failures = failures + 1 if status == "failed" else 0
+            failures = failures + 1 if status == TrialStatus.FAILED else 0
             if failures >= self.plan.max_consecutive_failures:
                 msg = (f"stage {name}: {failures} trials failed in a row; stopping it (see `automl status "
                        f"{self.campaign_id}` and the trials' worker.log)")
                 self._event("stage_failed", msg, level="error")
-                return self._end_stage(stage_id, "stopped", msg)
+                return self._end_stage(stage_id, StageStatus.STOPPED, msg)
         return self._choose_and_decide(stage_id, cfg, prev)
 
-    def _choose_and_decide(self, stage_id: int, cfg, prev) -> str:
+    def _choose_and_decide(self, stage_id: int, cfg, prev) -> StageStatus:
         rounds = 0
         while True:
             champion = self._name_champion(stage_id, cfg)
@@ -304,22 +306,22 @@ class Scheduler:
                                         p.patience, left - MIN_TRIAL_S, self._mode() != "hp-search")
             self._event("decision", f"stage {cfg.name}: {decision.action} ({decision.reason})")
             if decision.action == "promote":
-                return self._end_stage(stage_id, "promoted", decision.reason)
+                return self._end_stage(stage_id, StageStatus.PROMOTED, decision.reason)
             if decision.action == "stop":
-                return self._end_stage(stage_id, "stopped", decision.reason)
+                return self._end_stage(stage_id, StageStatus.STOPPED, decision.reason)
             with self.store.session() as s:
                 st = s.get(Stage, stage_id)
                 st.rounds += 1
                 best = repo.checkpoint(s, champion).trial
                 # twice the best's steps; an external champion's steps are its whole history, not a trial's
-                steps_more = 2 * (cfg.steps_per_trial if best.kind == "external" else best.steps)
+                steps_more = 2 * (cfg.steps_per_trial if best.kind == TrialKind.EXTERNAL else best.steps)
                 params = dict(best.params)
-            trial_id = self._new_trial(stage_id, cfg, params, None, "retrain", steps_more, champion,
+            trial_id = self._new_trial(stage_id, cfg, params, None, TrialKind.RETRAIN, steps_more, champion,
                                        trial_deadline(left, 1), same_lr=True)
             self._run_trial(trial_id, None, None)
 
     def _name_champion(self, stage_id: int, cfg) -> int | None:
-        """Re-evaluate the top-k complete trials' final checkpoints on fresh seeds; the best wins.
+        """Re-evaluate the top-k completed trials' final checkpoints on fresh seeds; the best wins.
 
         The stage's initial checkpoint (an external trial of this stage) is a candidate too, so a
         fine-tune that made it worse never replaces it."""
@@ -327,9 +329,9 @@ class Scheduler:
 
         with self.store.session() as s:
             trials = repo.stage_trials(s, stage_id)
-            done = [t for t in trials if t.status == "complete" and t.score is not None]  # externals have none
+            done = [t for t in trials if t.status == TrialStatus.COMPLETED and t.score is not None]  # externals: none
             top = sorted(done, key=lambda t: t.score, reverse=True)[:cfg.top_k]
-            top += [t for t in trials if t.kind == "external"]
+            top += [t for t in trials if t.kind == TrialKind.EXTERNAL]
             candidates = []
             for t in top:
                 ck = repo.final_checkpoint(s, t.id)
@@ -356,7 +358,7 @@ class Scheduler:
         self._charge(stage_id)
         return best
 
-    def _end_stage(self, stage_id: int, status: str, reason: str) -> str:
+    def _end_stage(self, stage_id: int, status: StageStatus, reason: str) -> StageStatus:
         with self._clock_lock:
             self._charge(stage_id)
             self._stage_id = None
@@ -368,7 +370,7 @@ class Scheduler:
 
     # ------------------------------------------------------------ trials
 
-    def _new_trial(self, stage_id: int, cfg, params: dict, number: int | None, kind: str, steps: int,
+    def _new_trial(self, stage_id: int, cfg, params: dict, number: int | None, kind: TrialKind, steps: int,
                    warm_checkpoint_id: int | None, deadline: float, same_lr: bool = False) -> int:
         with self.store.session() as s:
             st = s.get(Stage, stage_id)
@@ -378,14 +380,14 @@ class Scheduler:
                 champ = repo.checkpoint(s, warm_checkpoint_id).trial  # an external one: its configured LR
                 params = {**params, "learning_rate": champ.effective_lr or champ.params["learning_rate"]}
             t = Trial(stage_id=stage_id, optuna_number=number, kind=kind, params=params, reward_variant=cfg.reward,
-                      seed=seed, steps=steps, status="queued", deadline_s=deadline,
+                      seed=seed, steps=steps, status=TrialStatus.QUEUED, deadline_s=deadline,
                       warm_start_checkpoint_id=warm_checkpoint_id)
             s.add(t)
             s.flush()
             t.run_dir = str(self.run_root / cfg.name / f"trial_{t.id:04d}")
             return t.id
 
-    def _run_trial(self, trial_id: int, study, number: int | None) -> str:
+    def _run_trial(self, trial_id: int, study, number: int | None) -> TrialStatus:
         """Launch the worker process and watch it: heartbeat, intermediate evaluations → pruner."""
         with self.store.session() as s:
             t = repo.trial(s, trial_id)
@@ -399,7 +401,7 @@ class Scheduler:
                                 start_new_session=True)
         with self.store.session() as s:
             t = repo.trial(s, trial_id)
-            t.pid, t.status, t.heartbeat_at = proc.pid, "running", utcnow()
+            t.pid, t.status, t.heartbeat_at = proc.pid, TrialStatus.RUNNING, utcnow()
         reported = 0
         try:
             while proc.poll() is None:
@@ -410,7 +412,7 @@ class Scheduler:
                     if repo.seconds_since(t.heartbeat_at) > timeout:
                         _kill(proc.pid)
                         proc.wait()
-                        t.status, t.finished_at = "failed", utcnow()
+                        t.status, t.finished_at = TrialStatus.FAILED, utcnow()
                         t.error = f"hung: no heartbeat for {timeout:.0f} s; killed (pid {proc.pid})"
                         repo.add_event(s, self.campaign_id, "trial_hung", f"trial {trial_id}: {t.error}",
                                        level="error")
@@ -429,10 +431,10 @@ class Scheduler:
         elapsed = time.monotonic() - started
         with self.store.session() as s:
             t = repo.trial(s, trial_id)
-            if t.status not in repo.TERMINAL and -proc.returncode in KILL_SIGNALS:
+            if t.status not in TERMINAL and -proc.returncode in KILL_SIGNALS:
                 self._requeue(s, t, f"worker killed by signal {-proc.returncode}; re-queued", study)
-            elif t.status not in repo.TERMINAL:
-                t.status, t.finished_at = "failed", utcnow()
+            elif t.status not in TERMINAL:
+                t.status, t.finished_at = TrialStatus.FAILED, utcnow()
                 t.error = t.error or f"worker exited with code {proc.returncode} without finishing the trial"
             status, score = t.status, t.score
         self._charge(stage_id)
@@ -495,7 +497,7 @@ class Scheduler:
         """What this stage may use: what it spent already (a resumed stage) plus its share of what
         is left of the campaign, shared with the stages after it."""
         camp = repo.campaign(s, self.campaign_id)
-        active = [x for x in camp.stages if x.status != "skipped"]
+        active = [x for x in camp.stages if x.status != StageStatus.SKIPPED]
         shares = [self.plan.stage(x.name).budget_share for x in active]
         pos = [x.id for x in active].index(st.id)
         return stage_budget(camp.budget_s, camp.spent_s, shares, pos) + st.spent_s
@@ -524,7 +526,7 @@ class Scheduler:
         from starter_kit_schedule.plan import resolve_checkpoint
 
         for t in st.trials:
-            if t.kind == "external" and t.checkpoints:
+            if t.kind == TrialKind.EXTERNAL and t.checkpoints:
                 return t.checkpoints[0].id
         return record_external(s, st.id, resolve_checkpoint(cfg.initial_checkpoint)).id
 

@@ -15,6 +15,7 @@ from typing import Any
 import optuna
 
 from starter_kit_schedule.plan import Param
+from starter_kit_schedule.states import TrialStatus
 
 optuna.logging.set_verbosity(optuna.logging.WARNING)
 
@@ -78,18 +79,16 @@ def report(study: optuna.Study, number: int, step: int, value: float) -> bool:
     return trial.should_prune()
 
 
-def finish(study: optuna.Study, number: int, state: str, value: float | None = None) -> None:
-    """Close a trial: complete (with its score), pruned or failed. A NaN is never a result."""
-    if state == "complete" and (value is None or not math.isfinite(value)):
-        state = "failed"
-    states = {"complete": optuna.trial.TrialState.COMPLETE, "pruned": optuna.trial.TrialState.PRUNED,
-              "failed": optuna.trial.TrialState.FAIL}
-    study.tell(number, value if state == "complete" else None, state=states[state], skip_if_finished=True)
+_OPTUNA_STATES = {TrialStatus.COMPLETED: optuna.trial.TrialState.COMPLETE,
+                  TrialStatus.PRUNED: optuna.trial.TrialState.PRUNED, TrialStatus.FAILED: optuna.trial.TrialState.FAIL}
 
 
-def best_params(study: optuna.Study) -> dict[str, Any] | None:
-    done = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
-    return max(done, key=lambda t: t.value).params if done else None
+def finish(study: optuna.Study, number: int, state: TrialStatus, value: float | None = None) -> None:
+    """Close a trial: completed (with its score), pruned or failed. A NaN is never a result."""
+    if state == TrialStatus.COMPLETED and (value is None or not math.isfinite(value)):
+        state = TrialStatus.FAILED
+    study.tell(number, value if state == TrialStatus.COMPLETED else None, state=_OPTUNA_STATES[TrialStatus(state)],
+               skip_if_finished=True)
 
 
 def running_numbers(study: optuna.Study) -> list[int]:

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
+from starter_kit_schedule.states import CampaignStatus, StageStatus, TrialKind, TrialStatus
 
 STALE_HEARTBEAT_S = 120.0
 
@@ -26,34 +27,35 @@ def report(store: Store, campaign_id: str | None = None) -> dict:
                               "fall_rate": ev.metrics.get("fall_rate"), "reach_rate": ev.metrics.get("reach_centre_rate"),
                               "official": ev.metrics.get("official"), "course": ev.metrics.get("course")}
             stages.append({
-                "name": st.name, "env_id": st.env_id, "status": st.status, "budget_s": st.budget_s,
+                "name": st.name, "env_id": st.env_id, "status": str(st.status), "budget_s": st.budget_s,
                 "spent_s": st.spent_s, "rounds": st.rounds, "decision": st.decision,
                 "champion": None if champion is None else {"checkpoint": champion.path, "trial": champion.trial_id,
                                                            "env_steps": champion.env_steps, "evaluation": champ_eval},
             })
             for t in st.trials:
                 trials_out.append({
-                    "id": t.id, "stage": st.name, "kind": t.kind, "optuna": t.optuna_number, "status": t.status,
+                    "id": t.id, "stage": st.name, "kind": str(t.kind), "optuna": t.optuna_number,
+                    "status": str(t.status),
                     "params": t.params, "reward": t.reward_id or t.reward_variant, "seed": t.seed,
                     "score": t.score, "peak": t.peak_score, "peak_then_decline": t.peak_then_decline,
                     "env_steps": t.env_steps, "steps": t.steps, "wall_s": t.wall_s, "effective_lr": t.effective_lr,
                     "run_dir": t.run_dir, "error": t.error,
                 })
-                if t.status == "failed" and t.kind != "lost":
+                if t.status == TrialStatus.FAILED and t.kind != TrialKind.LOST:
                     warnings.append(f"trial {t.id} ({st.name}) failed: {t.error}")
                 if t.peak_then_decline:
                     warnings.append(f"trial {t.id} ({st.name}) peaked at {t.peak_score:.3g} then declined to "
                                     f"{t.score:.3g}")
-                if t.status == "running" and repo.seconds_since(t.heartbeat_at) > STALE_HEARTBEAT_S:
+                if t.status == TrialStatus.RUNNING and repo.seconds_since(t.heartbeat_at) > STALE_HEARTBEAT_S:
                     warnings.append(f"trial {t.id} ({st.name}) is running but its heartbeat is "
                                     f"{repo.seconds_since(t.heartbeat_at):.0f} s old (stale worker?)")
         done = [t for t in trials_out if t["wall_s"]]
         per_trial = sum(t["wall_s"] for t in done) / len(done) if done else None
-        remaining = sum(1 for st in camp.stages if st.status in ("pending", "running"))
+        remaining = sum(1 for st in camp.stages if st.status in (StageStatus.PENDING, StageStatus.RUNNING))
         return {
-            "campaign": camp.id, "status": camp.status, "mode": camp.mode, "created": camp.created_at.isoformat(),
+            "campaign": camp.id, "status": str(camp.status), "mode": camp.mode, "created": camp.created_at.isoformat(),
             "budget_s": camp.budget_s, "spent_s": camp.spent_s, "left_s": max(camp.budget_s - camp.spent_s, 0.0),
-            "eta_s": None if camp.status != "running" else max(camp.budget_s - camp.spent_s, 0.0),
+            "eta_s": None if camp.status != CampaignStatus.RUNNING else max(camp.budget_s - camp.spent_s, 0.0),
             "mean_trial_s": per_trial, "stages_left": remaining, "stages": stages, "trials": trials_out,
             "warnings": warnings, "message": camp.message,
             "events": [{"at": e.at.isoformat(), "level": e.level, "kind": e.kind, "message": e.message}

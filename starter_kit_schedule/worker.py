@@ -18,6 +18,7 @@ from starter_kit_schedule.db.models import utcnow
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.decisions import metric_value, trial_score
 from starter_kit_schedule.plan import plan_from_json
+from starter_kit_schedule.states import TERMINAL, TrialKind, TrialStatus
 
 INTERMEDIATE_EPISODE_SHARE = 0.5  # intermediate evaluations use half the final evaluation's episodes
 
@@ -27,7 +28,7 @@ def eval_seed(trial_seed: int) -> int:
     return 10_000 + trial_seed
 
 
-def run_trial(store: Store, trial_id: int) -> str:
+def run_trial(store: Store, trial_id: int) -> TrialStatus:
     """Run the trial to a terminal state; returns it."""
     from starter_kit_schedule.trainer.checkpoint import load_checkpoint
     from starter_kit_schedule.trainer.evaluate import evaluate
@@ -36,7 +37,7 @@ def run_trial(store: Store, trial_id: int) -> str:
 
     with store.session() as s:
         t = repo.trial(s, trial_id)
-        if t.status in repo.TERMINAL:  # given up (re-queued by a resume) before this process got going
+        if t.status in TERMINAL:  # given up (re-queued by a resume) before this process got going
             return t.status
         st, camp = t.stage, t.stage.campaign
         plan = plan_from_json(camp.plan)
@@ -45,8 +46,8 @@ def run_trial(store: Store, trial_id: int) -> str:
         warm_path = Path(warm.path) if warm else None
         warm_base_lr = (warm.trial.params.get("learning_rate", plan.ppo.get("learning_rate"))) if warm else None
         cfg = train_config(plan, stage, dict(t.params), t.seed, t.steps, Path(t.run_dir), t.deadline_s, warm_path,
-                           warm_base_lr, retrain=t.kind == "retrain")
-        t.status, t.pid, t.started_at, t.heartbeat_at = "running", os.getpid(), utcnow(), utcnow()
+                           warm_base_lr, retrain=t.kind == TrialKind.RETRAIN)
+        t.status, t.pid, t.started_at, t.heartbeat_at = TrialStatus.RUNNING, os.getpid(), utcnow(), utcnow()
         env_overrides = plan.eval_env_overrides(stage)  # held-out evaluations: in the promotion rule's engine
         t_params = dict(t.params)
     metric = stage.promotion.metric
@@ -84,29 +85,31 @@ def run_trial(store: Store, trial_id: int) -> str:
 
         result = trainer.learn(callback)
         if result.stopped == "diverged":
-            return _finish(store, trial_id, "failed", result, error="training diverged (NaN loss or weights)")
+            return _finish(store, trial_id, TrialStatus.FAILED, result, error="training diverged (NaN loss or weights)")
         with store.session() as s:
             pruned = repo.trial(s, trial_id).stop_requested
         if pruned:
-            return _finish(store, trial_id, "pruned", result)
+            return _finish(store, trial_id, TrialStatus.PRUNED, result)
         record(trainer, "final")
         ts = trial_score(scores)
         from starter_kit_schedule.trainer.metrics import write_hparams
 
         write_hparams(Path(cfg.run_dir), {**t_params, "reward": cfg.reward, "seed": cfg.seed},
                       {"score": ts.score, "peak": ts.peak, "env_steps": result.env_steps})
-        return _finish(store, trial_id, "complete", result, score=ts.score, peak=ts.peak, decline=ts.peak_then_decline)
+        return _finish(store, trial_id, TrialStatus.COMPLETED, result, score=ts.score, peak=ts.peak,
+                       decline=ts.peak_then_decline)
     except Exception as err:  # anything: the trial fails, with the reason recorded
         with store.session() as s:
             t = repo.trial(s, trial_id)
-            t.status, t.finished_at = "failed", utcnow()
+            t.status, t.finished_at = TrialStatus.FAILED, utcnow()
             t.error = f"{type(err).__name__}: {err}"[:2000]
             repo.add_event(s, t.stage.campaign_id, "trial_failed", f"trial {trial_id} failed: {t.error}",
                            level="error", traceback=traceback.format_exc()[-4000:])
-        return "failed"
+        return TrialStatus.FAILED
 
 
-def _finish(store: Store, trial_id: int, status: str, result, score=None, peak=None, decline=False, error=None) -> str:
+def _finish(store: Store, trial_id: int, status: TrialStatus, result, score=None, peak=None, decline=False,
+            error=None) -> TrialStatus:
     with store.session() as s:
         t = repo.trial(s, trial_id)
         t.status, t.finished_at, t.wall_s, t.env_steps = status, utcnow(), result.wall_s, result.env_steps
@@ -123,7 +126,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--trial", type=int, required=True)
     args = ap.parse_args(argv)
     status = run_trial(Store(args.db, migrate=False), args.trial)
-    return 0 if status in ("complete", "pruned") else 1
+    return 0 if status in (TrialStatus.COMPLETED, TrialStatus.PRUNED) else 1
 
 
 if __name__ == "__main__":

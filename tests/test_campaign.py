@@ -16,6 +16,7 @@ from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.plan import Param, PlanError, load_plan
 from starter_kit_schedule.scheduler import CampaignError, Scheduler, create_campaign
+from starter_kit_schedule.states import TrialStatus
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -33,7 +34,7 @@ def check_finished_campaign(store, name, trials_per_stage=2):
         assert flat.status == bumps.status == "promoted"
         for st in (flat, bumps):
             search = [t for t in st.trials if t.kind == "search"]
-            assert len(search) == trials_per_stage and all(t.status == "complete" for t in search)
+            assert len(search) == trials_per_stage and all(t.status == TrialStatus.COMPLETED for t in search)
             assert all(t.score is not None and t.env_steps >= t.steps for t in search)
             champion = repo.checkpoint(s, st.champion_checkpoint_id)
             assert Path(champion.path).is_file() and champion.kind == "final"
@@ -80,7 +81,7 @@ def test_smoke_campaign_killed_and_resumed(tmp_path, monkeypatch):
         lost = [t for t in repo.stage_trials(s, 1) if t.kind == "lost"]
         assert len(lost) == 1 and lost[0].status == "failed" and "re-queued" in lost[0].error
         requeued = [t for t in repo.stage_trials(s, 1) if t.kind == "search" and t.params == lost[0].params]
-        assert requeued and requeued[0].status == "complete"
+        assert requeued and requeued[0].status == TrialStatus.COMPLETED
     res = CliRunner().invoke(app, ["status", "c1", "--db", db, "--json"])
     data = json.loads(res.stdout)
     assert [st["status"] for st in data["stages"]] == ["promoted", "promoted"]
@@ -188,7 +189,7 @@ def test_a_retrain_continues_at_the_learning_rate_its_champion_ran_at(tmp_path):
         st = repo.campaign(s, "again").stages[1]
         (search,), (retrain,) = ([t for t in st.trials if t.kind == k] for k in ("search", "retrain"))
         assert search.effective_lr == pytest.approx(search.params["learning_rate"] * 0.5)
-        assert retrain.status == "complete" and retrain.steps == 2 * search.steps
+        assert retrain.status == TrialStatus.COMPLETED and retrain.steps == 2 * search.steps
         assert retrain.effective_lr == pytest.approx(search.effective_lr)
         assert repo.checkpoint(s, retrain.warm_start_checkpoint_id).trial_id == search.id
         assert "patience (1)" in st.decision

@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 from starter_kit_schedule.cli import app
 from starter_kit_schedule.trainer import metrics
 from starter_kit_schedule.trainer.checkpoint import CheckpointError, load_checkpoint
-from starter_kit_schedule.trainer.config import Distill, TrainConfig
+from starter_kit_schedule.trainer.config import CONFIG_SCHEMA, Distill, TrainConfig
 from starter_kit_schedule.trainer.lineage import lineage, replay_configs
 from starter_kit_schedule.trainer.trainer import Trainer, train
 
@@ -115,8 +115,30 @@ def test_distilling_and_warm_starting_at_once_is_refused(teacher, tmp_path):
         Trainer(clipped)
 
 
-def test_configs_without_distillation_keep_their_hash():
-    """A resume checks the config hash: adding the distill key must not change older runs' hashes.
-    The value is TrainConfig().config_hash() as computed at 8541bab, before distillation existed."""
-    assert TrainConfig().config_hash() == "1e048aab602809a4"
-    assert TrainConfig(distill=Distill(teacher="t.pt")).config_hash() != "1e048aab602809a4"
+# A config of schema 1 written out in full, and its hash as computed at 8541bab (before distillation):
+# the keys the hash covers, not today's defaults.
+SCHEMA_1 = {"env_id": "vbot_navigation_section001", "env_overrides": {}, "reward": "flat_nav_v3", "reward_weights": {},
+            "num_envs": 512, "total_steps": 10_000_000, "seed": 0, "callback_every": 10, "save_every": 50,
+            "warm_start": None, "torch_threads": 2,
+            "ppo": {"num_steps_per_env": 24, "num_learning_epochs": 8, "num_mini_batches": 4, "gamma": 0.99,
+                    "lam": 0.95, "learning_rate": 3e-4, "schedule": "adaptive", "desired_kl": 0.008, "clip_param": 0.2,
+                    "value_loss_coef": 2.0, "entropy_coef": 0.0, "max_grad_norm": 1.0,
+                    "actor_hidden_dims": [256, 128, 64], "critic_hidden_dims": [256, 128, 64], "activation": "elu",
+                    "init_noise_std": 1.0, "min_noise_std": 1e-6, "obs_normalization": True,
+                    "symmetry_augmentation": False}}
+SCHEMA_1_HASH = "1e048aab602809a4"
+
+
+def test_the_config_hash_covers_the_keys_of_its_schema():
+    """A resume checks the config hash: a key added to the train config must stay out of the hash while
+    unset (LATER_UNSET: distill) or come with a new CONFIG_SCHEMA, or older runs no longer resume."""
+    assert CONFIG_SCHEMA == 1, "a new schema: write out its keys and hash here"
+    cfg = TrainConfig.model_validate(SCHEMA_1)
+    assert cfg.config_hash() == SCHEMA_1_HASH
+    assert set(TrainConfig().hashed()) == set(SCHEMA_1) and set(TrainConfig().hashed()["ppo"]) == set(SCHEMA_1["ppo"])
+    warm = TrainConfig(warm_start={"checkpoint": "w.pt", "learning_rate": 1e-4}).hashed()["warm_start"]
+    assert set(warm) == {"checkpoint", "learning_rate", "schedule", "freeze_normalizer"}
+    distilled = TrainConfig(distill=Distill(teacher="t.pt"))
+    assert set(distilled.hashed()["distill"]) == {"teacher", "teacher_iterations", "epochs"}
+    assert distilled.config_hash() != SCHEMA_1_HASH  # once set, it counts
+    assert cfg.model_copy(update={"run_dir": Path("elsewhere"), "deadline_s": 60.0}).config_hash() == SCHEMA_1_HASH

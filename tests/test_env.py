@@ -9,7 +9,7 @@ from starter_kit.observation import SLICES, navigation
 from starter_kit.registry import EnvConfigError, UnknownEnvError
 from starter_kit.rotations import wrap_angle, yaw_quat
 
-from conftest import FLAT, zeros
+from helpers import FLAT, zeros
 
 
 def teleport(env, i, xy=None, z=None, quat=None, qvel=None):

@@ -8,7 +8,7 @@ from gymnasium.utils.env_checker import check_env
 from starter_kit import make_env
 from starter_kit.vecenv import RslVecEnv
 
-from conftest import FLAT
+from helpers import FLAT
 
 
 def test_gymnasium_make_and_check_env():

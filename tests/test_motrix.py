@@ -13,7 +13,7 @@ from starter_kit.physics.motrix import TO_WXYZ, TO_XYZW, _swap_quats
 from starter_kit.scene import build_spec
 from starter_kit.terrain import make_arena
 
-from conftest import FLAT
+from helpers import FLAT
 
 PRETRAINED = "starter_kit_schedule/pretrained/flat_walker_kit_fast.pt"
 

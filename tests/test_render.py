@@ -6,7 +6,7 @@ import numpy as np
 from starter_kit import make_env
 from starter_kit.render import record_episode, top_down_png
 
-from conftest import FLAT
+from helpers import FLAT
 
 
 def test_video_and_top_down(tmp_path):

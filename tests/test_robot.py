@@ -9,7 +9,7 @@ from starter_kit import env_config, make_env
 from starter_kit.scene import BODY_GEOMS, JOINT_NAMES, build_model
 from starter_kit.terrain import make_arena
 
-from conftest import FLAT, zeros
+from helpers import FLAT, zeros
 
 # spec §1, typed from the table (FR figures; left legs mirror y, rear legs mirror x)
 HIP = dict(mass=0.079643, com=(-0.027882, 0.015355, 0.0), inertia=(8.72171e-5, 7.7874e-5, 2.29089e-5))

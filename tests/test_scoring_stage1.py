@@ -8,7 +8,7 @@ from starter_kit.scoring import (
     DogRun, Event, EventLogError, events_from_trajectory, runs_from_episodes, score_dog, score_round,
 )
 
-from conftest import FLAT
+from helpers import FLAT
 
 
 def run(*events, random_start=True):

@@ -6,7 +6,7 @@ import pytest
 from starter_kit import make_env, symmetry
 from starter_kit.config import ObservationConfig
 
-from conftest import FLAT
+from helpers import FLAT
 
 
 def test_maps_are_signed_permutations_and_their_own_inverse():

@@ -9,16 +9,16 @@ from __future__ import annotations
 
 from typing import Iterable
 
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import Field, ValidationError
+
+from starter_kit.validation import Frozen, first_error
 
 VOIDING = ("fell", "out_of_bounds")  # a fall or going out of bounds voids points (spec §4, §5)
 
 
-class Event(BaseModel):
+class Event(Frozen):
     """Something that happened to a dog: a zone entry (e.g. "centre", "smiley_2"), a celebration,
     a ball touch, "fell" or "out_of_bounds"."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid")
 
     t: float = Field(ge=0, allow_inf_nan=False, description="seconds since the dog's start")
     kind: str
@@ -43,7 +43,7 @@ def as_events(events: Iterable, scored: frozenset[str], logged: frozenset[str] =
             try:
                 e = Event(t=e[0], kind=e[1])
             except ValidationError as err:
-                raise EventLogError(f"event {i} {tuple(e)!r}: {err.errors()[0]['msg']}") from None
+                raise EventLogError(f"event {i} {tuple(e)!r}: {first_error(err).msg}") from None
         if e.kind not in scored and e.kind not in logged:
             raise EventLogError(f"event {i}: unknown kind {e.kind!r}; known: {', '.join(sorted(scored | logged))}")
         if e.kind in scored:

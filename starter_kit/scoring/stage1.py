@@ -11,18 +11,14 @@ from __future__ import annotations
 from typing import Iterable, Sequence
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict
 
 from starter_kit.scoring.events import VOIDING, Event, EventLogError, as_events, first_times
+from starter_kit.validation import Frozen
 
 SCORED = frozenset({"inner_fence", "centre", *VOIDING})
 
 
-class _Data(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
-
-
-class Stage1Rules(_Data):
+class Stage1Rules(Frozen):
     dogs: int = 10
     inner_fence_radius: float = 1.0  # *(ours)*
     centre_radius: float = 0.3  # *(ours)*
@@ -35,7 +31,7 @@ class Stage1Rules(_Data):
         return self.dogs * (self.inner_fence_points + self.centre_points)
 
 
-class DogRun(_Data):
+class DogRun(Frozen):
     """One dog's log: its events (any order, repeats allowed; Events or (t, kind) pairs) and whether
     its start was random. Unknown kinds and non-finite times are refused."""
 
@@ -46,7 +42,7 @@ class DogRun(_Data):
         super().__init__(events=as_events(events, SCORED), random_start=random_start)  # EventLogError, unwrapped
 
 
-class DogScore(_Data):
+class DogScore(Frozen):
     points: int
     inner_fence: bool
     centre: bool
@@ -55,7 +51,7 @@ class DogScore(_Data):
     time_to_centre: float | None  # first centre entry, s; kept even when voided (diagnostic)
 
 
-class RoundScore(_Data):
+class RoundScore(Frozen):
     dogs: tuple[DogScore, ...]
     total: int
     max_points: int

@@ -14,20 +14,15 @@ from __future__ import annotations
 
 from typing import Iterable
 
-from pydantic import BaseModel, ConfigDict
-
 from starter_kit.scoring.events import VOIDING, Event, as_events, first_times
+from starter_kit.validation import Frozen
 
 END_PLATFORM = {1: "platform_2026", 2: "platform_bingwu", 3: "platform_zhongguojie"}
 SECTION_MAX = {1: 20, 2: 60, 3: 25}
 SECTION2_CAP = 60
 
 
-class _Data(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
-
-
-class SectionScore(_Data):
+class SectionScore(Frozen):
     section: int
     points: int  # after voiding and the cap
     items: dict[str, int]  # what was earned, before voiding
@@ -37,7 +32,7 @@ class SectionScore(_Data):
     finished: bool
 
 
-class CourseScore(_Data):
+class CourseScore(Frozen):
     sections: tuple[SectionScore, ...]
     total: int
     time: float | None  # total stage-2 time when every scored section was finished

@@ -10,11 +10,11 @@ from __future__ import annotations
 from typing import Literal
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict
 
-class Zone(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
+from starter_kit.validation import Frozen
 
+
+class Zone(Frozen):
     name: str
     section: int
     shape: Literal["circle", "rect"]

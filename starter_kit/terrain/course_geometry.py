@@ -8,14 +8,12 @@ height-field amplitudes, the stair rises (and with them every height of section 
 
 from __future__ import annotations
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import Field
+
+from starter_kit.validation import Frozen
 
 
-class _Frozen(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
-
-
-class HeightFieldSpec(_Frozen):
+class HeightFieldSpec(Frozen):
     y0: float
     y1: float
     base_z: float  # height of the field's zero level
@@ -23,7 +21,7 @@ class HeightFieldSpec(_Frozen):
     cell: float = Field(0.05, gt=0, description="grid spacing, m *(ours)*")
 
 
-class CourseGeometry(_Frozen):
+class CourseGeometry(Frozen):
     half_width: float = 5.0  # the course spans x ∈ [−5, 5] unless noted
     side_limit: float = 5.0  # |x| beyond this is out of bounds outside walled parts *(ours)*
     slab: float = 0.3  # thickness of platform boxes below their top *(ours)*

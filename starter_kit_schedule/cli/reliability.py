@@ -32,6 +32,7 @@ def bench_reliability(
     plan; run campaigns and writers on one SQLite file at once. Every campaign must complete with no
     trial lost or counted twice; prints the campaign clock beside the wall time spent."""
     from starter_kit_schedule import reliability as rel
+    from starter_kit_schedule.states import CampaignStatus
 
     work = Path(workdir or tempfile.mkdtemp(prefix="bench_reliability_")).resolve()
     work.mkdir(parents=True, exist_ok=True)
@@ -83,7 +84,8 @@ def bench_reliability(
     for label, runs in rows:
         n_kills = sum(r.kills for r in runs)
         err = sum(r.clock_error_s for r in runs)
-        table.add_row(label, str(len(runs)), str(n_kills), f"{sum(r.status == 'completed' for r in runs)}/{len(runs)}",
+        completed = sum(r.status == CampaignStatus.COMPLETED for r in runs)
+        table.add_row(label, str(len(runs)), str(n_kills), f"{completed}/{len(runs)}",
                       str(sum(r.completed_trials for r in runs)), str(sum(r.lost_trials for r in runs)),
                       str(sum(r.double_trials for r in runs)), f"{sum(r.wall_s for r in runs):.0f}",
                       f"{sum(r.clock_s for r in runs):.0f}", f"{err:+.1f}",

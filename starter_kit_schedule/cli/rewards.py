@@ -87,7 +87,7 @@ def _show_results(name: str, store) -> None:
 
     with store.session() as s:
         trials = repo.results_for_reward(s, name)
-        rows = [(t.stage.campaign_id, t.stage.name, t.id, t.status, t.score, t.reward_id) for t in trials]
+        rows = [(t.stage.campaign_id, t.stage.name, t.id, str(t.status), t.score, t.reward_id) for t in trials]
     url = store.shown
     if not rows:
         console.print(f"no recorded trials used {name} (database {url})")

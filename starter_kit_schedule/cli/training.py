@@ -13,6 +13,7 @@ import typer
 from pydantic import ValidationError
 from rich.table import Table
 
+from starter_kit.validation import first_error
 from starter_kit_schedule.cli.common import (UserError, app, console, progress_bar, read_json_object, stop_on_signals,
                                              user_errors)
 
@@ -58,10 +59,7 @@ def _load_train_config(path: Path | None, overrides: dict, sets: dict | None = N
     try:
         return TrainConfig.model_validate(data)
     except ValidationError as err:
-        e = err.errors()[0]
-        key = ".".join(str(p) for p in e["loc"])
-        raise UserError(f"{path or 'train config'}: key {key!r}: {e['msg'].removeprefix('Value error, ')} "
-                        f"(got {e.get('input')!r})") from None
+        raise UserError(f"{path or 'train config'}: {first_error(err).line()}") from None
 
 
 def _check_train_inputs(cfg, fresh: bool) -> None:
@@ -136,9 +134,7 @@ def train(
         try:
             cfg = TrainConfig.model_validate(stored)
         except ValidationError as err:
-            e = err.errors()[0]
-            raise UserError(f"--resume {resume}: {resolved} key 'train.{'.'.join(map(str, e['loc']))}': "
-                            f"{e['msg'].removeprefix('Value error, ')} (got {e.get('input')!r})") from None
+            raise UserError(f"--resume {resume}: {resolved} {first_error(err).line('train')}") from None
         load_checkpoint(resume / "checkpoints" / "latest.pt")  # there, and its metadata sound
         _check_train_inputs(cfg, fresh=False)
         trainer = Trainer(cfg, resume=True)

@@ -1,18 +1,33 @@
 """The campaign database schema: SQLAlchemy 2.0 typed models (our own file; Optuna keeps its own).
 
 campaigns 1—n stages 1—n trials 1—n checkpoints 1—n evaluations; events log what happened.
+Statuses and trial kinds are the enums of `states`, and every assignment is a checked move.
 """
 
 from __future__ import annotations
 
 from datetime import datetime, timezone
+from enum import StrEnum
 
-from sqlalchemy import JSON, Boolean, DateTime, Float, ForeignKey, Integer, String, Text, UniqueConstraint
-from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship
+from sqlalchemy import JSON, Boolean, DateTime, Enum, Float, ForeignKey, Integer, String, Text, UniqueConstraint
+from sqlalchemy.orm import DeclarativeBase, Mapped, mapped_column, relationship, validates
+
+from starter_kit_schedule.states import CampaignStatus, StageStatus, TrialKind, TrialStatus, move
 
 
 def utcnow() -> datetime:
     return datetime.now(timezone.utc)
+
+
+def _states(machine: type[StrEnum]) -> Enum:
+    """A state column: VARCHAR(16) as migration 0001 made it (no CHECK constraint), read back as the enum."""
+    return Enum(machine, native_enum=False, create_constraint=False, length=16, validate_strings=True,
+                values_callable=lambda states: [s.value for s in states])
+
+
+def _checked(machine: type[StrEnum], row, key: str, value: str) -> StrEnum:
+    # the state the row holds now (none yet for a new row, or an expired attribute: not checked)
+    return move(machine, row.__dict__.get(key), value)
 
 
 class Base(DeclarativeBase):
@@ -25,7 +40,7 @@ class Campaign(Base):
     id: Mapped[str] = mapped_column(String(64), primary_key=True)
     created_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow)
     updated_at: Mapped[datetime] = mapped_column(DateTime(timezone=True), default=utcnow, onupdate=utcnow)
-    status: Mapped[str] = mapped_column(String(16), default="running")  # running | completed | stopped | failed
+    status: Mapped[CampaignStatus] = mapped_column(_states(CampaignStatus), default=CampaignStatus.RUNNING)
     mode: Mapped[str] = mapped_column(String(16))  # stage | full | hp-search
     target_stage: Mapped[str | None] = mapped_column(String(64))
     plan: Mapped[dict] = mapped_column(JSON)  # the resolved plan snapshot: resume reads this
@@ -39,6 +54,10 @@ class Campaign(Base):
 
     stages: Mapped[list["Stage"]] = relationship(back_populates="campaign", order_by="Stage.index")
 
+    @validates("status")
+    def _move(self, key: str, value: str) -> CampaignStatus:
+        return _checked(CampaignStatus, self, key, value)
+
 
 class Stage(Base):
     __tablename__ = "stages"
@@ -49,7 +68,7 @@ class Stage(Base):
     index: Mapped[int] = mapped_column(Integer)
     name: Mapped[str] = mapped_column(String(64))
     env_id: Mapped[str] = mapped_column(String(64))
-    status: Mapped[str] = mapped_column(String(16), default="pending")  # pending | running | promoted | stopped
+    status: Mapped[StageStatus] = mapped_column(_states(StageStatus), default=StageStatus.PENDING)
     budget_s: Mapped[float] = mapped_column(Float, default=0.0)
     spent_s: Mapped[float] = mapped_column(Float, default=0.0)
     rounds: Mapped[int] = mapped_column(Integer, default=0)  # retrain-the-best rounds used
@@ -61,6 +80,10 @@ class Stage(Base):
     campaign: Mapped[Campaign] = relationship(back_populates="stages")
     trials: Mapped[list["Trial"]] = relationship(back_populates="stage", order_by="Trial.id")
 
+    @validates("status")
+    def _move(self, key: str, value: str) -> StageStatus:
+        return _checked(StageStatus, self, key, value)
+
 
 class Trial(Base):
     __tablename__ = "trials"
@@ -68,13 +91,13 @@ class Trial(Base):
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
     stage_id: Mapped[int] = mapped_column(ForeignKey("stages.id"))
     optuna_number: Mapped[int | None] = mapped_column(Integer)
-    kind: Mapped[str] = mapped_column(String(16), default="search")  # search | retrain
+    kind: Mapped[TrialKind] = mapped_column(_states(TrialKind), default=TrialKind.SEARCH)
     params: Mapped[dict] = mapped_column(JSON, default=dict)
     reward_variant: Mapped[str] = mapped_column(String(128))
     reward_id: Mapped[str | None] = mapped_column(String(160))
     seed: Mapped[int] = mapped_column(Integer)
     steps: Mapped[int] = mapped_column(Integer)  # env steps asked for
-    status: Mapped[str] = mapped_column(String(16), default="queued")  # queued | running | complete | pruned | failed
+    status: Mapped[TrialStatus] = mapped_column(_states(TrialStatus), default=TrialStatus.QUEUED)
     pid: Mapped[int | None] = mapped_column(Integer)
     heartbeat_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True))
     iteration: Mapped[int] = mapped_column(Integer, default=0)  # progress, with each heartbeat
@@ -87,7 +110,7 @@ class Trial(Base):
     finished_at: Mapped[datetime | None] = mapped_column(DateTime(timezone=True))
     wall_s: Mapped[float | None] = mapped_column(Float)
     env_steps: Mapped[int | None] = mapped_column(Integer)
-    score: Mapped[float | None] = mapped_column(Float)  # final-window held-out score; None unless complete
+    score: Mapped[float | None] = mapped_column(Float)  # final-window held-out score; None unless completed
     peak_score: Mapped[float | None] = mapped_column(Float)  # diagnostic only
     peak_then_decline: Mapped[bool] = mapped_column(Boolean, default=False)
     error: Mapped[str | None] = mapped_column(Text)
@@ -95,6 +118,10 @@ class Trial(Base):
     stage: Mapped[Stage] = relationship(back_populates="trials")
     checkpoints: Mapped[list["Checkpoint"]] = relationship(back_populates="trial", foreign_keys="Checkpoint.trial_id",
                                                             order_by="Checkpoint.id")
+
+    @validates("status", "kind")
+    def _move(self, key: str, value: str) -> TrialStatus | TrialKind:
+        return _checked(TrialStatus if key == "status" else TrialKind, self, key, value)
 
 
 class Checkpoint(Base):

@@ -8,8 +8,7 @@ from sqlalchemy import func, select, update
 from sqlalchemy.orm import Session
 
 from starter_kit_schedule.db.models import Campaign, Checkpoint, Evaluation, Event, Stage, Trial, utcnow
-
-TERMINAL = ("complete", "pruned", "failed")
+from starter_kit_schedule.states import TrialStatus
 
 
 def campaign(s: Session, campaign_id: str) -> Campaign | None:
@@ -37,7 +36,8 @@ def stage_trials(s: Session, stage_id: int) -> list[Trial]:
 
 
 def running_trials(s: Session, campaign_id: str) -> list[Trial]:
-    q = select(Trial).join(Stage, Trial.stage_id == Stage.id).where(Stage.campaign_id == campaign_id, Trial.status.in_(("running", "queued")))
+    q = (select(Trial).join(Stage, Trial.stage_id == Stage.id)
+         .where(Stage.campaign_id == campaign_id, Trial.status.in_((TrialStatus.RUNNING, TrialStatus.QUEUED))))
     return list(s.scalars(q))
 
 

@@ -8,11 +8,12 @@ from pathlib import Path
 from typing import Any
 
 import torch
-from pydantic import BaseModel, ConfigDict, NonNegativeInt, PositiveInt, ValidationError, field_validator
+from pydantic import BaseModel, NonNegativeInt, PositiveInt, ValidationError, field_validator
 
 from starter_kit.atomic import atomic_open
 from starter_kit.config import EnvConfigError
 from starter_kit.registry import env_config
+from starter_kit.validation import Frozen, first_error
 from starter_kit_schedule.trainer.config import check_activation
 
 OBS_LAYOUT = "motrix-s1-official-54"  # the first 54 numbers follow spec §3
@@ -34,10 +35,8 @@ def _train_config_object(text: str) -> str:
     return text
 
 
-class Leg(BaseModel):
+class Leg(Frozen):
     """An earlier training run in a checkpoint's ancestry, by the checkpoint it handed on."""
-
-    model_config = ConfigDict(frozen=True, extra="forbid")
 
     checkpoint: str  # the path the next leg warm-started from, as it was named then
     sha256: str  # of that file's bytes when the next leg read it: the path may hold another file since
@@ -57,9 +56,7 @@ class Leg(BaseModel):
     _config = field_validator("train_config_json")(_train_config_object)
 
 
-class CheckpointMeta(BaseModel):
-    model_config = ConfigDict(frozen=True, extra="forbid")
-
+class CheckpointMeta(Frozen):
     env_id: str
     obs_layout: str
     obs_dims: dict[str, PositiveInt]
@@ -132,12 +129,7 @@ def load_checkpoint(path: Path) -> tuple[CheckpointMeta, dict[str, Any]]:
     try:
         meta = CheckpointMeta.model_validate(payload.pop("meta"))
     except ValidationError as err:
-        e = err.errors()[0]
-        key = ".".join(str(p) for p in e["loc"])
-        got = repr(e.get("input"))
-        got = got if len(got) <= 80 else got[:77] + "..."
-        raise CheckpointError(f"checkpoint {path} has invalid metadata: key {key!r}: "
-                              f"{e['msg'].removeprefix('Value error, ')} (got {got})") from None
+        raise CheckpointError(f"checkpoint {path} has invalid metadata: {first_error(err).line(limit=80)}") from None
     return meta, payload
 
 

@@ -12,9 +12,18 @@ import json
 from pathlib import Path
 from typing import Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PositiveInt, field_validator, model_validator
+from pydantic import Field, PositiveInt, field_validator, model_validator
+
+from starter_kit.validation import FrozenFinite
 
 MAX_TRAIN_SEED = 2**31 - 1  # evaluation seeds live above this, so they are never trained on
+# A resume refuses a checkpoint whose config hash is not its run's, so a config that did not change
+# must keep its hash. CONFIG_SCHEMA numbers the keys the hash covers (tests/test_distill.py writes
+# them out): a key added later stays out of the hash while unset (LATER_UNSET), or the version goes
+# up, which changes every hash on purpose. Defaults may change: a stored config carries its values.
+CONFIG_SCHEMA = 1
+UNHASHED = frozenset({"run_dir", "deadline_s", "stop_at_steps"})  # where and how long, not what is trained
+LATER_UNSET = {"distill": None}  # added after schema 1: hashed once set
 # rsl-rl's resolve_nn_activation names (checked against it in tests): a misspelt one used to pass
 # validation and fail in the worker, or in eval, long after the config was accepted
 ACTIVATIONS = ("elu", "selu", "relu", "crelu", "lrelu", "tanh", "sigmoid", "softplus", "gelu", "swish", "mish",
@@ -27,12 +36,7 @@ def check_activation(name: str) -> str:
     return name
 
 
-class _Frozen(BaseModel):
-    # NaN and infinity pass gt/ge bounds (or are bounds-free) and only fail deep inside torch
-    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)
-
-
-class PPOConfig(_Frozen):
+class PPOConfig(FrozenFinite):
     num_steps_per_env: int = Field(24, ge=1)
     num_learning_epochs: int = Field(8, ge=1)
     num_mini_batches: int = Field(4, ge=1)
@@ -61,7 +65,7 @@ class PPOConfig(_Frozen):
         return check_activation(name)
 
 
-class WarmStart(_Frozen):
+class WarmStart(FrozenFinite):
     """Start a new stage or trial from a checkpoint: actor, critic and normaliser only.
 
     The optimizer is fresh and the learning rate is the one given. The schedule defaults to
@@ -74,7 +78,7 @@ class WarmStart(_Frozen):
     freeze_normalizer: bool = False
 
 
-class Distill(_Frozen):
+class Distill(FrozenFinite):
     """Train a fresh actor and critic (the run's own network sizes) to copy a teacher checkpoint:
     behaviour cloning with DAgger. The teacher drives a share of the worlds that falls from 1 to 0
     over `teacher_iterations`, the student the rest; every visited state is labelled with the
@@ -87,7 +91,7 @@ class Distill(_Frozen):
     epochs: int = Field(4, ge=1, description="passes over each iteration's states (ppo.num_mini_batches each)")
 
 
-class TrainConfig(_Frozen):
+class TrainConfig(FrozenFinite):
     env_id: str = "vbot_navigation_section001"
     env_overrides: dict[str, Any] = Field(default_factory=dict, description="nested EnvConfig overrides")
     reward: str = Field("flat_nav_v3", description="reward-library variant name")
@@ -127,9 +131,15 @@ class TrainConfig(_Frozen):
     def iterations(self) -> int:
         return max(1, -(-self.total_steps // self.steps_per_iteration))
 
+    def hashed(self) -> dict[str, Any]:
+        """What the config hash covers."""
+        data = self.model_dump(mode="json", exclude=set(UNHASHED))
+        for key, unset in LATER_UNSET.items():
+            if data[key] == unset:
+                del data[key]
+        if CONFIG_SCHEMA > 1:  # schema 1's hashes predate the version, so they do not carry it
+            data["schema"] = CONFIG_SCHEMA
+        return data
+
     def config_hash(self) -> str:
-        data = self.model_dump(mode="json", exclude={"run_dir", "deadline_s", "stop_at_steps"})
-        if data["distill"] is None:  # keeps the hashes of configs made before distillation existed
-            del data["distill"]
-        blob = json.dumps(data, sort_keys=True)
-        return hashlib.sha256(blob.encode()).hexdigest()[:16]
+        return hashlib.sha256(json.dumps(self.hashed(), sort_keys=True).encode()).hexdigest()[:16]

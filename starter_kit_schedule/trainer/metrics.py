@@ -1,8 +1,11 @@
-"""TensorBoard tags, defined once, and the one reader that reads them back."""
+"""TensorBoard tags, defined once (the episode tags in `starter_kit/vecenv.py`, which writes them),
+and the one reader that reads them back."""
 
 from __future__ import annotations
 
 from pathlib import Path
+
+from starter_kit.vecenv import EPISODE_PREFIX, FALL_RATE, SUCCESS_RATE, TERM_PREFIX  # noqa: F401  (the env's own)
 
 # rsl-rl's own scalar names, so its users find what they expect
 LOSS_PREFIX = "Loss/"  # + value, surrogate, entropy
@@ -14,12 +17,7 @@ LEARNING_TIME = "Perf/learning_time"
 MEAN_REWARD = "Train/mean_reward"
 MEAN_EPISODE_LENGTH = "Train/mean_episode_length"
 # ours
-TERM_PREFIX = "Episode_Reward/"  # + reward term: mean episode sum
-EPISODE_PREFIX = "Episode/"  # + reached_<event>, fell, out_of_bounds, timed_out, diverged, final_distance
-SUCCESS_RATE = "Episode/reached_centre"
-FALL_RATE = "Episode/fell"
 ENV_STEPS = "Train/env_steps"
-EVAL_PREFIX = "Eval/"  # + evaluation metric, written by callbacks (orchestrator)
 
 
 def read_scalars(run_dir: Path) -> dict[str, list[tuple[int, float]]]:
