@@ -38,6 +38,15 @@ class CampaignError(ValueError):
     """Bad campaign input (unknown campaign, stage, missing champion...): one line, nothing written."""
 
 
+class CampaignInterrupted(Exception):
+    """A stop was asked for (Ctrl-C, SIGTERM): the running trial was ended and re-queued, the campaign
+    marked interrupted; `automl resume` goes on from there."""
+
+    def __init__(self, signum: int):
+        super().__init__(f"interrupted by {signal.Signals(signum).name}")
+        self.signum = signum
+
+
 @dataclass
 class Reporter:
     """Where the loop says what it does (the CLI passes a rich console line printer)."""
@@ -152,8 +161,12 @@ def _register_external_champion(store: Store, campaign_id: str, stage_index: int
 
 
 class Scheduler:
-    def __init__(self, store: Store, campaign_id: str, reporter: Reporter | None = None):
+    def __init__(self, store: Store, campaign_id: str, reporter: Reporter | None = None,
+                 stop: Callable[[], int | None] | None = None):
+        """stop: the signal number once a stop has been asked for (checked while trials run and
+        between them), else None."""
         self.store = store
+        self._stop = stop or (lambda: None)
         self.campaign_id = campaign_id
         self.report = reporter or Reporter()
         self._tick = time.monotonic()
@@ -175,18 +188,27 @@ class Scheduler:
             names = [st.name for st in camp.stages if st.status != StageStatus.SKIPPED]
             camp.status = CampaignStatus.RUNNING
         status = CampaignStatus.COMPLETED
-        with self._clock():
-            for name in names:
-                with self.store.session() as s:
-                    st = repo.stage(s, self.campaign_id, name)
-                    done = st.status in (StageStatus.PROMOTED, StageStatus.STOPPED)
-                    outcome = st.status
-                if not done:
-                    outcome = self.run_stage(name)
-                if outcome != StageStatus.PROMOTED:
-                    status = CampaignStatus.STOPPED
-                    self._event("campaign_stopped", f"stage {name} ended {outcome}; later stages need its champion")
-                    break
+        try:
+            with self._clock():
+                for name in names:
+                    self._check_stop()
+                    with self.store.session() as s:
+                        st = repo.stage(s, self.campaign_id, name)
+                        done = st.status in (StageStatus.PROMOTED, StageStatus.STOPPED)
+                        outcome = st.status
+                    if not done:
+                        outcome = self.run_stage(name)
+                    if outcome != StageStatus.PROMOTED:
+                        status = CampaignStatus.STOPPED
+                        self._event("campaign_stopped", f"stage {name} ended {outcome}; later stages need its champion")
+                        break
+        except CampaignInterrupted as stop:
+            with self.store.session() as s:
+                camp = repo.campaign(s, self.campaign_id)
+                camp.status = CampaignStatus.INTERRUPTED
+                camp.message = f"{stop}; `automl resume {self.campaign_id}` goes on"
+            self._event("campaign_interrupted", f"{stop}: the running trial was ended and re-queued", level="warning")
+            raise
         with self.store.session() as s:
             camp = repo.campaign(s, self.campaign_id)
             camp.status = status
@@ -393,6 +415,7 @@ class Scheduler:
             t = repo.trial(s, trial_id)
             run_dir, stage_id = Path(t.run_dir), t.stage_id
             timeout = self.plan.trial_timeout_s
+        self._check_stop()
         run_dir.mkdir(parents=True, exist_ok=True)
         log = open(run_dir / "worker.log", "ab")
         started = time.monotonic()
@@ -402,10 +425,15 @@ class Scheduler:
         with self.store.session() as s:
             t = repo.trial(s, trial_id)
             t.pid, t.status, t.heartbeat_at = proc.pid, TrialStatus.RUNNING, utcnow()
-        reported = 0
+        reported, stopped_by = 0, None
         try:
             while proc.poll() is None:
                 time.sleep(POLL_S)
+                stopped_by = self._stop()
+                if stopped_by is not None:  # the worker dies by SIGTERM: re-queued below, as a killed one is
+                    _kill(proc.pid, signal.SIGTERM)
+                    proc.wait()
+                    break
                 with self.store.session() as s:
                     t = repo.trial(s, trial_id)
                     evals = repo.trial_evaluations(s, trial_id, ("intermediate",))
@@ -442,9 +470,16 @@ class Scheduler:
             search.finish(study, number, status, score)
         self.report.line(f"  trial {trial_id}: {status}" + (f", score {score:.3g}" if score is not None else "")
                          + f" ({elapsed / 60:.1f} min)")
+        if stopped_by is not None:
+            raise CampaignInterrupted(stopped_by)
         return status
 
     # ------------------------------------------------------------ helpers
+
+    def _check_stop(self) -> None:
+        signum = self._stop()
+        if signum is not None:
+            raise CampaignInterrupted(signum)
 
     def _charge(self, stage_id: int | None = None) -> None:
         """Add the wall time since the last charge to the stage (default: the one whose clock runs)
@@ -555,10 +590,10 @@ class Scheduler:
                 search.enqueue(study, usable)
 
 
-def _kill(pid: int | None) -> None:
+def _kill(pid: int | None, sig: int = signal.SIGKILL) -> None:
     if not pid:
         return
     try:
-        os.killpg(os.getpgid(pid), signal.SIGKILL)
+        os.killpg(os.getpgid(pid), sig)
     except (ProcessLookupError, PermissionError):
         pass

@@ -18,6 +18,7 @@ class CampaignStatus(StrEnum):
     RUNNING = "running"
     COMPLETED = "completed"  # every stage it ran was promoted
     STOPPED = "stopped"  # a stage ended without a champion (the stages after it need one)
+    INTERRUPTED = "interrupted"  # Ctrl-C / SIGTERM: its running trial was ended and re-queued; resume goes on
 
 
 class StageStatus(StrEnum):
@@ -49,9 +50,10 @@ _C, _S, _T, _K = CampaignStatus, StageStatus, TrialStatus, TrialKind
 # state → the states it may move to; a new row may start in any state
 MOVES: dict[type[StrEnum], dict[StrEnum, frozenset[StrEnum]]] = {
     CampaignStatus: {
-        _C.RUNNING: frozenset({_C.RUNNING, _C.COMPLETED, _C.STOPPED}),  # each run() marks it running again
+        _C.RUNNING: frozenset({_C.RUNNING, _C.COMPLETED, _C.STOPPED, _C.INTERRUPTED}),  # each run() marks it running again
         _C.COMPLETED: frozenset({_C.RUNNING}),  # resumed
         _C.STOPPED: frozenset({_C.RUNNING}),
+        _C.INTERRUPTED: frozenset({_C.RUNNING}),
     },
     StageStatus: {
         # `automl promote` pins a champion in any state

@@ -88,6 +88,40 @@ def test_smoke_campaign_killed_and_resumed(tmp_path, monkeypatch):
     assert data["left_s"] > 0 and data["spent_s"] == pytest.approx(camp.spent_s)
 
 
+def _wait_for_trial(store, name: str, trial_id: int, proc) -> int:
+    """The pid of trial trial_id's worker once it runs."""
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        with store.session() as s:
+            t = repo.trial(s, trial_id) if repo.campaign(s, name) else None
+            if t is not None and t.status == "running" and t.pid:
+                return t.pid
+        time.sleep(0.2)
+    proc.kill()
+    pytest.fail(f"the campaign never started trial {trial_id}")
+
+
+def test_sigterm_ends_the_running_trial_marks_the_campaign_interrupted_and_resume_goes_on(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    db = f"sqlite:///{tmp_path / 'automl.db'}"
+    store = Store(db)
+    proc = subprocess.Popen(campaign_cmd(db, "c1"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    worker = _wait_for_trial(store, "c1", 1, proc)
+    proc.send_signal(signal.SIGTERM)  # what a scheduler's or a terminal's stop sends
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 128 + signal.SIGTERM, err
+    with pytest.raises(ProcessLookupError):  # its worker went with it: nothing trains unrecorded
+        os.kill(worker, 0)
+    with store.session() as s:
+        camp = repo.campaign(s, "c1")
+        assert camp.status == "interrupted" and "automl resume c1" in camp.message
+        lost = [t for t in repo.stage_trials(s, 1) if t.kind == "lost"]
+        assert len(lost) == 1 and lost[0].id == 1 and "re-queued" in lost[0].error
+    res = CliRunner().invoke(app, ["resume", "c1", "--db", db])
+    assert res.exit_code == 0, res.output
+    check_finished_campaign(store, "c1")
+
+
 def test_bad_campaign_input_writes_nothing(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     db = f"sqlite:///{tmp_path / 'automl.db'}"

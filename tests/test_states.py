@@ -24,6 +24,8 @@ MADE = [
     (C, C.RUNNING, C.STOPPED, "Scheduler.run: a stage ended otherwise"),
     (C, C.STOPPED, C.RUNNING, "Scheduler.run: `automl resume` of a stopped campaign"),
     (C, C.COMPLETED, C.RUNNING, "Scheduler.run: `automl resume` of a completed campaign"),
+    (C, C.RUNNING, C.INTERRUPTED, "Scheduler.run: Ctrl-C / SIGTERM (CampaignInterrupted)"),
+    (C, C.INTERRUPTED, C.RUNNING, "Scheduler.run: `automl resume` of an interrupted campaign"),
     (S, S.PENDING, S.RUNNING, "Scheduler.run_stage"),
     (S, S.RUNNING, S.RUNNING, "Scheduler.run_stage: a resumed stage"),
     (S, S.RUNNING, S.PROMOTED, "Scheduler._end_stage"),
@@ -42,7 +44,7 @@ MADE = [
 
 def test_the_values_are_what_the_database_stores():
     """Changing one needs a migration (0003 renamed 'complete')."""
-    assert [s.value for s in C] == ["running", "completed", "stopped"]
+    assert [s.value for s in C] == ["running", "completed", "stopped", "interrupted"]
     assert [s.value for s in S] == ["pending", "running", "promoted", "stopped", "skipped"]
     assert [s.value for s in T] == ["queued", "running", "completed", "pruned", "failed"]
     assert [s.value for s in K] == ["search", "retrain", "external", "lost"]
@@ -61,7 +63,7 @@ def test_every_move_the_code_makes_is_allowed(machine, old, new, where):
 
 
 @pytest.mark.parametrize("machine,old,new", [
-    (C, C.COMPLETED, C.STOPPED), (S, S.PENDING, S.STOPPED), (S, S.PROMOTED, S.RUNNING), (S, S.SKIPPED, S.RUNNING),
+    (C, C.COMPLETED, C.STOPPED), (C, C.INTERRUPTED, C.COMPLETED), (S, S.PENDING, S.STOPPED), (S, S.PROMOTED, S.RUNNING), (S, S.SKIPPED, S.RUNNING),
     (T, T.COMPLETED, T.RUNNING), (T, T.FAILED, T.QUEUED), (T, T.QUEUED, T.COMPLETED), (K, K.EXTERNAL, K.LOST),
     (K, K.LOST, K.SEARCH)])
 def test_a_move_no_code_makes_raises(machine, old, new):

@@ -10,7 +10,7 @@ from typing import Optional
 import typer
 from rich.table import Table
 
-from starter_kit_schedule.cli.common import UserError, app, console, fmt_seconds, user_errors
+from starter_kit_schedule.cli.common import UserError, app, console, fmt_seconds, stop_on_signals, user_errors
 
 DB_HELP = "campaign database URL (default: sqlite:///runs/automl.db, or $MOTRIX_DB)"
 
@@ -61,7 +61,7 @@ def start_campaign(mode: str, plan: str, budget_hours: float, hp_trials: Optiona
                    checkpoint: Optional[Path], episodes: int, seed: Optional[int]) -> None:
     """`automl --mode ...`: check the plan and every flag, then open the database, write, and run."""
     from starter_kit_schedule.plan import load_plan
-    from starter_kit_schedule.scheduler import Scheduler, check_campaign_input, create_campaign
+    from starter_kit_schedule.scheduler import check_campaign_input, create_campaign
 
     if mode == "eval":
         if checkpoint is None:
@@ -91,7 +91,7 @@ def start_campaign(mode: str, plan: str, budget_hours: float, hp_trials: Optiona
     store = _store(db, create=True)
     create_campaign(store, p, mode, budget_hours, campaign, Path("runs/campaigns") / campaign, stage, warm_from)
     console.print(f"campaign {campaign} (database {store.shown}); `automl status {campaign}` to follow it")
-    Scheduler(store, campaign, _reporter()).run()
+    _run_campaign(store, campaign)
 
 
 @app.callback(invoke_without_command=True)
@@ -140,10 +140,22 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
             raise UserError(f"unknown campaign {campaign!r}; known: {known}" if campaign else "no campaign to resume")
         campaign = camp.id
         _stored_plan(store, camp)
-    sched = Scheduler(store, campaign, _reporter())
-    n = sched.recover()
+    n = Scheduler(store, campaign, _reporter()).recover()
     console.print(f"resuming {campaign}" + (f"; {n} interrupted trial(s) re-queued" if n else ""))
-    sched.run()
+    _run_campaign(store, campaign)
+
+
+def _run_campaign(store, campaign: str) -> None:
+    """Run it; the first Ctrl-C or SIGTERM ends the running trial (re-queued), marks the campaign
+    interrupted and exits 128 + signal, so that `automl resume` goes on where it stopped."""
+    from starter_kit_schedule.scheduler import CampaignInterrupted, Scheduler
+
+    with stop_on_signals("ending the running trial (re-queued) and stopping the campaign") as stop:
+        try:
+            Scheduler(store, campaign, _reporter(), stop=lambda: stop.signum).run()
+        except CampaignInterrupted as err:
+            console.print(f"campaign {campaign} {err}; `automl resume {campaign}` goes on from here")
+            raise typer.Exit(128 + err.signum) from None
 
 
 def _write_report(store, r: dict, html_out: Optional[Path], png: Optional[Path], videos: bool) -> None:

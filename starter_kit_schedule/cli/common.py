@@ -151,7 +151,7 @@ class StopRequest:
 
 
 @contextlib.contextmanager
-def stop_on_signals():
+def stop_on_signals(answer: str = "stopping at the next callback, saving a checkpoint"):
     """Turn the first Ctrl-C or SIGTERM into a stop request that the command answers at its next
     callback (it saves and exits 128 + signal); a second one acts as usual. Why: a kill between
     checkpoints used to lose up to save_every iterations of training."""
@@ -165,8 +165,7 @@ def stop_on_signals():
         stop.signum = signum
         for sig, handler in previous.items():
             signal.signal(sig, handler)
-        typer.echo(f"{signal.Signals(signum).name}: stopping at the next callback, saving a checkpoint "
-                   "(send it again to stop at once)", err=True)
+        typer.echo(f"{signal.Signals(signum).name}: {answer} (send it again to stop at once)", err=True)
 
     for sig in previous:
         signal.signal(sig, request)
