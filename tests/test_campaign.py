@@ -16,6 +16,7 @@ from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.plan import Param, PlanError, load_plan
 from starter_kit_schedule.scheduler import CampaignError, Scheduler, create_campaign
+from starter_kit_schedule.states import TrialStatus
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -33,7 +34,7 @@ def check_finished_campaign(store, name, trials_per_stage=2):
         assert flat.status == bumps.status == "promoted"
         for st in (flat, bumps):
             search = [t for t in st.trials if t.kind == "search"]
-            assert len(search) == trials_per_stage and all(t.status == "complete" for t in search)
+            assert len(search) == trials_per_stage and all(t.status == TrialStatus.COMPLETED for t in search)
             assert all(t.score is not None and t.env_steps >= t.steps for t in search)
             champion = repo.checkpoint(s, st.champion_checkpoint_id)
             assert Path(champion.path).is_file() and champion.kind == "final"
@@ -80,11 +81,45 @@ def test_smoke_campaign_killed_and_resumed(tmp_path, monkeypatch):
         lost = [t for t in repo.stage_trials(s, 1) if t.kind == "lost"]
         assert len(lost) == 1 and lost[0].status == "failed" and "re-queued" in lost[0].error
         requeued = [t for t in repo.stage_trials(s, 1) if t.kind == "search" and t.params == lost[0].params]
-        assert requeued and requeued[0].status == "complete"
+        assert requeued and requeued[0].status == TrialStatus.COMPLETED
     res = CliRunner().invoke(app, ["status", "c1", "--db", db, "--json"])
     data = json.loads(res.stdout)
     assert [st["status"] for st in data["stages"]] == ["promoted", "promoted"]
     assert data["left_s"] > 0 and data["spent_s"] == pytest.approx(camp.spent_s)
+
+
+def _wait_for_trial(store, name: str, trial_id: int, proc) -> int:
+    """The pid of trial trial_id's worker once it runs."""
+    deadline = time.time() + 120
+    while time.time() < deadline:
+        with store.session() as s:
+            t = repo.trial(s, trial_id) if repo.campaign(s, name) else None
+            if t is not None and t.status == "running" and t.pid:
+                return t.pid
+        time.sleep(0.2)
+    proc.kill()
+    pytest.fail(f"the campaign never started trial {trial_id}")
+
+
+def test_sigterm_ends_the_running_trial_marks_the_campaign_interrupted_and_resume_goes_on(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    db = f"sqlite:///{tmp_path / 'automl.db'}"
+    store = Store(db)
+    proc = subprocess.Popen(campaign_cmd(db, "c1"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    worker = _wait_for_trial(store, "c1", 1, proc)
+    proc.send_signal(signal.SIGTERM)  # what a scheduler's or a terminal's stop sends
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 128 + signal.SIGTERM, err
+    with pytest.raises(ProcessLookupError):  # its worker went with it: nothing trains unrecorded
+        os.kill(worker, 0)
+    with store.session() as s:
+        camp = repo.campaign(s, "c1")
+        assert camp.status == "interrupted" and "automl resume c1" in camp.message
+        lost = [t for t in repo.stage_trials(s, 1) if t.kind == "lost"]
+        assert len(lost) == 1 and lost[0].id == 1 and "re-queued" in lost[0].error
+    res = CliRunner().invoke(app, ["resume", "c1", "--db", db])
+    assert res.exit_code == 0, res.output
+    check_finished_campaign(store, "c1")
 
 
 def test_bad_campaign_input_writes_nothing(tmp_path, monkeypatch):
@@ -188,7 +223,7 @@ def test_a_retrain_continues_at_the_learning_rate_its_champion_ran_at(tmp_path):
         st = repo.campaign(s, "again").stages[1]
         (search,), (retrain,) = ([t for t in st.trials if t.kind == k] for k in ("search", "retrain"))
         assert search.effective_lr == pytest.approx(search.params["learning_rate"] * 0.5)
-        assert retrain.status == "complete" and retrain.steps == 2 * search.steps
+        assert retrain.status == TrialStatus.COMPLETED and retrain.steps == 2 * search.steps
         assert retrain.effective_lr == pytest.approx(search.effective_lr)
         assert repo.checkpoint(s, retrain.warm_start_checkpoint_id).trial_id == search.id
         assert "patience (1)" in st.decision
