@@ -189,6 +189,7 @@ DB_COMMANDS = {
     "checkpoints-gc": ["checkpoints", "c1", "--gc"],
     "reward-show": ["reward", "show", "flat_nav_v3"],
     "start": ["--mode", "full", "--plan", "smoke", "--budget-hours", "0.1"],
+    "db-upgrade": ["db", "upgrade"],
 }
 
 
@@ -201,7 +202,7 @@ def _rows():
     for cmd, argv in DB_COMMANDS.items():
         for kind, (url, culprit) in BAD_DBS.items():
             row(f"{cmd}-db-{kind}", [*argv, "--db", url], *culprit)
-    for cmd in ("status", "resume", "promote", "checkpoints", "checkpoints-gc"):  # a missing file is not created
+    for cmd in ("status", "resume", "promote", "checkpoints", "checkpoints-gc", "db-upgrade"):  # a missing file is not created
         row(f"{cmd}-db-missing", [*DB_COMMANDS[cmd], "--db", "sqlite:///{tmp}/missing.db"], "missing.db")
     row("reward-show-db-missing", ["reward", "show", "flat_nav_v3", "--db", "sqlite:///{tmp}/missing.db"],
         "missing.db")
@@ -529,7 +530,7 @@ def test_the_table_walks_every_command():
     covered = set()
     for p in [*ROWS, *USAGE_ROWS]:
         argv = p.values[0]
-        covered.add(("--mode",) if argv[0] == "--mode" else tuple(argv[:2]) if argv[0] in ("reward", "env", "bench")
+        covered.add(("--mode",) if argv[0] == "--mode" else tuple(argv[:2]) if argv[0] in ("reward", "env", "bench", "db")
                     else (argv[0],))
     assert _command_paths(get_command(app)) | {("--mode",)} <= covered
 

@@ -116,3 +116,23 @@ def test_migration_0003_renames_complete_both_ways(tmp_path):
     with store.session() as s:
         assert repo.campaign(s, "c").stages[0].trials[0].status is T.COMPLETED
     store.dispose()
+
+
+def test_db_upgrade_brings_an_older_database_to_this_code_and_status_reads_it(tmp_path):
+    from typer.testing import CliRunner
+
+    from starter_kit_schedule.cli import app
+
+    url, store = _campaign(tmp_path)
+    store.dispose()
+    cfg = Config()
+    cfg.set_main_option("script_location", str(MIGRATIONS))
+    cfg.set_main_option("sqlalchemy.url", url)
+    command.downgrade(cfg, "0002")
+    runner = CliRunner()
+    res = runner.invoke(app, ["status", "c", "--db", url])
+    assert res.exit_code == 2 and "automl db upgrade" in res.stderr  # a read-only command does not migrate
+    res = runner.invoke(app, ["db", "upgrade", "--db", url])
+    assert res.exit_code == 0 and "0002 → 0003" in res.output, res.output
+    assert runner.invoke(app, ["status", "c", "--db", url]).exit_code == 0
+    assert "already at schema revision 0003" in runner.invoke(app, ["db", "upgrade", "--db", url]).output

@@ -300,3 +300,17 @@ def checkpoints(campaign: str, db: Optional[str] = typer.Option(None, help=DB_HE
         t.add_row(str(r["id"]), r["stage"], str(r["trial"]), r["kind"], str(r["iteration"]), f"{r['env_steps']:,}",
                   "—" if r["score"] is None else f"{r['score']:.3g}", r["role"], r["path"] if not r["deleted"] else "(deleted)")
     console.print(t)
+
+
+db_app = typer.Typer(help="The campaign database itself.", no_args_is_help=True)
+app.add_typer(db_app, name="db")
+
+
+@db_app.command("upgrade")
+@user_errors
+def db_upgrade(db: Optional[str] = typer.Option(None, help=DB_HELP)) -> None:
+    """Bring an existing campaign database to this code's schema (read-only commands never do)."""
+    store = _store(db, none="no database to upgrade")  # checked as every command checks it, then upgraded
+    was, now = store.opened_at, store.revision()
+    console.print(f"{store.shown}: schema revision {was} → {now}" if was != now
+                  else f"{store.shown}: already at schema revision {now}")

@@ -91,6 +91,14 @@ def make_engine(url: str, readonly: bool = False) -> Engine:
     return engine
 
 
+def _revision(engine: Engine) -> str | None:
+    """The schema revision a database is at (None: no alembic table)."""
+    with engine.connect() as conn:
+        if "alembic_version" not in inspect(conn).get_table_names():
+            return None
+        return conn.exec_driver_sql("SELECT version_num FROM alembic_version").scalar()
+
+
 def _revisions() -> tuple[set[str], str]:
     """The schema revisions this code knows, and the newest."""
     from alembic.script import ScriptDirectory
@@ -113,8 +121,8 @@ def _check_schema(where: str, tables: set[str], version: str | None, *, fresh_ok
         raise StoreError(f"{where} is at schema revision {version!r}, which this code does not know "
                          f"(known: {', '.join(sorted(known))}; written by a newer version?)")
     if version != head and not migrate:
-        raise StoreError(f"{where} is at schema revision {version}, older than this code's {head}; a command "
-                         "that writes (resume, promote, a new campaign) upgrades it")
+        raise StoreError(f"{where} is at schema revision {version}, older than this code's {head}; "
+                         "`automl db upgrade` (or any command that writes: resume, promote) upgrades it")
 
 
 def _check_sqlite_file(path: Path, *, create: bool, readonly: bool, migrate: bool) -> None:
@@ -193,6 +201,7 @@ class Store:
         self.engine = make_engine(self.url, readonly)
         if path is None and parsed.get_backend_name() != "sqlite":
             _check_server(self.engine, self.shown, create=create, readonly=readonly, migrate=migrate)
+        self.opened_at = _revision(self.engine)  # the schema revision before any upgrade below
         if migrate and not readonly:
             upgrade(self.engine)
         self._sessions = sessionmaker(self.engine, expire_on_commit=False)
@@ -215,6 +224,9 @@ class Store:
             raise
         finally:
             s.close()
+
+    def revision(self) -> str | None:
+        return _revision(self.engine)
 
     def tables(self) -> list[str]:
         return sorted(inspect(self.engine).get_table_names())
