@@ -102,14 +102,20 @@ def test_rows_check_every_assignment_and_read_back_as_states(tmp_path):
             repo.campaign(s, "c").stages[1].status = S.RUNNING
 
 
-def test_migration_0003_renames_complete_both_ways(tmp_path):
+def _campaign_at(tmp_path, revision: str) -> str:
+    """_campaign's database, downgraded to an older schema revision (as an older version wrote it)."""
     url, store = _campaign(tmp_path)
     store.dispose()
     cfg = Config()
     cfg.set_main_option("script_location", str(MIGRATIONS))
     cfg.set_main_option("sqlalchemy.url", url)
+    command.downgrade(cfg, revision)
+    return url
+
+
+def test_migration_0003_renames_complete_both_ways(tmp_path):
+    url = _campaign_at(tmp_path, "0002")
     raw = lambda: sqlite3.connect(tmp_path / "db.sqlite").execute("SELECT status FROM trials").fetchall()  # noqa: E731
-    command.downgrade(cfg, "0002")
     assert raw() == [("complete",)]  # as a database written before 0003 holds it
     store = Store(url)  # a writing store upgrades it
     assert raw() == [("completed",)]
@@ -123,12 +129,7 @@ def test_db_upgrade_brings_an_older_database_to_this_code_and_status_reads_it(tm
 
     from starter_kit_schedule.cli import app
 
-    url, store = _campaign(tmp_path)
-    store.dispose()
-    cfg = Config()
-    cfg.set_main_option("script_location", str(MIGRATIONS))
-    cfg.set_main_option("sqlalchemy.url", url)
-    command.downgrade(cfg, "0002")
+    url = _campaign_at(tmp_path, "0002")
     runner = CliRunner()
     res = runner.invoke(app, ["status", "c", "--db", url])
     assert res.exit_code == 2 and "automl db upgrade" in res.stderr  # a read-only command does not migrate
