@@ -112,3 +112,15 @@ def pick_checkpoints(iterations: Sequence[int], last: int, every: int) -> list[i
         raise ValueError(f"last ({last}) and every ({every}) must be ≥ 1")
     newest_first = sorted(set(iterations), reverse=True)[::every][:last]
     return sorted(newest_first)
+
+
+def reeval_candidates(final_id: int | None, intermediate: Sequence[tuple[int, float]], peak: bool) -> list[int]:
+    """The checkpoints of one trial to re-evaluate: its final, and with `peak` the one whose
+    intermediate evaluation scored highest (the latest of ties) when that is another. Why: a trial's
+    curve can peak and decline (judge-flat-3: 20 / 20 with no falls at iteration 700, 13 at its end)."""
+    out = [] if final_id is None else [final_id]
+    if peak and intermediate:
+        best = max(intermediate, key=lambda pair: (pair[1], pair[0]))[0]
+        if best not in out:
+            out.append(best)
+    return out

@@ -90,6 +90,8 @@ class Stage(FrozenFinite):
     eval_every: int = Field(0, ge=0, description="iterations between intermediate evaluations (0: 4 per trial)")
     top_k: int = Field(2, ge=1, description="trials re-evaluated on fresh seeds before naming a champion")
     reeval_episodes: int = Field(100, ge=1)
+    reeval_peak: bool = Field(False, description="also re-evaluate each top trial's checkpoint with the best "
+                              "intermediate evaluation (its peak), not only its final one; the better one counts")
     seed_params: tuple[dict[str, Any], ...] = Field((), description="parameter sets tried first (seed configs)")
 
     @model_validator(mode="after")

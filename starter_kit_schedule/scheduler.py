@@ -21,8 +21,8 @@ from starter_kit_schedule import search
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
 from starter_kit_schedule.db.store import Store
-from starter_kit_schedule.decisions import (decide_promotion, metric_value, stage_budget, trial_deadline,
-                                            unclocked_s)
+from starter_kit_schedule.decisions import (decide_promotion, metric_value, reeval_candidates, stage_budget,
+                                            trial_deadline, unclocked_s)
 from starter_kit_schedule.plan import Plan, PlanError, plan_from_json
 from starter_kit_schedule.states import TERMINAL, CampaignStatus, StageStatus, TrialKind, TrialStatus
 
@@ -356,8 +356,11 @@ class Scheduler:
             top += [t for t in trials if t.kind == TrialKind.EXTERNAL]
             candidates = []
             for t in top:
-                ck = repo.final_checkpoint(s, t.id)
-                if ck is not None:
+                final = repo.final_checkpoint(s, t.id)
+                seen = [(e.checkpoint_id, e.score) for e in repo.trial_evaluations(s, t.id, ("intermediate",))
+                        if not e.checkpoint.deleted]
+                for ck_id in reeval_candidates(final and final.id, seen, cfg.reeval_peak):
+                    ck = repo.checkpoint(s, ck_id)
                     reeval = [e.score for e in ck.evaluations if e.kind == "reeval"]
                     candidates.append((t.id, ck.id, ck.path, reeval[-1] if reeval else None))
         best, best_score = None, -float("inf")
@@ -371,7 +374,8 @@ class Scheduler:
                 with self.store.session() as s:
                     repo.add_evaluation(s, ck_id, "reeval", cfg.env_id, result.seed, result.episodes,
                                         cfg.promotion.metric, value, data)
-                self.report.line(f"  re-evaluated trial {trial_id}: {cfg.promotion.metric} {value:.3g}")
+                self.report.line(f"  re-evaluated trial {trial_id} (checkpoint {ck_id}): {cfg.promotion.metric} "
+                                 f"{value:.3g}")
             if value > best_score:
                 best, best_score = ck_id, value
         if best is not None:

@@ -279,3 +279,40 @@ def test_pin_champion_writes_nothing_when_the_evaluation_refuses_the_file(tmp_pa
         st = repo.campaign(s, "pin").stages[0]
         assert st.trials == [] and st.champion_checkpoint_id is None
         assert repo.campaign_checkpoints(s, "pin") == []
+
+
+def test_reeval_peak_lets_a_trials_best_intermediate_checkpoint_be_champion(tmp_path, monkeypatch):
+    """A trial that peaked and declined: with reeval_peak its peak checkpoint is re-evaluated beside
+    its final one, and the better re-evaluation is the champion."""
+    from starter_kit_schedule.db.models import Trial
+    from starter_kit_schedule.trainer import evaluate as evaluate_mod
+
+    plan = walker_stage_plan(reeval_peak=True, initial_checkpoint=None, warm_start=None)
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "stage", 0.1, "peak", tmp_path / "runs")
+    with store.session() as s:
+        st = repo.campaign(s, "peak").stages[0]
+        t = Trial(stage_id=st.id, kind="search", params={}, reward_variant="flat_nav_v4", seed=1, steps=10,
+                  status="completed", score=13.0)
+        s.add(t)
+        s.flush()
+        cks = {}
+        for it, kind, score in ((100, "periodic", 12.0), (200, "periodic", 20.0), (300, "final", 13.0)):
+            cks[it] = repo.add_checkpoint(s, t.id, f"ck_{it}.pt", it, it * 10, kind, {}).id
+            repo.add_evaluation(s, cks[it], "intermediate", plan.stages[0].env_id, 0, 25, "official_mean", score, {})
+        stage_id = st.id
+    held_out = {"ck_200.pt": 0.95, "ck_300.pt": 0.7}  # what the fresh seeds say of each (the stage's reach_rate)
+
+    class Result:
+        def __init__(self, path):
+            self.seed, self.episodes, self.path = 0, 200, Path(path).name
+
+        def model_dump(self, mode):
+            return {"reach_centre_rate": held_out[self.path], "official": None, "course": None, "fall_rate": 0.0}
+
+    monkeypatch.setattr(evaluate_mod, "evaluate", lambda path, *a, **k: Result(path))
+    champion = Scheduler(store, "peak")._name_champion(stage_id, plan.stages[0])
+    assert champion == cks[200]
+    with store.session() as s:
+        reevals = {ck: [e.score for e in repo.checkpoint(s, ck).evaluations if e.kind == "reeval"] for ck in cks.values()}
+    assert reevals == {cks[100]: [], cks[200]: [0.95], cks[300]: [0.7]}

@@ -56,3 +56,14 @@ def test_pick_checkpoints_counts_back_from_the_newest():
     assert pick_checkpoints(saved, last=10, every=2) == [50, 150, 250]
     with pytest.raises(ValueError):
         pick_checkpoints(saved, last=0, every=1)
+
+
+def test_reeval_candidates_add_the_peak_only_when_asked_and_when_it_is_another_checkpoint():
+    from starter_kit_schedule.decisions import reeval_candidates
+
+    seen = [(11, 12.0), (12, 20.0), (13, 20.0), (14, 13.0)]  # (checkpoint id, intermediate score)
+    assert reeval_candidates(15, seen, peak=False) == [15]
+    assert reeval_candidates(15, seen, peak=True) == [15, 13]  # the latest of the tied best
+    assert reeval_candidates(13, seen, peak=True) == [13]  # the final is the peak: once
+    assert reeval_candidates(None, seen, peak=True) == [13]
+    assert reeval_candidates(15, [], peak=True) == [15]

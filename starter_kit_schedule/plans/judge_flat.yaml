@@ -33,3 +33,4 @@ stages:
     eval_every: 100
     top_k: 1
     reeval_episodes: 200
+    reeval_peak: true
