@@ -55,6 +55,10 @@ class WarmStartRule(FrozenFinite):
     lr_multiplier: float = Field(0.5, gt=0, le=1, description="× the previous champion's learning rate")
     freeze_normalizer: bool = False
     schedule: Literal["fixed", "adaptive"] = "fixed"
+    critic_warmup_iterations: int = Field(0, ge=0, description="first iterations train only the critic "
+                                          "(a new stage's reward gives the old critic wrong values)")
+    noise_std: float | None = Field(None, gt=0, description="reset the warm-started actor's action std: a "
+                                    "champion whose std sits at its floor cannot explore a new reward")
 
 
 class Promotion(FrozenFinite):

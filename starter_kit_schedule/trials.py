@@ -17,7 +17,7 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
                  retrain: bool = False) -> TrainConfig:
     """The trial's training: plan PPO defaults ← searched PPO params; reward.<term> → weights; warm
     start at (the trial's LR, else the champion's) × the stage's LR multiplier. A retrain continues
-    its own champion at that champion's LR (multiplier 1)."""
+    its own champion at that champion's LR (multiplier 1), with neither critic warm-up nor a noise reset."""
     ppo_params = {k: v for k, v in params.items() if not k.startswith("reward.") and k not in TRAIN_KEYS}
     ppo = PPOConfig.model_validate({**plan.ppo, **ppo_params})
     warm = None
@@ -25,8 +25,10 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
         base = params.get("learning_rate", warm_base_lr if warm_base_lr is not None else ppo.learning_rate)
         rule = stage.warm_start or WarmStartRule()
         multiplier = 1.0 if retrain else rule.lr_multiplier
+        fresh_reward = {} if retrain else {"critic_warmup_iterations": rule.critic_warmup_iterations,
+                                           "noise_std": rule.noise_std}  # a retrain continues its own run
         warm = WarmStart(checkpoint=warm_checkpoint, learning_rate=base * multiplier, schedule=rule.schedule,
-                         freeze_normalizer=rule.freeze_normalizer)
+                         freeze_normalizer=rule.freeze_normalizer, **fresh_reward)
     env = merge_overrides(plan.stage_env_overrides(stage), stage.train_overrides)
     return TrainConfig(
         env_id=stage.env_id, env_overrides=env, reward=stage.reward,

@@ -1,4 +1,4 @@
-"""A stage's promotion rule names the engine its held-out evaluations run in."""
+"""Plans: a promotion rule names the engine its held-out evaluations run in; warm-start rules reach the trial."""
 
 from starter_kit_schedule.plan import Plan, Promotion, Stage
 
@@ -17,3 +17,17 @@ def test_promotion_sim_moves_every_held_out_evaluation_to_that_engine():
     plain = stage()
     assert Plan(name="p", stages=(plain,)).eval_env_overrides(plain) == {"sim": {"substeps": 2},
                                                                           "terrain": {"difficulty": 0.4}}
+
+
+def test_a_warm_start_rule_warms_the_critic_and_resets_noise_but_a_retrain_does_not(tmp_path):
+    from starter_kit_schedule.plan import WarmStartRule
+    from starter_kit_schedule.trials import train_config
+    rule = WarmStartRule(lr_multiplier=0.1, schedule="adaptive", critic_warmup_iterations=30, noise_std=0.2)
+    st = stage(warm_start=rule)
+    plan = Plan(name="p", stages=(st,))
+    common = dict(seed=0, steps=1000, run_dir=tmp_path, deadline_s=None, warm_checkpoint=tmp_path / "c.pt",
+                  warm_base_lr=1e-3)
+    fresh = train_config(plan, st, {}, **common).warm_start
+    assert (fresh.critic_warmup_iterations, fresh.noise_std, fresh.learning_rate) == (30, 0.2, 1e-4)
+    again = train_config(plan, st, {}, retrain=True, **common).warm_start
+    assert (again.critic_warmup_iterations, again.noise_std, again.learning_rate) == (0, None, 1e-3)

@@ -237,3 +237,21 @@ def test_shipped_train_configs_load_with_their_env_and_reward(path):
     cfg = _load_train_config(path, {})
     env_config(cfg.env_id, **cfg.env_overrides)
     assert load_variant(cfg.reward).name == cfg.reward
+
+
+def test_critic_warmup_trains_only_the_critic_then_the_actor_and_noise_is_reset(tmp_path):
+    source = train(tiny(tmp_path, "source"))
+    cfg = tiny(tmp_path, "warm", iterations=3, warm_start=WarmStart(
+        checkpoint=source.checkpoint, learning_rate=1e-3, schedule="adaptive", critic_warmup_iterations=2,
+        noise_std=0.3))
+    trainer = Trainer(cfg)
+    assert torch.allclose(trainer.alg.actor.distribution.std_param, torch.full((12,), 0.3))
+    actor0 = {k: v.clone() for k, v in trainer.alg.actor.state_dict().items() if "normalizer" not in k}
+    critic0 = {k: v.clone() for k, v in trainer.alg.critic.state_dict().items() if "normalizer" not in k}
+    trainer.learn(callback=lambda p: p.iteration == 2)
+    assert all(torch.equal(trainer.alg.actor.state_dict()[k], v) for k, v in actor0.items())
+    assert not all(torch.equal(trainer.alg.critic.state_dict()[k], v) for k, v in critic0.items())
+    assert trainer.learning_rate == pytest.approx(1e-3)  # held fixed while the KL is zero
+    assert all(p.requires_grad for p in trainer.alg.actor.parameters())
+    trainer.learn()  # iteration 3: the actor follows
+    assert not all(torch.equal(trainer.alg.actor.state_dict()[k], v) for k, v in actor0.items())

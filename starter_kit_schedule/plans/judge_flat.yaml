@@ -4,7 +4,9 @@
 # judge-flat-1/2 started from the shipped walker with flat_nav_v22 and 30 s episodes; judge-flat-3 from
 # judge-flat-2's candidate with flat_nav_v23 (a four-footed stand) and the official 40 s episodes, and
 # retrains its best trial (patience) until the budget is spent; judge-flat-4 from judge-flat-3's
-# iteration 700 with flat_nav_v24 (a stand that does not rock). docs/experiments/judge_flat.md.
+# iteration 700 with flat_nav_v24 (a stand that does not rock); judge-flat-5 from the same with flat_nav_v25
+# (the default pose held once reached), its action std reset from the 0.05 floor that froze 2-4 to 0.2
+# after 50 critic-only iterations, the LR left to the KL-bounded schedule. docs/experiments/judge_flat.md.
 name: judge_flat
 seed: 3
 trial_timeout_s: 900
@@ -13,7 +15,7 @@ ppo: {actor_hidden_dims: [256, 128, 64], critic_hidden_dims: [256, 128, 64], num
 stages:
   - name: flat
     env_id: vbot_navigation_section001
-    reward: flat_nav_v24
+    reward: flat_nav_v25
     env_overrides:
       sim: {backend: motrixsim, substeps: 1}
       control: {action_clip: null}
@@ -23,8 +25,8 @@ stages:
       termination: {episode_seconds: 40.0}
       randomization: {push_interval_s: 4.0, push_velocity: 0.4}
     initial_checkpoint: starter_kit_schedule/pretrained/candidates/judge_flat_wip2.pt
-    warm_start: {lr_multiplier: 0.05, schedule: adaptive}
-    steps_per_trial: 4000000
+    warm_start: {lr_multiplier: 1.0, schedule: adaptive, critic_warmup_iterations: 50, noise_std: 0.2}
+    steps_per_trial: 5000000
     num_envs: 256
     trials: 1
     promotion: {metric: official_mean, threshold: 19.9, max_fall_rate: 0.0, patience: 3, sim: motrixsim}

@@ -76,6 +76,11 @@ class WarmStart(FrozenFinite):
     learning_rate: float = Field(gt=0)
     schedule: Literal["adaptive", "fixed"] = "fixed"
     freeze_normalizer: bool = False
+    critic_warmup_iterations: int = Field(0, ge=0, description="iterations that train only the critic (actor "
+                                          "frozen, LR fixed) so that a changed reward's value is learnt before "
+                                          "the actor follows its advantages")
+    noise_std: float | None = Field(None, gt=0, description="reset the actor's action std (exploration) to this; "
+                                    "None: keep the checkpoint's")
 
 
 class Distill(FrozenFinite):

@@ -205,6 +205,8 @@ class Trainer:
         self._set_learning_rate(ws.learning_rate)
         if ws.freeze_normalizer:
             self._freeze_normalizers()
+        if ws.noise_std is not None:
+            self._set_action_std(ws.noise_std)
         self.warm_start_lr = self.learning_rate
         self.warm_start_from = meta
         chain = lineage(ws.checkpoint, meta)
@@ -232,6 +234,29 @@ class Trainer:
             raise CheckpointError(f"distill.teacher {path} is not the file this run started from (sha256 "
                                   f"{self.lineage[-1].sha256[:12]} then, {now[:12]} now): put that "
                                   "checkpoint back at the path to resume")
+
+    def _set_action_std(self, std: float) -> None:
+        dist = self.alg.actor.distribution
+        with torch.no_grad():
+            if hasattr(dist, "std_param"):
+                dist.std_param.fill_(std)
+            else:
+                dist.log_std_param.fill_(float(np.log(std)))
+
+    def _critic_warmup(self) -> bool:
+        """Whether this iteration trains only the critic (the warm start's first iterations)."""
+        ws = self.cfg.warm_start
+        return ws is not None and self.teacher is None and self.iteration < ws.critic_warmup_iterations
+
+    def _freeze_actor(self, frozen: bool) -> None:
+        # no gradient reaches the actor (Adam skips parameters without one); the adaptive schedule would
+        # read the zero KL as room to raise the LR, so it is held fixed meanwhile
+        params = list(self.alg.actor.parameters())
+        if frozen:
+            self._actor_learns = [p.requires_grad for p in params]
+        for p, learns in zip(params, self._actor_learns):
+            p.requires_grad_(learns and not frozen)
+        self.alg.schedule = "fixed" if frozen else self.cfg.warm_start.schedule
 
     def _freeze_normalizers(self) -> None:
         # not part of the state dict: a resumed run must freeze again, or its normaliser drifts on
@@ -366,7 +391,12 @@ class Trainer:
                             stats.add(rewards, dones, extras["log"])
                         alg.compute_returns(obs)
                     t1 = time.monotonic()
+                    warmup = self._critic_warmup()
+                    if warmup:
+                        self._freeze_actor(True)
                     losses = alg.update()
+                    if warmup:
+                        self._freeze_actor(False)
                 else:
                     obs, labelled = dagger_rollout(self.venv, self.teacher, alg.actor, obs, cfg.ppo.num_steps_per_env,
                                                    self.teacher_share(), stats.add)
