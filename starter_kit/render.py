@@ -3,11 +3,13 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Callable
+import contextlib
+from typing import Callable, Iterator
 
 import imageio.v2 as imageio
 import mujoco
 import numpy as np
+from PIL import Image, ImageDraw, ImageFont
 
 from starter_kit.core import VBotEnv
 
@@ -41,36 +43,80 @@ class TrackingRenderer:
         self.renderer.close()
 
 
-def record_episode(env: VBotEnv, policy: Policy, path: str | Path, seconds: float = 10.0,
-                   fps: int = 50, world: int = 0) -> dict:
-    """Step env with policy for `seconds`, write world `world` to an MP4; return a summary."""
+Caption = Callable[[float], str]  # seconds since the clip began → overlay text
+OnStep = Callable[[float, object], None]  # (seconds since the clip began, the step's result)
+
+
+@contextlib.contextmanager
+def video_file(path: str | Path, fps: int) -> Iterator:
+    """An MP4 writer whose file takes its final name only when the block completes: a half-written
+    video never does."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    every = max(1, round(1.0 / (fps * env.dt)))
-    renderer = TrackingRenderer(env.model)
-    obs = env.obs
-    frames, events, distance = [], [], []
     tmp = path.with_name(path.stem + ".partial" + path.suffix)
     try:
         with imageio.get_writer(tmp, fps=fps, codec="libx264", quality=7, macro_block_size=8) as writer:
-            for k in range(int(round(seconds / env.dt))):
-                result = env.step(policy(obs))
-                obs = result.obs
-                distance.append(float(result.state.distance[world]))
-                for name, hit in result.state.task_events.items():
-                    if hit[world]:
-                        events.append((round((k + 1) * env.dt, 2), name))
-                if result.state.fell[world] or result.state.out_of_bounds[world]:
-                    events.append((round((k + 1) * env.dt, 2), "fell" if result.state.fell[world] else "out_of_bounds"))
-                if k % every == 0:
-                    model, data = env.world(world)
-                    writer.append_data(renderer.frame(model, data))
-                    frames.append(k)
-        tmp.replace(path)  # a half-written video never takes the final name
+            yield writer
+        tmp.replace(path)
+    finally:
+        tmp.unlink(missing_ok=True)
+
+
+def with_caption(frame: np.ndarray, text: str) -> np.ndarray:
+    """The frame with `text` on a dark band across its top (one line per text line)."""
+    image = Image.fromarray(frame)
+    draw = ImageDraw.Draw(image)
+    font = ImageFont.load_default(size=max(12, frame.shape[0] // 24))
+    lines = text.splitlines() or [""]
+    line_h = font.size + 4
+    draw.rectangle([0, 0, frame.shape[1], 6 + line_h * len(lines)], fill=(20, 20, 20))
+    for i, line in enumerate(lines):
+        draw.text((8, 4 + i * line_h), line, fill=(255, 255, 255), font=font)
+    return np.asarray(image)
+
+
+def follow_world(env: VBotEnv, policy: Policy, writer, seconds: float, fps: int = 50, world: int = 0,
+                 caption: Caption | None = None, on_step: OnStep | None = None,
+                 until_episode_end: bool = False) -> dict:
+    """Step env with policy for `seconds` (or until world `world`'s episode ends), appending its
+    frames, captioned, to an open writer; `on_step` sees every step's result (a caption only the
+    filmed ones). Return a summary of what world `world` did."""
+    every = max(1, round(1.0 / (fps * env.dt)))
+    renderer = TrackingRenderer(env.model)
+    obs = env.obs
+    frames, events, distance = 0, [], []
+    try:
+        for k in range(int(round(seconds / env.dt))):
+            result = env.step(policy(obs))
+            obs = result.obs
+            t = round((k + 1) * env.dt, 2)
+            if on_step is not None:
+                on_step(t, result)
+            distance.append(float(result.state.distance[world]))
+            for name, hit in result.state.task_events.items():
+                if hit[world]:
+                    events.append((t, name))
+            if result.state.fell[world] or result.state.out_of_bounds[world]:
+                events.append((t, "fell" if result.state.fell[world] else "out_of_bounds"))
+            ended = result.episodes is not None and world in result.episodes.env_ids
+            if k % every == 0:
+                model, data = env.world(world)
+                frame = renderer.frame(model, data)
+                writer.append_data(frame if caption is None else with_caption(frame, caption(t)))
+                frames += 1
+            if ended and until_episode_end:
+                return {"frames": frames, "events": events, "final_distance": distance[-1], "ended": "episode"}
     finally:
         renderer.close()
-        tmp.unlink(missing_ok=True)
-    return {"path": str(path), "frames": len(frames), "events": events, "final_distance": distance[-1]}
+    return {"frames": frames, "events": events, "final_distance": distance[-1] if distance else None, "ended": "time"}
+
+
+def record_episode(env: VBotEnv, policy: Policy, path: str | Path, seconds: float = 10.0,
+                   fps: int = 50, world: int = 0, caption: Caption | None = None) -> dict:
+    """Step env with policy for `seconds`, write world `world` to an MP4; return a summary."""
+    with video_file(path, fps) as writer:
+        summary = follow_world(env, policy, writer, seconds, fps, world, caption)
+    return {"path": str(path), **summary}
 
 
 def top_down_png(env: VBotEnv, path: str | Path, width: int = 900, height: int = 900,

@@ -34,7 +34,7 @@ th{background:#f4f4f4}.missing{color:#a55;font-style:italic}.warn{color:#a60}img
 """
 
 
-def _png(fig) -> bytes:
+def figure_png(fig) -> bytes:
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=90, bbox_inches="tight")
     plt.close(fig)
@@ -74,7 +74,7 @@ def timeline_png(stages: list[dict]) -> bytes:
     ax.set_yticks([])
     ax.set_xlabel("campaign time spent, min")
     ax.set_title("curriculum timeline")
-    return _png(fig)
+    return figure_png(fig)
 
 
 def curves_png(stage_name: str, curves: dict[int, list[tuple[int, float]]], champion_trial: int | None,
@@ -89,7 +89,7 @@ def curves_png(stage_name: str, curves: dict[int, list[tuple[int, float]]], cham
     ax.set_ylabel(f"held-out {metric}")
     ax.set_title(f"{stage_name}: learning curves")
     ax.legend(fontsize=7)
-    return _png(fig)
+    return figure_png(fig)
 
 
 def budget_png(budget_s: float, points: list[tuple[float, float]]) -> bytes:
@@ -101,7 +101,19 @@ def budget_png(budget_s: float, points: list[tuple[float, float]]) -> bytes:
     ax.set_xlabel("trials finished")
     ax.set_ylabel("budget left, min")
     ax.set_title("budget burn-down")
-    return _png(fig)
+    return figure_png(fig)
+
+
+def trial_curves(s, camp) -> dict[str, dict[int, list[tuple[int, float]]]]:
+    """Per stage, per trial: its held-out evaluations during training as (env steps, score)."""
+    curves = {}
+    for st in camp.stages:
+        per_trial = {}
+        for t in st.trials:
+            if pts := [(e.checkpoint.env_steps, e.score) for e in repo.trial_evaluations(s, t.id)]:
+                per_trial[t.id] = pts
+        curves[st.name] = per_trial
+    return curves
 
 
 def build(store: Store, campaign_id: str | None, png_dir: Path | None = None,
@@ -116,17 +128,7 @@ def build(store: Store, campaign_id: str | None, png_dir: Path | None = None,
         camp = repo.campaign(s, campaign_id)
         plan = plan_from_json(camp.plan)
         run_root = Path(camp.run_root)
-        curves: dict[str, dict[int, list]] = {}
-        finished: list[float] = []
-        for st in camp.stages:
-            per_trial: dict[int, list] = {}
-            for t in st.trials:
-                pts = [(e.checkpoint.env_steps, e.score) for e in repo.trial_evaluations(s, t.id)]
-                if pts:
-                    per_trial[t.id] = pts
-                if t.finished_at is not None:
-                    finished.append(t.finished_at.timestamp())
-            curves[st.name] = per_trial
+        curves = trial_curves(s, camp)
     pngs: dict[str, bytes] = {"timeline": timeline_png(r["stages"])}
     spent_by_trial, acc = [], 0.0
     for t in sorted((t for t in r["trials"] if t["wall_s"]), key=lambda t: t["id"]):
@@ -173,7 +175,7 @@ def build(store: Store, campaign_id: str | None, png_dir: Path | None = None,
             sec.append(_img(pngs[key], f"learning curves of {st['name']}", "curves"))
         elif trials:
             sec.append(_missing("No held-out evaluations recorded yet."))
-        study_pngs = {k: _png(f) for k, f in search.study_figures(run_root, f"{campaign_id}.{st['name']}").items()}
+        study_pngs = {k: figure_png(f) for k, f in search.study_figures(run_root, f"{campaign_id}.{st['name']}").items()}
         if study_pngs:
             sec.append('<div class="grid">' + "".join(
                 _img(png, f"{name} of {st['name']}", "optuna") for name, png in study_pngs.items()) + "</div>")

@@ -95,18 +95,37 @@ def running_numbers(study: optuna.Study) -> list[int]:
     return [t.number for t in study.trials if t.state == optuna.trial.TrialState.RUNNING]
 
 
-def study_figures(run_root: Path, name: str) -> dict:
-    """Optuna's own plots of a stage's study (matplotlib figures): optimisation history, parameter
-    importances and parallel coordinates; {} while fewer than two trials are complete."""
-    path = Path(run_root) / "optuna.db"
-    if not path.is_file():
-        return {}
+def _finished_study(run_root: Path, name: str) -> optuna.Study | None:
+    """The stage's study once at least two of its trials are complete (what importances need)."""
+    if not (Path(run_root) / "optuna.db").is_file():
+        return None
     try:
         study = optuna.load_study(study_name=name, storage=storage_url(run_root))
     except KeyError:
-        return {}
+        return None
     done = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
-    if len(done) < 2:
+    return study if len(done) >= 2 else None
+
+
+def param_importances(run_root: Path, name: str) -> dict[str, float] | None:
+    """Optuna's parameter importances (its default evaluator, PED-ANOVA; they sum to 1) of a stage's study; None while fewer
+    than two trials are complete or the searched parameters never varied."""
+    study = _finished_study(run_root, name)
+    if study is None:
+        return None
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        try:
+            return {k: float(v) for k, v in optuna.importance.get_param_importances(study).items()}
+        except (ValueError, RuntimeError, ZeroDivisionError):
+            return None
+
+
+def study_figures(run_root: Path, name: str) -> dict:
+    """Optuna's own plots of a stage's study (matplotlib figures): optimisation history, parameter
+    importances and parallel coordinates; {} while fewer than two trials are complete."""
+    study = _finished_study(run_root, name)
+    if study is None:
         return {}
     from optuna.visualization import matplotlib as ov
 

@@ -161,7 +161,8 @@ def no_work(monkeypatch):
                          ("starter_kit.bench", "env_throughput"),
                          ("starter_kit_schedule.trainer.bench", "training_throughput"),
                          ("starter_kit_schedule.trainer.share", "sharing_study"),
-                         ("starter_kit_schedule.export", "run_export")):
+                         ("starter_kit_schedule.export", "run_export"),
+                         ("starter_kit_schedule.submission", "build_pack")):
         monkeypatch.setattr(f"{module}.{name}", work)
 
 
@@ -190,6 +191,7 @@ DB_COMMANDS = {
     "reward-show": ["reward", "show", "flat_nav_v3"],
     "start": ["--mode", "full", "--plan", "smoke", "--budget-hours", "0.1"],
     "db-upgrade": ["db", "upgrade"],
+    "submit": ["submit", "c1", "--out", "{tmp}/pack"],
 }
 
 
@@ -202,7 +204,7 @@ def _rows():
     for cmd, argv in DB_COMMANDS.items():
         for kind, (url, culprit) in BAD_DBS.items():
             row(f"{cmd}-db-{kind}", [*argv, "--db", url], *culprit)
-    for cmd in ("status", "resume", "promote", "checkpoints", "checkpoints-gc", "db-upgrade"):  # a missing file is not created
+    for cmd in ("status", "resume", "promote", "checkpoints", "checkpoints-gc", "db-upgrade", "submit"):  # a missing file is not created
         row(f"{cmd}-db-missing", [*DB_COMMANDS[cmd], "--db", "sqlite:///{tmp}/missing.db"], "missing.db")
     row("reward-show-db-missing", ["reward", "show", "flat_nav_v3", "--db", "sqlite:///{tmp}/missing.db"],
         "missing.db")
@@ -324,6 +326,12 @@ def _rows():
     row("rank-missing-run", ["rank", "--run-dir", "{tmp}/gone"], "gone")
     row("lineage-replay-exists", ["lineage", "--checkpoint", str(WALKER), "--replay", "{world}/replay_exists"],
         "replay_exists")
+    good = db("good.db")
+    row("submit-no-champion", ["submit", "c1", "--out", "{tmp}/p", "--db", good], "c1", "no champion", "flat (pending)")
+    row("submit-unknown-campaign", ["submit", "c9", "--out", "{tmp}/p", "--db", good], "'c9'", "known: c1")
+    row("submit-out-exists", ["submit", "c1", "--out", "{world}/replay_exists", "--db", good], "replay_exists", "exists")
+    row("submit-video-too-long", ["submit", "c1", "--out", "{tmp}/p", "--db", good, "--video-seconds", "400"],
+        "--video-seconds 400", "180")
     row("export-out-exists", ["export", "--checkpoint", str(WALKER), "--out", "{world}/a_file.txt"], "a_file.txt")
     # the other formats: everything is checked before the policy runs to record observations
     export = ["export", "--checkpoint", str(WALKER), "--out"]

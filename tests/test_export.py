@@ -4,11 +4,7 @@ recorded by running the shipped fast walker in its env."""
 
 from __future__ import annotations
 
-import importlib
 import json
-import sys
-import tomllib
-from importlib import metadata
 from pathlib import Path
 
 import numpy as np
@@ -27,26 +23,8 @@ TOL = 1e-5  # float32 arithmetic in another order: the exports measure about 1e-
 
 
 @pytest.fixture(scope="module", autouse=True)
-def task_plugin(tmp_path_factory):
-    """motrix-deploy finds tasks through entry points, which an editable install of the project
-    declares (pyproject.toml). Where the installed metadata predates it, the same declaration is put
-    on the import path as a stand-in distribution."""
-    declared = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["entry-points"]["motrix_deploy.tasks"]
-    assert declared == {TASK: "starter_kit_schedule.export.deploy_export:S1NavigationTask"}
-    if any(e.name == TASK for e in metadata.entry_points(group="motrix_deploy.tasks")):
-        yield
-        return
-    folder = tmp_path_factory.mktemp("plugin")
-    info = folder / "motrix_automl_task_plugin-0.dist-info"
-    info.mkdir()
-    (info / "METADATA").write_text("Metadata-Version: 2.1\nName: motrix-automl-task-plugin\nVersion: 0\n")
-    lines = "".join(f"{name} = {target}\n" for name, target in declared.items())
-    (info / "entry_points.txt").write_text(f"[motrix_deploy.tasks]\n{lines}")
-    sys.path.insert(0, str(folder))
-    importlib.invalidate_caches()
+def _plugin(task_plugin):
     yield
-    sys.path.remove(str(folder))
-    importlib.invalidate_caches()
 
 
 @pytest.fixture(scope="module")

@@ -314,3 +314,29 @@ def db_upgrade(db: Optional[str] = typer.Option(None, help=DB_HELP)) -> None:
     was, now = store.opened_at, store.revision()
     console.print(f"{store.shown}: schema revision {was} → {now}" if was != now
                   else f"{store.shown}: already at schema revision {now}")
+
+
+@app.command()
+@user_errors
+def submit(campaign: str = typer.Argument(..., help="the campaign whose champions to pack"),
+           out: Path = typer.Option(..., help="the pack's folder (must not exist)"),
+           db: Optional[str] = typer.Option(None, help=DB_HELP),
+           video_seconds: float = typer.Option(60.0, help="the video's length, shared among the champions "
+                                                          "(at most 180: the organisers' limit)")) -> None:
+    """The submission pack of a campaign's champions: per stage the ONNX, skrl and motrix-deploy
+    exports (each verified by loading it back) and the weights; one video with the section, the time
+    and the official points on screen, in the engine each stage is judged in; a technical-document
+    draft (Markdown + figures) from the campaign record; manifest.json with every file's sha256.
+    Everything is checked first; the folder appears only when all of it is written."""
+    from starter_kit_schedule.submission import SubmissionError, build_pack, check_submission
+
+    store = _store(db, readonly=True, campaign=campaign)
+    try:
+        plan = check_submission(store, campaign, out, video_seconds)
+    except SubmissionError as err:
+        raise UserError(str(err)) from None
+    manifest = build_pack(store, plan)
+    clips = "; ".join(f"{c['stage']} {c['seconds']:.0f} s, {c['points']} / {c['max_points']} points"
+                      for c in manifest["video"]["clips"])
+    console.print(f"wrote {out}: {len(manifest['files'])} files for {len(plan.champions)} champion(s) "
+                  f"({', '.join(c.stage for c in plan.champions)}); video: {clips}; document {manifest['document']}")
