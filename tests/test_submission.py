@@ -22,6 +22,7 @@ from starter_kit_schedule.export import deploy_export, onnx_export, skrl_export
 from starter_kit_schedule.export.policy import read_policy, record
 from starter_kit_schedule.submission import SubmissionError, build_pack, check_submission
 from starter_kit_schedule.submission.document import SECTIONS
+from starter_kit_schedule.submission.pdf import pdf_summary
 from starter_kit_schedule.submission.video import FPS
 
 FAST = Path(__file__).resolve().parents[1] / "starter_kit_schedule" / "pretrained" / "flat_walker_kit_fast.pt"
@@ -76,6 +77,8 @@ def test_a_pack_holds_verified_exports_a_captioned_video_and_the_document(campai
         assert (out / image).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
     assert "learning_rate" in doc and "flat_nav_v3" in doc and "9.00 / 20" in doc  # params, reward, re-evaluation
     assert json.loads((out / "manifest.json").read_text())["campaign"] == "rec"
+    pdf = pdf_summary(out / "technical_document.pdf")
+    assert pdf["pages"] >= 2 and pdf["images"] == len(images) and all(h in pdf["text"] for h in SECTIONS)
 
 
 def test_bad_input_is_refused_before_anything_is_written(campaign, tmp_path):

@@ -1,5 +1,6 @@
 """What a competitor hands in (issue 37): for a campaign's champions, the policy exports, a
-captioned video of at most three minutes, and a technical-document draft built from the record.
+captioned video of at most three minutes, and a technical-document draft (Markdown and PDF) built
+from the record.
 
 `check_submission` validates everything (the campaign, its champions, their files and exports, the
 output folder, the video length) and writes nothing; `build_pack` writes the pack into a scratch
@@ -73,6 +74,12 @@ def check_submission(store, campaign: str, out: Path, video_seconds: float = 60.
             except ExportError as err:
                 raise SubmissionError(f"stage {st['name']}: {err}") from None
         champions.append(Champion(st["name"], st["env_id"], path, plan.eval_env_overrides(plan.stage(st["name"]))))
+    try:
+        from starter_kit_schedule.submission import pdf
+        pdf.check_available()
+    except ImportError as err:
+        raise SubmissionError(f"the technical document's PDF needs {err.name}, which is not installed: "
+                              "pip install -e '.[export]'") from None
     if not champions:
         states = ", ".join(f"{st['name']} ({st['status']})" for st in r["stages"])
         raise SubmissionError(f"campaign {campaign} has no champion yet (stages: {states}); a pack needs at least one")
@@ -103,13 +110,15 @@ def build_pack(store, plan: SubmissionPlan, export_worlds: int = 4, export_steps
         clips = film([Clip(c.stage, c.env_id, c.checkpoint, c.env_overrides, per_clip) for c in plan.champions],
                      scratch / "video.mp4")
         doc = write_document(store, plan.campaign, scratch, exports, clips)
+        from starter_kit_schedule.submission.pdf import markdown_to_pdf
+        markdown_to_pdf(doc, doc.with_suffix(".pdf"))
         files = sorted(p for p in scratch.rglob("*") if p.is_file())
         manifest = {
             "campaign": plan.campaign,
             "champions": [{"stage": c.stage, "env_id": c.env_id, "checkpoint": str(c.checkpoint),
                            "checkpoint_sha256": _sha256(c.checkpoint)} for c in plan.champions],
             "exports": exports, "video": {"file": "video.mp4", "clips": [asdict(c) for c in clips]},
-            "document": str(doc.relative_to(scratch)),
+            "document": str(doc.relative_to(scratch)), "document_pdf": str(doc.with_suffix(".pdf").relative_to(scratch)),
             "files": {str(p.relative_to(scratch)): _sha256(p) for p in files},
         }
         (scratch / "manifest.json").write_text(json.dumps(manifest, indent=2))
