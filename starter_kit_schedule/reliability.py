@@ -15,7 +15,6 @@ import signal
 import sqlite3
 import subprocess
 import sys
-import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
@@ -29,7 +28,6 @@ from starter_kit_schedule.states import CampaignStatus, StageStatus, TrialKind, 
 AUTOML = Path(__file__).resolve().parent / "automl.py"
 LOCKED = "database is locked"
 POLL_S = 0.2
-_OPTUNA = threading.Lock()  # opening a study runs Optuna's alembic, which keeps global state
 
 
 def orchestrator_cmd(db: str, name: str, plan: str | Path = "smoke", budget_hours: float = 0.25) -> list[str]:
@@ -179,15 +177,13 @@ def run_campaign(store: Store, name: str, workdir: Path, plan: str | Path = "smo
         if proc.poll() is None:
             os.killpg(proc.pid, signal.SIGKILL)
         log.close()
-    with _OPTUNA:
-        _check(store, run, seen, workdir)
+    _check(store, run, seen, workdir)
     return run
 
 
 def _check(store: Store, run: CampaignRun, seen: set[int], workdir: Path) -> None:
     """What the database says after the run: completion, lost or doubled trials, the clock."""
     from starter_kit_schedule.plan import plan_from_json
-    from starter_kit_schedule.scheduler import Scheduler
 
     with store.session() as s:
         camp = repo.campaign(s, run.name)
@@ -201,8 +197,6 @@ def _check(store: Store, run: CampaignRun, seen: set[int], workdir: Path) -> Non
             run.problems.append(f"campaign {camp.status}: {camp.message or ''}")
         plan = plan_from_json(camp.plan)
         root = workdir / camp.run_root  # relative to the orchestrator's working folder
-        sched = Scheduler(store, run.name)
-        sched.run_root = root
         for st in camp.stages:
             search_trials = [t for t in st.trials if t.kind == TrialKind.SEARCH]
             complete = [t for t in search_trials if t.status == TrialStatus.COMPLETED]
@@ -212,11 +206,6 @@ def _check(store: Store, run: CampaignRun, seen: set[int], workdir: Path) -> Non
                 run.problems.append(f"stage {st.name}: {st.status}, {len(complete)} of {len(search_trials)} "
                                     f"search trials completed, {want} planned")
             run.double_trials += sum(t.kind == TrialKind.LOST and t.status == TrialStatus.COMPLETED for t in st.trials)
-            told = [t for t in sched._study(st).trials if t.state.name == "COMPLETE"]
-            if len(told) != len(complete):
-                run.double_trials += max(len(told) - len(complete), 0)
-                run.problems.append(f"stage {st.name}: Optuna has {len(told)} complete trials, the database "
-                                    f"{len(complete)}")
             run.lock_errors += sum(LOCKED in (t.error or "") for t in st.trials)
         now_complete = {t.id for st in camp.stages for t in st.trials
                         if t.status == TrialStatus.COMPLETED and t.kind == TrialKind.SEARCH}

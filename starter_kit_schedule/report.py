@@ -18,7 +18,7 @@ import matplotlib
 matplotlib.use("Agg")  # headless
 import matplotlib.pyplot as plt  # noqa: E402
 
-from starter_kit_schedule import search  # noqa: E402
+from starter_kit_schedule import history, search  # noqa: E402
 from starter_kit_schedule.db import repo  # noqa: E402
 from starter_kit_schedule.db.store import Store  # noqa: E402
 from starter_kit_schedule.plan import plan_from_json  # noqa: E402
@@ -127,8 +127,8 @@ def build(store: Store, campaign_id: str | None, png_dir: Path | None = None,
     with store.session() as s:
         camp = repo.campaign(s, campaign_id)
         plan = plan_from_json(camp.plan)
-        run_root = Path(camp.run_root)
         curves = trial_curves(s, camp)
+        histories = {st.name: history.finished_trials(s, st) for st in camp.stages}
     pngs: dict[str, bytes] = {"timeline": timeline_png(r["stages"])}
     spent_by_trial, acc = [], 0.0
     for t in sorted((t for t in r["trials"] if t["wall_s"]), key=lambda t: t["id"]):
@@ -175,7 +175,7 @@ def build(store: Store, campaign_id: str | None, png_dir: Path | None = None,
             sec.append(_img(pngs[key], f"learning curves of {st['name']}", "curves"))
         elif trials:
             sec.append(_missing("No held-out evaluations recorded yet."))
-        study_pngs = {k: figure_png(f) for k, f in search.study_figures(run_root, f"{campaign_id}.{st['name']}").items()}
+        study_pngs = {k: figure_png(f) for k, f in search.study_figures(cfg.search, histories[st["name"]]).items()}
         if study_pngs:
             sec.append('<div class="grid">' + "".join(
                 _img(png, f"{name} of {st['name']}", "optuna") for name, png in study_pngs.items()) + "</div>")

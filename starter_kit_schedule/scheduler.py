@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
 
-from starter_kit_schedule import search
+from starter_kit_schedule import history, search
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
 from starter_kit_schedule.db.store import Store
@@ -220,8 +220,9 @@ class Scheduler:
     def recover(self) -> int:
         """After a crash: trials left running by a dead process are killed if alive, marked failed
         and their parameters re-queued. The clock is charged up to their last heartbeat, what the
-        dead orchestrator had not charged yet; the time from there to now ran nothing. Trials that
-        finished unseen are told to Optuna. Returns how many were re-queued."""
+        dead orchestrator had not charged yet; the time from there to now ran nothing. (The search is
+        rebuilt from the database when the stage runs again: nothing to tell it here.) Returns how
+        many were re-queued."""
         with self.store.session() as s:
             camp = repo.campaign(s, self.campaign_id)
             lost = repo.running_trials(s, self.campaign_id)
@@ -234,36 +235,20 @@ class Scheduler:
                 if (tail := unclocked_s(clock, beat)) > 0:
                     tails.append((t.stage_id, tail, beat))
                     clock = beat
-            self._tell_finished(s, camp)  # Optuna before this session writes: a write holds the file's lock
             for t in lost:
                 self._requeue(s, t, "orchestrator died while the trial ran; re-queued")
             for stage_id, tail, beat in tails:
                 repo.charge(s, self.campaign_id, stage_id, tail, beat)
         return len(lost)
 
-    def _tell_finished(self, s, camp: Campaign) -> None:
-        """Trials that ended after the orchestrator died (or before it told Optuna) are told now,
-        so that the search knows every result."""
-        for st in camp.stages:
-            done = [t for t in st.trials if t.kind == TrialKind.SEARCH and t.status in TERMINAL
-                    and t.optuna_number is not None]
-            if st.status != StageStatus.RUNNING or not done:
-                continue
-            study = self._study(st)
-            running = set(search.running_numbers(study))
-            for t in done:
-                if t.optuna_number in running:
-                    search.finish(study, t.optuna_number, t.status, t.score)
-
     def _requeue(self, s, t: Trial, why: str, study=None) -> None:
         """A trial whose process was killed says nothing about its parameters: it is failed and not
         counted ("lost"), and a search trial's parameters are queued again."""
         t.status, t.finished_at, t.error = TrialStatus.FAILED, utcnow(), why
         was_search, t.kind = t.kind == TrialKind.SEARCH, TrialKind.LOST
-        if t.optuna_number is not None and was_search:
-            study = study or self._study(t.stage)
-            search.finish(study, t.optuna_number, TrialStatus.FAILED)
-            search.enqueue(study, dict(t.params), again=True)
+        if study is not None and t.optuna_number is not None and was_search:  # else: rebuilt with it queued
+            study.tell(t.optuna_number, TrialStatus.FAILED)
+            study.requeue(dict(t.params))
         again = "; its parameters are queued again" if was_search else ""
         repo.add_event(s, self.campaign_id, "trial_requeued", f"trial {t.id}: {why}{again}", level="warning")
 
@@ -277,16 +262,14 @@ class Scheduler:
             st.started_at = st.started_at or utcnow()
             st.budget_s = self._stage_budget(s, st)
             prev = self._previous_champion(s, st)
-            stage_id, fresh = st.id, not repo.stage_trials(s, st.id)
+            stage_id = st.id
             st.campaign.clock_at = utcnow()  # the clock starts (again) here: time before it is not its
             repo.add_event(s, self.campaign_id, "stage_started", f"stage {name}: clock started at "
                            f"{st.spent_s:.0f} s of {st.budget_s:.0f} s")
         with self._clock_lock:
             self._tick, self._stage_id = time.monotonic(), stage_id
         self.report.line(f"stage {name}: {cfg.env_id}, {cfg.trials} trials, budget {st.budget_s / 60:.1f} min")
-        study = self._study_for(stage_id)
-        if fresh:
-            self._seed_study(study, cfg, stage_id)
+        study = self._search_for(stage_id)
         failures = 0
         while True:
             with self.store.session() as s:
@@ -298,7 +281,7 @@ class Scheduler:
             if left < MIN_TRIAL_S:
                 self._event("budget", f"stage {name}: budget used up after {finished} trials", level="warning")
                 break
-            number, params = search.ask(study, cfg.search)
+            number, params = study.ask()
             trial_id = self._new_trial(stage_id, cfg, params, number, TrialKind.SEARCH, cfg.steps_per_trial, prev,
                                        trial_deadline(left, cfg.trials - finished))
             status = self._run_trial(trial_id, study, number)
@@ -451,7 +434,7 @@ class Scheduler:
                         break
                     for ev in evals[reported:]:
                         reported += 1
-                        if study is not None and search.report(study, number, ev.checkpoint.iteration, ev.score):
+                        if study is not None and study.report(number, ev.checkpoint.iteration, ev.score):
                             t.stop_requested = True
                             repo.add_event(s, self.campaign_id, "pruned",
                                            f"trial {trial_id} pruned at iteration {ev.checkpoint.iteration}")
@@ -471,7 +454,7 @@ class Scheduler:
             status, score = t.status, t.score
         self._charge(stage_id)
         if study is not None and number is not None:
-            search.finish(study, number, status, score)
+            study.tell(number, status, score)
         self.report.line(f"  trial {trial_id}: {status}" + (f", score {score:.3g}" if score is not None else "")
                          + f" ({elapsed / 60:.1f} min)")
         if stopped_by is not None:
@@ -569,29 +552,15 @@ class Scheduler:
                 return t.checkpoints[0].id
         return record_external(s, st.id, resolve_checkpoint(cfg.initial_checkpoint)).id
 
-    def _study(self, st: Stage):
-        cfg = self.plan.stage(st.name)
-        warmup = max(1, int(cfg.steps_per_trial / (cfg.num_envs * self.plan.ppo.get("num_steps_per_env", 24)) / 3))
-        return search.open_study(self.run_root, f"{self.campaign_id}.{st.name}", self.plan.seed * 100 + st.index,
-                                 cfg.trials, warmup)
-
-    def _study_for(self, stage_id: int):
-        with self.store.session() as s:
-            return self._study(s.get(Stage, stage_id))
-
-    def _seed_study(self, study, cfg, stage_id: int) -> None:
-        """Try the previous stage's best parameters first, then the plan's seed configs."""
+    def _search_for(self, stage_id: int) -> search.StageSearch:
+        """The stage's search, rebuilt from the database: its finished trials and what is still queued."""
         with self.store.session() as s:
             st = s.get(Stage, stage_id)
-            prev = None if st.index == 0 else next(
-                (x for x in repo.campaign(s, self.campaign_id).stages if x.index == st.index - 1), None)
-            prev_params = None
-            if prev is not None and prev.champion_checkpoint_id is not None:
-                prev_params = repo.checkpoint(s, prev.champion_checkpoint_id).trial.params
-        for params in ([prev_params] if prev_params else []) + list(cfg.seed_params):
-            usable = {k: v for k, v in params.items() if k in cfg.search and cfg.search[k].kind != "fixed"}
-            if usable:
-                search.enqueue(study, usable)
+            cfg = self.plan.stage(st.name)
+            iterations = cfg.steps_per_trial / (cfg.num_envs * self.plan.ppo.get("num_steps_per_env", 24))
+            return search.StageSearch(cfg.search, self.plan.seed * 100 + st.index, cfg.trials,
+                                      max(1, int(iterations / 3)), history.finished_trials(s, st),
+                                      history.queued_params(s, st, cfg))
 
 
 def _kill(pid: int | None, sig: int = signal.SIGKILL) -> None:

@@ -1,42 +1,114 @@
 """Hyperparameter search — the one module that imports Optuna.
 
-One study per stage, in Optuna's own SQLite file beside (not inside) the campaign database:
-multivariate TPE seeded from the campaign seed, and a pruner that tolerates RL noise (Patient
-around Median, nothing pruned before a third of the trial). The scheduler drives it ask/tell.
+One study per stage, in memory, rebuilt from the campaign database (the one record of trials, see
+`history`) each time a scheduler runs the stage: multivariate TPE seeded from the campaign seed, with
+the constant liar for trials running at once, and a pruner that tolerates RL noise (Patient around
+Median, nothing pruned before a third of the trial). Only Optuna's public API is used.
 """
 
 from __future__ import annotations
 
 import math
 import warnings
-from pathlib import Path
 from typing import Any
 
 import optuna
 
+from starter_kit_schedule.history import Past
 from starter_kit_schedule.plan import Param
 from starter_kit_schedule.states import TrialStatus
 
 optuna.logging.set_verbosity(optuna.logging.WARNING)
 
 
-def storage_url(run_root: Path) -> str:
-    return f"sqlite:///{Path(run_root) / 'optuna.db'}"
+def _sampler(seed: int, trials: int) -> optuna.samplers.TPESampler:
+    # constant liar: trials asked but not yet told count as bad, so that trials running at once
+    # spread out instead of sampling the same point
+    return optuna.samplers.TPESampler(multivariate=True, seed=seed, n_startup_trials=max(2, min(5, trials // 2)),
+                                      constant_liar=True)
 
 
-def open_study(run_root: Path, name: str, seed: int, trials: int, warmup_steps: int) -> optuna.Study:
-    sampler = optuna.samplers.TPESampler(multivariate=True, seed=seed, n_startup_trials=max(2, min(5, trials // 2)))
+def _pruner(warmup_steps: int) -> optuna.pruners.BasePruner:
     with warnings.catch_warnings():  # PatientPruner is marked experimental
         warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
-        pruner = optuna.pruners.PatientPruner(
+        return optuna.pruners.PatientPruner(
             optuna.pruners.MedianPruner(n_startup_trials=2, n_warmup_steps=warmup_steps), patience=1)
-    Path(run_root).mkdir(parents=True, exist_ok=True)
-    study = optuna.create_study(storage=storage_url(run_root), study_name=name, sampler=sampler, pruner=pruner,
-                                direction="maximize", load_if_exists=True)
-    if study.trials:  # a resumed study: continue the seeded sequence instead of replaying its first draws
-        study.sampler = optuna.samplers.TPESampler(multivariate=True, seed=seed + len(study.trials),
-                                                   n_startup_trials=max(2, min(5, trials // 2)))
+
+
+def distributions(space: dict[str, Param]) -> dict[str, optuna.distributions.BaseDistribution]:
+    """The searched parameters' distributions (fixed ones are not searched)."""
+    out = {}
+    for key, p in space.items():
+        if p.kind == "float":
+            out[key] = optuna.distributions.FloatDistribution(p.low, p.high, log=p.log)
+        elif p.kind == "int":
+            out[key] = optuna.distributions.IntDistribution(int(p.low), int(p.high), log=p.log)
+        elif p.kind == "categorical":
+            out[key] = optuna.distributions.CategoricalDistribution(list(p.choices))
+    return out
+
+
+_OPTUNA_STATES = {TrialStatus.COMPLETED: optuna.trial.TrialState.COMPLETE,
+                  TrialStatus.PRUNED: optuna.trial.TrialState.PRUNED, TrialStatus.FAILED: optuna.trial.TrialState.FAIL}
+
+
+def study_of(space: dict[str, Param], history: list[Past], seed: int = 0, trials: int = 1,
+             warmup_steps: int = 1) -> optuna.Study:
+    """An in-memory study holding the history (through Optuna's public add_trial)."""
+    study = optuna.create_study(sampler=_sampler(seed + len(history), trials), pruner=_pruner(warmup_steps),
+                                direction="maximize")
+    dists = distributions(space)
+    for past in history:
+        state = _OPTUNA_STATES[past.status]
+        value = past.score if state == optuna.trial.TrialState.COMPLETE else None
+        if state == optuna.trial.TrialState.COMPLETE and (value is None or not math.isfinite(value)):
+            state, value = optuna.trial.TrialState.FAIL, None
+        study.add_trial(optuna.trial.create_trial(
+            state=state, value=value, params={k: past.params[k] for k in dists if k in past.params},
+            distributions={k: d for k, d in dists.items() if k in past.params},
+            intermediate_values={step: v for step, v in past.intermediate.items() if math.isfinite(v)}))
     return study
+
+
+class StageSearch:
+    """A stage's sampler and pruner, rebuilt from the database's history whenever a scheduler
+    starts the stage (a resumed seed continues past the history's draws instead of replaying them),
+    and fed only through Optuna's public ask / report / tell while it runs."""
+
+    def __init__(self, space: dict[str, Param], seed: int, trials: int, warmup_steps: int,
+                 history: list[Past], queued: list[dict[str, Any]]):
+        self.space = space
+        self.study = study_of(space, history, seed, trials, warmup_steps)
+        for params in queued:
+            self.study.enqueue_trial(params)
+        self._live: dict[int, optuna.Trial] = {}
+
+    def ask(self) -> tuple[int, dict[str, Any]]:
+        """A new trial's number and parameters (queued ones first)."""
+        trial = self.study.ask()
+        self._live[trial.number] = trial
+        return trial.number, suggest(trial, self.space)
+
+    def report(self, number: int, step: int, value: float) -> bool:
+        """Report an intermediate evaluation; True if the pruner says stop."""
+        if not math.isfinite(value):
+            return True
+        trial = self._live[number]
+        trial.report(value, step)
+        return trial.should_prune()
+
+    def tell(self, number: int, state: TrialStatus, value: float | None = None) -> None:
+        """Close a trial: completed (with its score), pruned or failed. A NaN is never a result."""
+        if number not in self._live:
+            return
+        if state == TrialStatus.COMPLETED and (value is None or not math.isfinite(value)):
+            state = TrialStatus.FAILED
+        self.study.tell(self._live.pop(number), value if state == TrialStatus.COMPLETED else None,
+                        state=_OPTUNA_STATES[TrialStatus(state)])
+
+    def requeue(self, params: dict[str, Any]) -> None:
+        """Try these parameters again (a trial whose process died said nothing about them)."""
+        self.study.enqueue_trial(params)
 
 
 def suggest(trial: optuna.Trial, space: dict[str, Param]) -> dict[str, Any]:
@@ -53,64 +125,16 @@ def suggest(trial: optuna.Trial, space: dict[str, Param]) -> dict[str, Any]:
     return params
 
 
-def ask(study: optuna.Study, space: dict[str, Param]) -> tuple[int, dict[str, Any]]:
-    """A new trial's number and parameters (enqueued ones first)."""
-    trial = study.ask()
-    return trial.number, suggest(trial, space)
-
-
-def enqueue(study: optuna.Study, params: dict[str, Any], again: bool = False) -> None:
-    """Try these parameters next (the previous stage's best, seed configs; again=True re-queues a
-    trial whose process died, though a trial with these parameters exists)."""
-    study.enqueue_trial(params, skip_if_exists=not again)
-
-
-def _trial(study: optuna.Study, number: int) -> optuna.Trial:
-    trial_id = study._storage.get_trial_id_from_study_id_trial_number(study._study_id, number)  # noqa: SLF001
-    return optuna.Trial(study, trial_id)
-
-
-def report(study: optuna.Study, number: int, step: int, value: float) -> bool:
-    """Report an intermediate evaluation; True if the pruner says stop."""
-    if not math.isfinite(value):
-        return True
-    trial = _trial(study, number)
-    trial.report(value, step)
-    return trial.should_prune()
-
-
-_OPTUNA_STATES = {TrialStatus.COMPLETED: optuna.trial.TrialState.COMPLETE,
-                  TrialStatus.PRUNED: optuna.trial.TrialState.PRUNED, TrialStatus.FAILED: optuna.trial.TrialState.FAIL}
-
-
-def finish(study: optuna.Study, number: int, state: TrialStatus, value: float | None = None) -> None:
-    """Close a trial: completed (with its score), pruned or failed. A NaN is never a result."""
-    if state == TrialStatus.COMPLETED and (value is None or not math.isfinite(value)):
-        state = TrialStatus.FAILED
-    study.tell(number, value if state == TrialStatus.COMPLETED else None, state=_OPTUNA_STATES[TrialStatus(state)],
-               skip_if_finished=True)
-
-
-def running_numbers(study: optuna.Study) -> list[int]:
-    return [t.number for t in study.trials if t.state == optuna.trial.TrialState.RUNNING]
-
-
-def _finished_study(run_root: Path, name: str) -> optuna.Study | None:
+def _finished_study(space: dict[str, Param], history: list[Past]) -> optuna.Study | None:
     """The stage's study once at least two of its trials are complete (what importances need)."""
-    if not (Path(run_root) / "optuna.db").is_file():
-        return None
-    try:
-        study = optuna.load_study(study_name=name, storage=storage_url(run_root))
-    except KeyError:
-        return None
-    done = [t for t in study.trials if t.state == optuna.trial.TrialState.COMPLETE]
-    return study if len(done) >= 2 else None
+    complete = [p for p in history if p.status == TrialStatus.COMPLETED and p.score is not None]
+    return study_of(space, history) if len(complete) >= 2 and distributions(space) else None
 
 
-def param_importances(run_root: Path, name: str) -> dict[str, float] | None:
+def param_importances(space: dict[str, Param], history: list[Past]) -> dict[str, float] | None:
     """Optuna's parameter importances (its default evaluator, PED-ANOVA; they sum to 1) of a stage's study; None while fewer
     than two trials are complete or the searched parameters never varied."""
-    study = _finished_study(run_root, name)
+    study = _finished_study(space, history)
     if study is None:
         return None
     with warnings.catch_warnings():
@@ -121,10 +145,10 @@ def param_importances(run_root: Path, name: str) -> dict[str, float] | None:
             return None
 
 
-def study_figures(run_root: Path, name: str) -> dict:
+def study_figures(space: dict[str, Param], history: list[Past]) -> dict:
     """Optuna's own plots of a stage's study (matplotlib figures): optimisation history, parameter
     importances and parallel coordinates; {} while fewer than two trials are complete."""
-    study = _finished_study(run_root, name)
+    study = _finished_study(space, history)
     if study is None:
         return {}
     from optuna.visualization import matplotlib as ov

@@ -4,7 +4,6 @@ from datetime import datetime, timezone
 
 import numpy as np
 
-from starter_kit_schedule import search
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import Trial
 from starter_kit_schedule.db.store import Store
@@ -24,12 +23,10 @@ def recorded_campaign(tmp_path):
     store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
     plan = load_plan("smoke")
     create_campaign(store, plan, "full", 0.5, "rec", tmp_path / "runs")
-    study = search.open_study(tmp_path / "runs", "rec.flat", 0, 3, 1)
     with store.session() as s:
         flat, bumps = repo.campaign(s, "rec").stages
         for k, (lr, scores) in enumerate(((3e-4, [0.1, 0.4, 0.5]), (1e-3, [0.2, 0.6, 0.3]), (1e-4, [0.0, 0.1, 0.2]))):
-            number, _ = search.ask(study, plan.stages[0].search)
-            t = Trial(stage_id=flat.id, optuna_number=number, params={"learning_rate": lr, "reward.progress": 2.0 + k},
+            t = Trial(stage_id=flat.id, optuna_number=k, params={"learning_rate": lr, "reward.progress": 2.0 + 0.5 * k},
                       reward_variant="flat_nav_v3", seed=k, steps=3000, status=TrialStatus.COMPLETED,
                       score=sum(scores[-2:]) / 2,
                       peak_score=max(scores), peak_then_decline=k == 1, wall_s=60.0 + k, env_steps=3000,
@@ -41,7 +38,6 @@ def recorded_campaign(tmp_path):
                                          "final" if i == 2 else "periodic", {})
                 repo.add_evaluation(s, ck.id, "final" if i == 2 else "intermediate", "vbot_navigation_section001", 0,
                                     8, "reach_rate", sc, {"fall_rate": 0.0, "reach_centre_rate": sc})
-            search.finish(study, number, TrialStatus.COMPLETED, t.score)
             if k == 0:
                 flat.champion_checkpoint_id = ck.id
                 repo.add_evaluation(s, ck.id, "reeval", "vbot_navigation_section001", 1, 8, "reach_rate", 0.45,

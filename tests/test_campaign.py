@@ -49,7 +49,7 @@ def check_finished_campaign(store, name, trials_per_stage=2):
             assert t.effective_lr == pytest.approx(t.params["learning_rate"] * 0.5)
             resolved = json.loads((Path(t.run_dir) / "resolved_config.json").read_text())
             assert resolved["warm_start_effective_lr"] == pytest.approx(t.effective_lr)
-        assert (Path(camp.run_root) / "optuna.db").is_file()  # Optuna's own file, apart from ours
+        assert not (Path(camp.run_root) / "optuna.db").exists()  # one record: the search is rebuilt from ours
         return camp
 
 

@@ -69,8 +69,7 @@ def bench_reliability(
             console.print(f"  {r.name}: {r.kills} kills, {r.status}" + "".join(f"; {p}" for p in r.problems))
         record()
     writes = rel.concurrent_writers(db, work, writers, seconds)
-    checks = {"campaigns": rel.integrity(db_file),
-              **{p.parent.name: rel.integrity(p) for p in sorted((work / "runs" / "campaigns").glob("*/optuna.db"))}}
+    checks = {"campaigns": rel.integrity(db_file)}  # the one record: the search is rebuilt from it
     elapsed = time.monotonic() - began
     record(writers=vars(writes), integrity=checks)
 

@@ -9,7 +9,7 @@ from pathlib import Path
 from reward_library.diff import diff
 from reward_library.library import load_variant
 from starter_kit_schedule import report as figures
-from starter_kit_schedule import search
+from starter_kit_schedule import history, search
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.plan import plan_from_json
 from starter_kit_schedule.status import report as status_report
@@ -52,8 +52,8 @@ def write_document(store, campaign_id: str, out_dir: Path, exports: dict[str, di
     with store.session() as s:
         camp = repo.campaign(s, campaign_id)
         plan = plan_from_json(camp.plan)
-        run_root = Path(camp.run_root)
         curves = figures.trial_curves(s, camp)
+        histories = {st.name: history.finished_trials(s, st) for st in camp.stages}
         evaluations = {st.name: [_evaluation_row(e) for e in repo.checkpoint(s, st.champion_checkpoint_id).evaluations]
                        for st in camp.stages if st.champion_checkpoint_id}
     champions = {st["name"]: st["champion"] for st in r["stages"] if st["champion"]}
@@ -94,13 +94,13 @@ def write_document(store, campaign_id: str, out_dir: Path, exports: dict[str, di
                           for k, p in st.search.items()) or "none searched (the plan's PPO settings)"
         champ = champions.get(st.name)
         found = next((t["params"] for t in r["trials"] if champ and t["id"] == champ["trial"]), None)
-        importances = search.param_importances(run_root, f"{campaign_id}.{st.name}")
+        importances = search.param_importances(st.search, histories[st.name])
         md += [f"### {st.name}", "", f"Search space: {space}.", "",
                f"Champion's parameters: {found if found else '—'}.", "",
                "Importances (Optuna, PED-ANOVA): " + (", ".join(f"{k} {v:.2f}" for k, v in importances.items()) if importances
                                            else "not available (fewer than two complete trials, or nothing varied)")
                + ".", ""]
-        for key, fig in search.study_figures(run_root, f"{campaign_id}.{st.name}").items():
+        for key, fig in search.study_figures(st.search, histories[st.name]).items():
             md += [figure(f"optuna_{st.name}_{key}", figures.figure_png(fig), f"{key} of {st.name}"), ""]
 
     md += ["## Learning curves", ""]

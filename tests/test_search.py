@@ -1,0 +1,68 @@
+"""The search is rebuilt from the campaign database alone: what is still queued, and a pruner and
+sampler that know the finished trials (issue 34: one record of trials, Optuna's public API only)."""
+
+from types import SimpleNamespace as NS
+
+import pytest
+
+from starter_kit_schedule import search
+from starter_kit_schedule.history import Past, queued_params
+from starter_kit_schedule.plan import Param
+from starter_kit_schedule.states import TrialKind, TrialStatus
+
+SPACE = {"learning_rate": Param(kind="float", low=1e-4, high=1e-3, log=True),
+         "num_mini_batches": Param(kind="fixed", value=4)}
+
+
+def stage_with(*trials, seeds=()):
+    plan_stage = NS(search=SPACE, seed_params=tuple(seeds))
+    stage = NS(index=0, campaign=NS(stages=[]), trials=[
+        NS(id=i + 1, kind=kind, params=params, optuna_number=i) for i, (kind, params) in enumerate(trials)])
+    return stage, plan_stage
+
+
+def test_the_queue_is_the_seeds_and_the_lost_trials_less_what_ran_since():
+    a, b, c = ({"learning_rate": v} for v in (1e-4, 2e-4, 3e-4))
+    stage, cfg = stage_with(seeds=[a, b])
+    assert queued_params(None, stage, cfg) == [a, b]
+    stage, cfg = stage_with((TrialKind.SEARCH, a), seeds=[a, b])
+    assert queued_params(None, stage, cfg) == [b]
+    # the seed a ran and was lost: queued once again, not twice
+    stage, cfg = stage_with((TrialKind.LOST, a), (TrialKind.SEARCH, b), seeds=[a, b])
+    assert queued_params(None, stage, cfg) == [a]
+    stage, cfg = stage_with((TrialKind.LOST, a), (TrialKind.SEARCH, b), (TrialKind.SEARCH, a), seeds=[a, b])
+    assert queued_params(None, stage, cfg) == []
+    # a sampled trial lost twice: queued once, after the second loss
+    stage, cfg = stage_with((TrialKind.LOST, c), (TrialKind.LOST, c))
+    assert queued_params(None, stage, cfg) == [c]
+    # retrains (no Optuna number) never queue anything
+    stage, cfg = stage_with((TrialKind.LOST, c))
+    stage.trials[0].optuna_number = None
+    assert queued_params(None, stage, cfg) == []
+
+
+def test_a_rebuilt_search_prunes_against_the_recorded_curves_and_asks_the_queue_first():
+    history = [Past({"learning_rate": 10 ** (-4 + k / 3), "num_mini_batches": 4}, TrialStatus.COMPLETED, 1.0,
+                    {10: 1.0, 20: 1.0, 30: 1.0}) for k in range(3)]
+    history.append(Past({"learning_rate": 5e-4, "num_mini_batches": 4}, TrialStatus.FAILED, None))
+    s = search.StageSearch(SPACE, seed=0, trials=8, warmup_steps=5, history=history,
+                           queued=[{"learning_rate": 4.2e-4}])
+    assert len(s.study.trials) == 5  # four recorded + the one queued (waiting)
+    number, params = s.ask()
+    assert params == {"learning_rate": 4.2e-4, "num_mini_batches": 4}
+    pruned = [s.report(number, step, value) for step, value in ((10, 0.3), (20, 0.2), (30, 0.1))]
+    assert pruned == [False, False, True]  # declining, below every recorded curve: stopped (patience 1)
+    s.tell(number, TrialStatus.PRUNED)
+    other, params = s.ask()
+    assert other != number and 1e-4 <= params["learning_rate"] <= 1e-3
+    assert not s.report(other, 10, 2.0)  # above the median: goes on
+    s.tell(other, TrialStatus.COMPLETED, float("nan"))  # a NaN is never a result
+    assert s.study.trials[other].state.name == "FAIL"
+
+
+def test_importances_and_figures_need_two_complete_trials_of_a_searched_parameter():
+    one = [Past({"learning_rate": 2e-4}, TrialStatus.COMPLETED, 0.5)]
+    assert search.param_importances(SPACE, one) is None and search.study_figures(SPACE, one) == {}
+    three = one + [Past({"learning_rate": v}, TrialStatus.COMPLETED, v * 1e3) for v in (4e-4, 8e-4)]
+    assert search.param_importances(SPACE, three) == pytest.approx({"learning_rate": 1.0})
+    assert set(search.study_figures(SPACE, three)) >= {"history"}
