@@ -107,8 +107,21 @@ class Stage(FrozenFinite):
         return self
 
 
+class Execution(FrozenFinite):
+    """Where a stage's trials run and how many at once (`automl --executor/--parallel/--ray-address`)."""
+
+    executor: Literal["local", "ray"] = "local"
+    parallel: int = Field(1, ge=1, le=64, description="trials of a stage running at once")
+    cpus_per_trial: int | None = Field(None, ge=1, description="cores a trial owns (torch and mujoco.batch "
+                                       "threads); default: this box's cores / parallel (local), 1 (ray)")
+    gpus_per_trial: float = Field(0.0, ge=0, description="ray: GPUs a trial asks for (where the cluster has them)")
+    ray_address: str | None = Field(None, description="ray: the cluster to join (e.g. 10.0.0.1:6379); None: "
+                                    "RAY_ADDRESS, else a local one")
+
+
 class Plan(FrozenFinite):
     name: str
+    execution: Execution = Field(default_factory=Execution)
     seed: int = Field(0, ge=0)
     stages: tuple[Stage, ...] = Field(min_length=1)
     ppo: dict[str, Any] = Field(default_factory=dict, description="PPO defaults for every stage")

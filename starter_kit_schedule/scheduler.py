@@ -6,10 +6,7 @@ to the database at once, so that a killed orchestrator resumes from the database
 
 from __future__ import annotations
 
-import os
 import signal
-import subprocess
-import sys
 import threading
 import time
 from contextlib import contextmanager
@@ -21,6 +18,7 @@ from starter_kit_schedule import history, search
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
 from starter_kit_schedule.db.store import Store
+from starter_kit_schedule.executors import Launch, LocalExecutor, kill_group
 from starter_kit_schedule.decisions import (decide_promotion, metric_value, reeval_candidates, stage_budget,
                                             trial_deadline, unclocked_s)
 from starter_kit_schedule.plan import Plan, PlanError, plan_from_json
@@ -160,11 +158,36 @@ def _register_external_champion(store: Store, campaign_id: str, stage_index: int
         prev.decision = f"external champion {path}"
 
 
+def make_executor(execution, ray_address: str | None = None):
+    """The plan's executor: local subprocesses, or tasks on a Ray cluster."""
+    if execution.executor == "ray":
+        from starter_kit_schedule.cluster import RayExecutor
+
+        return RayExecutor(execution.parallel, execution.cpus_per_trial or 1, execution.gpus_per_trial,
+                           ray_address or execution.ray_address)
+    return LocalExecutor(execution.parallel, execution.cpus_per_trial)
+
+
+@dataclass
+class _Watch:
+    """A running trial as the scheduler follows it."""
+
+    trial_id: int
+    stage_id: int
+    study: object  # search.StageSearch, None for a retrain
+    number: int | None
+    proc: object  # executors.TrialProcess
+    started: float
+    reported: int = 0  # intermediate evaluations already given to the pruner
+    stopped_by: int | None = None
+
+
 class Scheduler:
     def __init__(self, store: Store, campaign_id: str, reporter: Reporter | None = None,
-                 stop: Callable[[], int | None] | None = None):
+                 stop: Callable[[], int | None] | None = None, ray_address: str | None = None):
         """stop: the signal number once a stop has been asked for (checked while trials run and
-        between them), else None."""
+        between them), else None. ray_address: the cluster to join now, over the plan's (a resumed
+        campaign's cluster may have moved)."""
         self.store = store
         self._stop = stop or (lambda: None)
         self.campaign_id = campaign_id
@@ -179,6 +202,14 @@ class Scheduler:
                 raise CampaignError(f"unknown campaign {campaign_id!r}; known: {known}")
             self.plan = plan_from_json(camp.plan)
             self.run_root = Path(camp.run_root)
+        self._ray_address, self._executor = ray_address, None
+
+    @property
+    def executor(self):
+        """Made on first use: a recover() needs none (and must not wait for a cluster)."""
+        if self._executor is None:
+            self._executor = make_executor(self.plan.execution, self._ray_address)
+        return self._executor
 
     # ------------------------------------------------------------ the campaign
 
@@ -227,7 +258,7 @@ class Scheduler:
             camp = repo.campaign(s, self.campaign_id)
             lost = repo.running_trials(s, self.campaign_id)
             for t in lost:
-                _kill(t.pid)
+                kill_group(t.pid)  # a local worker left orphaned (a Ray task dies with its driver)
             clock, tails = repo.as_utc(camp.clock_at), []
             for t in lost:
                 s.refresh(t)  # its last heartbeat, now that it beats no more
@@ -270,23 +301,38 @@ class Scheduler:
             self._tick, self._stage_id = time.monotonic(), stage_id
         self.report.line(f"stage {name}: {cfg.env_id}, {cfg.trials} trials, budget {st.budget_s / 60:.1f} min")
         study = self._search_for(stage_id)
-        failures = 0
+        failures, running = 0, {}
+        parallel = self.executor.parallel
         while True:
             with self.store.session() as s:
                 trials = [t for t in repo.stage_trials(s, stage_id) if t.kind == TrialKind.SEARCH]  # not lost ones
                 finished = sum(t.status in TERMINAL for t in trials)
                 left = self._stage_left(s, stage_id)
-            if finished >= cfg.trials:
+            if not running and finished >= cfg.trials:
                 break
-            if left < MIN_TRIAL_S:
+            if not running and left < MIN_TRIAL_S:
                 self._event("budget", f"stage {name}: budget used up after {finished} trials", level="warning")
                 break
-            number, params = study.ask()
-            trial_id = self._new_trial(stage_id, cfg, params, number, TrialKind.SEARCH, cfg.steps_per_trial, prev,
-                                       trial_deadline(left, cfg.trials - finished))
-            status = self._run_trial(trial_id, study, number)
-            failures = failures + 1 if status == TrialStatus.FAILED else 0
+            while (len(running) < parallel and finished + len(running) < cfg.trials and left >= MIN_TRIAL_S):
+                number, params = study.ask()
+                rounds_left = -(-(cfg.trials - finished) // parallel)  # the trials still to run, K at a time
+                trial_id = self._new_trial(stage_id, cfg, params, number, TrialKind.SEARCH, cfg.steps_per_trial, prev,
+                                           trial_deadline(left, rounds_left))
+                running[trial_id] = self._start_trial(trial_id, study, number)
+            time.sleep(POLL_S)
+            for trial_id, w in list(running.items()):
+                if not self._poll_trial(w):
+                    continue
+                if w.stopped_by is not None:
+                    del running[trial_id]
+                    self._stop_all([w, *running.values()], w.stopped_by)
+                del running[trial_id]
+                status = self._finish_trial(w)
+                failures = failures + 1 if status == TrialStatus.FAILED else 0
             if failures >= self.plan.max_consecutive_failures:
+                for w in running.values():  # the stage stops: what still runs is ended and recorded
+                    w.proc.signal(signal.SIGTERM)
+                    self._finish_trial(w)
                 msg = (f"stage {name}: {failures} trials failed in a row; stopping it (see `automl status "
                        f"{self.campaign_id}` and the trials' worker.log)")
                 self._event("stage_failed", msg, level="error")
@@ -397,71 +443,87 @@ class Scheduler:
             return t.id
 
     def _run_trial(self, trial_id: int, study, number: int | None) -> TrialStatus:
-        """Launch the worker process and watch it: heartbeat, intermediate evaluations → pruner."""
+        """Run one trial to its end (retrains; a stage's search keeps several going in run_stage)."""
+        watch = self._start_trial(trial_id, study, number)
+        while not self._poll_trial(watch):
+            time.sleep(POLL_S)
+        return self._finish_trial(watch)
+
+    def _start_trial(self, trial_id: int, study, number: int | None) -> _Watch:
+        """Launch the trial's worker through the executor."""
         with self.store.session() as s:
             t = repo.trial(s, trial_id)
             run_dir, stage_id = Path(t.run_dir), t.stage_id
-            timeout = self.plan.trial_timeout_s
+            warm = repo.checkpoint(s, t.warm_start_checkpoint_id) if t.warm_start_checkpoint_id else None
+            inputs = (Path(warm.path),) if warm is not None else ()
         self._check_stop()
-        run_dir.mkdir(parents=True, exist_ok=True)
-        log = open(run_dir / "worker.log", "ab")
-        started = time.monotonic()
-        proc = subprocess.Popen([sys.executable, "-m", "starter_kit_schedule.worker", "--db", self.store.url,
-                                 "--trial", str(trial_id)], stdout=log, stderr=subprocess.STDOUT,
-                                start_new_session=True)
+        proc = self.executor.launch(Launch(trial_id, self.store.url, run_dir, self.executor.cpus_per_trial, inputs))
         with self.store.session() as s:
             t = repo.trial(s, trial_id)
             t.pid, t.status, t.heartbeat_at = proc.pid, TrialStatus.RUNNING, utcnow()
-        reported, stopped_by = 0, None
-        try:
-            while proc.poll() is None:
-                time.sleep(POLL_S)
-                stopped_by = self._stop()
-                if stopped_by is not None:  # the worker dies by SIGTERM: re-queued below, as a killed one is
-                    _kill(proc.pid, signal.SIGTERM)
-                    proc.wait()
-                    break
-                with self.store.session() as s:
-                    t = repo.trial(s, trial_id)
-                    evals = repo.trial_evaluations(s, trial_id, ("intermediate",))
-                    if repo.seconds_since(t.heartbeat_at) > timeout:
-                        _kill(proc.pid)
-                        proc.wait()
-                        t.status, t.finished_at = TrialStatus.FAILED, utcnow()
-                        t.error = f"hung: no heartbeat for {timeout:.0f} s; killed (pid {proc.pid})"
-                        repo.add_event(s, self.campaign_id, "trial_hung", f"trial {trial_id}: {t.error}",
-                                       level="error")
-                        break
-                    for ev in evals[reported:]:
-                        reported += 1
-                        if study is not None and study.report(number, ev.checkpoint.iteration, ev.score):
-                            t.stop_requested = True
-                            repo.add_event(s, self.campaign_id, "pruned",
-                                           f"trial {trial_id} pruned at iteration {ev.checkpoint.iteration}")
-                    info = {"trial": trial_id, "iteration": t.iteration, "env_steps": t.env_steps or 0,
-                            "steps": t.steps, "last": evals[-1].score if evals else None}
-                self.report.trial(info)
-        finally:
-            log.close()
-        elapsed = time.monotonic() - started
+        return _Watch(trial_id, stage_id, study, number, proc, time.monotonic())
+
+    def _poll_trial(self, w: _Watch) -> bool:
+        """One look at a running trial: heartbeat, intermediate evaluations → pruner. True once it ended."""
+        if w.proc.poll() is not None:
+            return True
+        w.stopped_by = self._stop()
+        if w.stopped_by is not None:  # the worker dies by SIGTERM: re-queued in _finish_trial, as a killed one is
+            w.proc.signal(signal.SIGTERM)
+            w.proc.wait()
+            return True
+        timeout = self.plan.trial_timeout_s
         with self.store.session() as s:
-            t = repo.trial(s, trial_id)
-            if t.status not in TERMINAL and -proc.returncode in KILL_SIGNALS:
-                self._requeue(s, t, f"worker killed by signal {-proc.returncode}; re-queued", study)
+            t = repo.trial(s, w.trial_id)
+            evals = repo.trial_evaluations(s, w.trial_id, ("intermediate",))
+            if repo.seconds_since(t.heartbeat_at) > timeout:
+                w.proc.signal(signal.SIGKILL)
+                w.proc.wait()
+                t.status, t.finished_at = TrialStatus.FAILED, utcnow()
+                t.error = f"hung: no heartbeat for {timeout:.0f} s; killed (pid {w.proc.pid})"
+                repo.add_event(s, self.campaign_id, "trial_hung", f"trial {w.trial_id}: {t.error}", level="error")
+                return True
+            for ev in evals[w.reported:]:
+                w.reported += 1
+                if w.study is not None and w.study.report(w.number, ev.checkpoint.iteration, ev.score):
+                    t.stop_requested = True
+                    repo.add_event(s, self.campaign_id, "pruned",
+                                   f"trial {w.trial_id} pruned at iteration {ev.checkpoint.iteration}")
+            info = {"trial": w.trial_id, "iteration": t.iteration, "env_steps": t.env_steps or 0,
+                    "steps": t.steps, "last": evals[-1].score if evals else None}
+        self.report.trial(info)
+        return False
+
+    def _finish_trial(self, w: _Watch, raise_stop: bool = True) -> TrialStatus:
+        """Record how an ended trial ended, tell the search, charge the clock."""
+        code = w.proc.wait()
+        elapsed = time.monotonic() - w.started
+        with self.store.session() as s:
+            t = repo.trial(s, w.trial_id)
+            if t.status not in TERMINAL and -code in KILL_SIGNALS:
+                self._requeue(s, t, f"worker killed by signal {-code}; re-queued", w.study)
             elif t.status not in TERMINAL:
                 t.status, t.finished_at = TrialStatus.FAILED, utcnow()
-                t.error = t.error or f"worker exited with code {proc.returncode} without finishing the trial"
+                t.error = t.error or f"worker exited with code {code} without finishing the trial"
             status, score = t.status, t.score
-        self._charge(stage_id)
-        if study is not None and number is not None:
-            study.tell(number, status, score)
-        self.report.line(f"  trial {trial_id}: {status}" + (f", score {score:.3g}" if score is not None else "")
+        self._charge(w.stage_id)
+        if w.study is not None and w.number is not None:
+            w.study.tell(w.number, status, score)
+        self.report.line(f"  trial {w.trial_id}: {status}" + (f", score {score:.3g}" if score is not None else "")
                          + f" ({elapsed / 60:.1f} min)")
-        if stopped_by is not None:
-            raise CampaignInterrupted(stopped_by)
+        if w.stopped_by is not None and raise_stop:
+            raise CampaignInterrupted(w.stopped_by)
         return status
 
-    # ------------------------------------------------------------ helpers
+    def _stop_all(self, watches: list[_Watch], signum: int) -> None:
+        """A stop was asked for while several trials ran: end every one (each re-queued), then stop."""
+        for w in watches:
+            if w.proc.poll() is None:
+                w.proc.signal(signal.SIGTERM)
+        for w in watches:
+            w.stopped_by = w.stopped_by or signum
+            self._finish_trial(w, raise_stop=False)
+        raise CampaignInterrupted(signum)
 
     def _check_stop(self) -> None:
         signum = self._stop()
@@ -561,12 +623,3 @@ class Scheduler:
             return search.StageSearch(cfg.search, self.plan.seed * 100 + st.index, cfg.trials,
                                       max(1, int(iterations / 3)), history.finished_trials(s, st),
                                       history.queued_params(s, st, cfg))
-
-
-def _kill(pid: int | None, sig: int = signal.SIGKILL) -> None:
-    if not pid:
-        return
-    try:
-        os.killpg(os.getpgid(pid), sig)
-    except (ProcessLookupError, PermissionError):
-        pass

@@ -47,7 +47,9 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
         warm_base_lr = (warm.trial.params.get("learning_rate", plan.ppo.get("learning_rate"))) if warm else None
         cfg = train_config(plan, stage, dict(t.params), t.seed, t.steps, Path(t.run_dir), t.deadline_s, warm_path,
                            warm_base_lr, retrain=t.kind == TrialKind.RETRAIN)
-        t.status, t.pid, t.started_at, t.heartbeat_at = TrialStatus.RUNNING, os.getpid(), utcnow(), utcnow()
+        # a worker on another node has a pid that means nothing where the orchestrator runs
+        pid = None if os.environ.get("MOTRIX_REMOTE_WORKER") else os.getpid()
+        t.status, t.pid, t.started_at, t.heartbeat_at = TrialStatus.RUNNING, pid, utcnow(), utcnow()
         env_overrides = plan.eval_env_overrides(stage)  # held-out evaluations: in the promotion rule's engine
         t_params = dict(t.params)
     metric = stage.promotion.metric

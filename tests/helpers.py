@@ -1,6 +1,8 @@
 """Small helpers tests share (conftest.py holds only fixtures: pytest imports it, tests do not)."""
 
+import sys
 from datetime import datetime, timezone
+from pathlib import Path
 
 import numpy as np
 
@@ -12,6 +14,7 @@ from starter_kit_schedule.scheduler import create_campaign
 from starter_kit_schedule.states import StageStatus, TrialStatus
 
 FLAT = "vbot_navigation_section001"
+ROOT = Path(__file__).resolve().parents[1]
 
 
 def zeros(env):
@@ -50,3 +53,23 @@ def recorded_campaign(tmp_path):
             s.add(Trial(stage_id=bumps.id, params={"learning_rate": 1e-4}, reward_variant="course_s1_v1", seed=9 + k,
                         steps=3000, status=TrialStatus.FAILED, error="RuntimeError: boom", wall_s=5.0))
     return store
+
+
+def campaign_cmd(db, name, *extra):
+    return [sys.executable, str(ROOT / "starter_kit_schedule" / "automl.py"), "--mode", "full", "--plan", "smoke",
+            "--budget-hours", "0.25", "--db", db, "--campaign", name, *extra]
+
+
+def check_finished_campaign(store, name, trials_per_stage=2):
+    with store.session() as s:
+        camp = repo.campaign(s, name)
+        assert camp.status == "completed" and 0 < camp.spent_s < camp.budget_s
+        flat, bumps = camp.stages
+        assert flat.status == bumps.status == "promoted"
+        for st in (flat, bumps):
+            search = [t for t in st.trials if t.kind == "search"]
+            assert len(search) == trials_per_stage and all(t.status == TrialStatus.COMPLETED for t in search)
+            assert all(t.score is not None and t.env_steps >= t.steps for t in search)
+            champion = repo.checkpoint(s, st.champion_checkpoint_id)
+            assert Path(champion.path).is_file() and champion.kind == "final"
+            assert any(e.kind == "reeval" for e in champion.evaluations)

@@ -18,27 +18,11 @@ from starter_kit_schedule.plan import Param, PlanError, load_plan
 from starter_kit_schedule.scheduler import CampaignError, Scheduler, create_campaign
 from starter_kit_schedule.states import TrialStatus
 
+from helpers import campaign_cmd, check_finished_campaign
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def campaign_cmd(db, name, *extra):
-    return [sys.executable, str(ROOT / "starter_kit_schedule" / "automl.py"), "--mode", "full", "--plan", "smoke",
-            "--budget-hours", "0.25", "--db", db, "--campaign", name, *extra]
-
-
-def check_finished_campaign(store, name, trials_per_stage=2):
-    with store.session() as s:
-        camp = repo.campaign(s, name)
-        assert camp.status == "completed" and 0 < camp.spent_s < camp.budget_s
-        flat, bumps = camp.stages
-        assert flat.status == bumps.status == "promoted"
-        for st in (flat, bumps):
-            search = [t for t in st.trials if t.kind == "search"]
-            assert len(search) == trials_per_stage and all(t.status == TrialStatus.COMPLETED for t in search)
-            assert all(t.score is not None and t.env_steps >= t.steps for t in search)
-            champion = repo.checkpoint(s, st.champion_checkpoint_id)
-            assert Path(champion.path).is_file() and champion.kind == "final"
-            assert any(e.kind == "reeval" for e in champion.evaluations)
             for t in search:
                 assert (Path(t.run_dir) / "resolved_config.json").is_file()
                 kinds = [e.kind for e in repo.trial_evaluations(s, t.id)]

@@ -58,7 +58,9 @@ def _reporter():
 
 def start_campaign(mode: str, plan: str, budget_hours: float, hp_trials: Optional[int], stage: Optional[str],
                    env: Optional[str], campaign: Optional[str], db: Optional[str], warm_from: Optional[Path],
-                   checkpoint: Optional[Path], episodes: int, seed: Optional[int]) -> None:
+                   checkpoint: Optional[Path], episodes: int, seed: Optional[int], executor: Optional[str] = None,
+                   parallel: Optional[int] = None, ray_address: Optional[str] = None,
+                   cpus_per_trial: Optional[int] = None) -> None:
     """`automl --mode ...`: check the plan and every flag, then open the database, write, and run."""
     from starter_kit_schedule.plan import load_plan
     from starter_kit_schedule.scheduler import check_campaign_input, create_campaign
@@ -79,7 +81,22 @@ def start_campaign(mode: str, plan: str, budget_hours: float, hp_trials: Optiona
         if seed < 0:
             raise UserError(f"--seed must be at least 0, got {seed}")
         updates["seed"] = seed
+    execution = {k: v for k, v in (("executor", executor), ("parallel", parallel), ("ray_address", ray_address),
+                                   ("cpus_per_trial", cpus_per_trial)) if v is not None}
+    if execution:
+        from pydantic import ValidationError
+
+        from starter_kit.validation import first_error
+        from starter_kit_schedule.plan import Execution
+
+        try:
+            updates["execution"] = Execution.model_validate({**p.execution.model_dump(), **execution})
+        except ValidationError as err:
+            e = first_error(err)
+            raise UserError(f"--{e.key.replace('_', '-')} {e.input!r}: {e.msg}") from None
     p = p.model_copy(update=updates)
+    if p.execution.executor == "ray":
+        _check_ray()
     if env is not None and stage is None:
         matches = [s.name for s in p.stages if s.env_id == env]
         if not matches:
@@ -109,6 +126,12 @@ def root(
     checkpoint: Optional[Path] = typer.Option(None, help="--mode eval: the checkpoint"),
     episodes: int = typer.Option(1000, help="--mode eval: held-out episodes"),
     seed: Optional[int] = typer.Option(None, help="campaign seed (default: the plan's)"),
+    executor: Optional[str] = typer.Option(None, help="local | ray: where trials run (default: the plan's, local)"),
+    parallel: Optional[int] = typer.Option(None, help="trials of a stage running at once (default: the plan's, 1)"),
+    ray_address: Optional[str] = typer.Option(None, help="--executor ray: the cluster (default: RAY_ADDRESS, "
+                                                         "else a local one)"),
+    cpus_per_trial: Optional[int] = typer.Option(None, help="cores each trial owns (default: local: this box's / "
+                                                            "--parallel; ray: 1)"),
 ) -> None:
     """MotrixArena S1: simulate, train, evaluate and run AutoML campaigns.
 
@@ -121,13 +144,16 @@ def root(
         raise typer.Exit(0)
     user_errors(start_campaign)(mode=mode, plan=plan, budget_hours=budget_hours, hp_trials=hp_trials, stage=stage,
                                 env=env, campaign=campaign, db=db, warm_from=warm_from, checkpoint=checkpoint,
-                                episodes=episodes, seed=seed)
+                                episodes=episodes, seed=seed, executor=executor, parallel=parallel,
+                                ray_address=ray_address, cpus_per_trial=cpus_per_trial)
 
 
 @app.command()
 @user_errors
 def resume(campaign: Optional[str] = typer.Argument(None, help="default: the newest campaign"),
-           db: Optional[str] = typer.Option(None, help=DB_HELP)) -> None:
+           db: Optional[str] = typer.Option(None, help=DB_HELP),
+           ray_address: Optional[str] = typer.Option(None, help="a campaign run with --executor ray: the cluster "
+                                                                "to use now (default: the one it started with)")) -> None:
     """Continue a campaign from the database alone: its stored plan, budget clock and trials."""
     from starter_kit_schedule.db import repo
     from starter_kit_schedule.scheduler import Scheduler
@@ -139,20 +165,31 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
             known = ", ".join(c.id for c in repo.campaigns(s)) or "(none)"
             raise UserError(f"unknown campaign {campaign!r}; known: {known}" if campaign else "no campaign to resume")
         campaign = camp.id
-        _stored_plan(store, camp)
+        if _stored_plan(store, camp).execution.executor == "ray":
+            _check_ray()
     n = Scheduler(store, campaign, _reporter()).recover()
     console.print(f"resuming {campaign}" + (f"; {n} interrupted trial(s) re-queued" if n else ""))
-    _run_campaign(store, campaign)
+    _run_campaign(store, campaign, ray_address)
 
 
-def _run_campaign(store, campaign: str) -> None:
+def _check_ray() -> None:
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        raise UserError("--executor ray needs Ray, which is not installed: pip install -e '.[cluster]'") from None
+
+
+def _run_campaign(store, campaign: str, ray_address: Optional[str] = None) -> None:
     """Run it; the first Ctrl-C or SIGTERM ends the running trial (re-queued), marks the campaign
     interrupted and exits 128 + signal, so that `automl resume` goes on where it stopped."""
+    from starter_kit_schedule.executors import ClusterError
     from starter_kit_schedule.scheduler import CampaignInterrupted, Scheduler
 
     with stop_on_signals("ending the running trial (re-queued) and stopping the campaign") as stop:
         try:
-            Scheduler(store, campaign, _reporter(), stop=lambda: stop.signum).run()
+            Scheduler(store, campaign, _reporter(), stop=lambda: stop.signum, ray_address=ray_address).run()
+        except ClusterError as err:
+            raise UserError(str(err)) from None
         except CampaignInterrupted as err:
             console.print(f"campaign {campaign} {err}; `automl resume {campaign}` goes on from here")
             raise typer.Exit(128 + err.signum) from None

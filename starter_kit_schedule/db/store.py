@@ -15,17 +15,19 @@ from __future__ import annotations
 import json
 import os
 import sqlite3
+import time
 from contextlib import contextmanager
 from pathlib import Path
 from typing import Iterator
 
 from sqlalchemy import create_engine, event, inspect, text
 from sqlalchemy.engine import URL, Engine, make_url
-from sqlalchemy.exc import ArgumentError, DatabaseError, DBAPIError, NoSuchModuleError
+from sqlalchemy.exc import ArgumentError, DatabaseError, DBAPIError, NoSuchModuleError, OperationalError
 from sqlalchemy.orm import Session, sessionmaker
 
 MIGRATIONS = Path(__file__).parent / "migrations"
 DEFAULT_URL = "sqlite:///runs/automl.db"
+RECONNECT_S = 120.0  # how long a session waits for a server database that went away
 
 
 class StoreError(Exception):
@@ -80,7 +82,8 @@ def make_engine(url: str, readonly: bool = False) -> Engine:
     if path is not None and not readonly:
         path.parent.mkdir(parents=True, exist_ok=True)
     try:
-        engine = create_engine(parsed, future=True)
+        # a server database may restart under a campaign: pooled connections are checked before use
+        engine = create_engine(parsed, future=True, pool_pre_ping=parsed.get_backend_name() != "sqlite")
     except NoSuchModuleError:
         raise StoreError(f"database URL {_shown(parsed)!r}: unknown database kind {parsed.drivername!r} "
                          f"(expected e.g. {DEFAULT_URL})") from None
@@ -210,6 +213,7 @@ class Store:
     def session(self) -> Iterator[Session]:
         s = self._sessions()
         try:
+            self._connect(s)
             yield s
             s.commit()
         except BaseException as err:
@@ -224,6 +228,24 @@ class Store:
             raise
         finally:
             s.close()
+
+    def _connect(self, s: Session) -> None:
+        """A server database that is restarting is waited for (up to RECONNECT_S), so that a campaign
+        and its workers ride out a restart instead of failing the trial that was writing."""
+        if self.engine.dialect.name == "sqlite":
+            return
+        started = time.monotonic()
+        while True:
+            try:
+                s.connection()
+                return
+            except OperationalError as err:
+                s.rollback()
+                if time.monotonic() - started > RECONNECT_S:
+                    raise StoreError(f"database {self.shown}: unreachable for {RECONNECT_S:.0f} s "
+                                     f"({str(err.orig).strip().splitlines()[0]}); `automl resume` goes on "
+                                     "once it is back") from None
+                time.sleep(1.0)
 
     def revision(self) -> str | None:
         return _revision(self.engine)
