@@ -1,4 +1,4 @@
-"""`automl bench share`: does each process on one box get its share of the cores?"""
+"""`automl bench share` and `automl bench cluster`: each process its share of the cores; the orchestration's overhead."""
 
 from __future__ import annotations
 
@@ -30,4 +30,27 @@ def bench_share(
     for row in sharing_study(num_envs, iterations, cases):
         table.add_row(row.case, " + ".join(f"{s:,.0f}" for s in row.steps_per_s),
                       " + ".join(f"{r:.2f}" for r in row.ratios))
+    console.print(table)
+
+
+@bench_app.command("cluster")
+@user_errors
+def bench_cluster(
+    ray_address: str = typer.Option(None, help="a Ray cluster of two nodes (one CPU each); without it only the "
+                                               "serial local case runs"),
+    db: str = typer.Option(None, help="campaign database URL for every case (default: a fresh SQLite file each; "
+                                      "give PostgreSQL for a multi-machine cluster)"),
+    steps: int = typer.Option(None, min=1024, help="env steps per trial (default: the plan's 40,960)"),
+) -> None:
+    """Orchestration overhead (campaign wall time against its trials' and re-evaluations' time, run K
+    at a time) serially on one node and two at a time on two, the same hp-search in one run."""
+    from starter_kit_schedule.cluster_bench import cases, run_case
+
+    rows = [run_case(c, db, steps) for c in cases(ray_address)]
+    table = Table(title="orchestration overhead, plan bench_cluster (4 trials, 1 CPU each)")
+    for col in ("case", "K", "campaign wall s", "Σ trials s", "Σ re-evals s", "ideal s", "overhead", "speed-up"):
+        table.add_column(col, justify="left" if col == "case" else "right")
+    for r in rows:
+        table.add_row(r.case, str(r.parallel), f"{r.wall_s:.0f}", f"{r.trial_s:.0f}", f"{r.reeval_s:.0f}",
+                      f"{r.ideal_s:.0f}", f"{r.overhead:.1%}", f"{rows[0].wall_s / r.wall_s:.2f}×")
     console.print(table)

@@ -1,0 +1,85 @@
+"""`automl bench cluster`: orchestration overhead and the one-node / two-node speed-up, in one run.
+
+Each case runs the same hp-search campaign (plan `bench_cluster`, four trials of one CPU) from a
+fresh database and folder, as a user would (`automl --mode hp-search ...` in a subprocess). The work
+is what the trials and re-evaluations record (their wall times); the overhead is the campaign's wall
+time not explained by that work run K at a time.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+import tempfile
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+from starter_kit_schedule.db import repo
+from starter_kit_schedule.db.store import Store
+from starter_kit_schedule.states import TrialKind
+
+PLAN = Path(__file__).parent / "plans" / "bench_cluster.yaml"
+
+
+@dataclass(frozen=True)
+class BenchCase:
+    name: str
+    parallel: int
+    executor_args: tuple[str, ...]
+
+
+@dataclass(frozen=True)
+class BenchRow:
+    case: str
+    parallel: int
+    wall_s: float
+    trial_s: float  # Σ trials' time from the worker's start to its end (training and every evaluation)
+    reeval_s: float  # Σ re-evaluations' wall time
+    trials: int
+
+    @property
+    def ideal_s(self) -> float:
+        """The work run K at a time with nothing in between (re-evaluations run on the head, serially)."""
+        return self.trial_s / self.parallel + self.reeval_s
+
+    @property
+    def overhead(self) -> float:
+        return (self.wall_s - self.ideal_s) / self.wall_s
+
+
+def cases(ray_address: str | None) -> list[BenchCase]:
+    out = [BenchCase("one node, serial (local)", 1, ("--executor", "local", "--cpus-per-trial", "1"))]
+    if ray_address:
+        out += [BenchCase("one trial at a time (ray)", 1, ("--executor", "ray", "--ray-address", ray_address)),
+                BenchCase("two nodes, two at a time (ray)", 2, ("--executor", "ray", "--ray-address", ray_address,
+                                                                 "--parallel", "2"))]
+    return out
+
+
+def run_case(case: BenchCase, db_url: str | None, steps: int | None = None, budget_hours: float = 2.0) -> BenchRow:
+    work = Path(tempfile.mkdtemp(prefix="bench_cluster_"))
+    db = db_url or f"sqlite:///{work / 'bench.db'}"
+    name = f"bench-{int(time.time() * 1000) % 10**9}"
+    plan = PLAN
+    if steps is not None:  # a plan file with the trials' length changed
+        text = PLAN.read_text().replace("steps_per_trial: 40960", f"steps_per_trial: {steps}")
+        plan = work / "bench_cluster.yaml"
+        plan.write_text(text)
+    cmd = [sys.executable, "-m", "starter_kit_schedule.automl", "--mode", "hp-search", "--plan", str(plan),
+           "--budget-hours", str(budget_hours), "--db", db, "--campaign", name, *case.executor_args]
+    started = time.monotonic()
+    proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
+    wall = time.monotonic() - started
+    if proc.returncode != 0:
+        raise RuntimeError(f"{case.name}: the campaign failed ({proc.returncode}): "
+                           f"{(proc.stderr or proc.stdout).strip().splitlines()[-1:]}")
+    store = Store(db, readonly=True)
+    with store.session() as s:
+        trials = [t for st in repo.campaign(s, name).stages for t in st.trials if t.kind == TrialKind.SEARCH]
+        reeval = [e.metrics.get("wall_s", 0.0) for t in trials for c in t.checkpoints for e in c.evaluations
+                  if e.kind == "reeval"]
+        worked = sum((repo.as_utc(t.finished_at) - repo.as_utc(t.started_at)).total_seconds() for t in trials)
+        row = BenchRow(case.name, case.parallel, wall, worked, sum(reeval), len(trials))
+    store.dispose()
+    return row
