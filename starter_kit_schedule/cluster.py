@@ -31,6 +31,7 @@ from starter_kit_schedule.executors import ClusterError, Launch
 
 REMOTE_ENV = "MOTRIX_REMOTE_WORKER"  # set in a task: the worker's pid means nothing to the head
 KILLED = -signal.SIGKILL
+SCRATCH_PREFIX = "motrix_trial_"  # + the task's pid: a folder whose process is gone was abandoned
 
 
 def _die_with_parent() -> None:  # the worker must not outlive a cancelled task (Linux: PR_SET_PDEATHSIG)
@@ -65,7 +66,8 @@ def _run_worker(db_url: str, trial_id: int, run_dir: str, cpus: int, inputs: dic
     """On some node: run the worker (this node's Python) in a scratch folder; return its exit code,
     its run folder and the node."""
     argv = [sys.executable, "-m", "starter_kit_schedule.worker", "--db", db_url, "--trial", str(trial_id)]
-    scratch = Path(tempfile.mkdtemp(prefix="motrix_trial_"))
+    _remove_abandoned_scratch()
+    scratch = Path(tempfile.mkdtemp(prefix=f"{SCRATCH_PREFIX}{os.getpid()}_"))
     try:
         _place(scratch, inputs)
         out = scratch / run_dir if not Path(run_dir).is_absolute() else Path(run_dir)
@@ -77,6 +79,14 @@ def _run_worker(db_url: str, trial_id: int, run_dir: str, cpus: int, inputs: dic
         return code, _pack(out), ray.util.get_node_ip_address()
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
+
+
+def _remove_abandoned_scratch() -> None:
+    """Scratch folders of tasks killed on this node (their process is gone) are removed."""
+    for folder in Path(tempfile.gettempdir()).glob(f"{SCRATCH_PREFIX}*_*"):
+        pid = folder.name.removeprefix(SCRATCH_PREFIX).split("_")[0]
+        if pid.isdigit() and not Path(f"/proc/{pid}").exists():
+            shutil.rmtree(folder, ignore_errors=True)
 
 
 def _unpack(data: bytes, run_dir: Path) -> None:

@@ -1,10 +1,12 @@
 """Small helpers tests share (conftest.py holds only fixtures: pytest imports it, tests do not)."""
 
+import json
 import sys
 from datetime import datetime, timezone
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import Trial
@@ -73,3 +75,15 @@ def check_finished_campaign(store, name, trials_per_stage=2):
             champion = repo.checkpoint(s, st.champion_checkpoint_id)
             assert Path(champion.path).is_file() and champion.kind == "final"
             assert any(e.kind == "reeval" for e in champion.evaluations)
+            for t in search:
+                assert (Path(t.run_dir) / "resolved_config.json").is_file()
+                kinds = [e.kind for e in repo.trial_evaluations(s, t.id)]
+                assert kinds[-1] == "final" and "intermediate" in kinds
+        # the second stage warm-started from the first stage's champion at half its LR, read back
+        for t in [t for t in bumps.trials if t.kind == "search"]:
+            assert t.warm_start_checkpoint_id == flat.champion_checkpoint_id
+            assert t.effective_lr == pytest.approx(t.params["learning_rate"] * 0.5)
+            resolved = json.loads((Path(t.run_dir) / "resolved_config.json").read_text())
+            assert resolved["warm_start_effective_lr"] == pytest.approx(t.effective_lr)
+        assert not (Path(camp.run_root) / "optuna.db").exists()  # one record: the search is rebuilt from ours
+        return camp

@@ -180,7 +180,7 @@ BAD_DBS = {
     "empty-folder-path": ("sqlite:///{world}/rank_empty", ["rank_empty", "not a file"]),
     "malformed-url": ("not a url", ["'not a url'", "malformed"]),
     "unknown-dialect": ("foo://host/db", ["foo://host/db", "unknown database kind"]),
-    "missing-driver": ("postgresql://u@localhost/x", ["postgresql://u@localhost/x", "driver"]),
+    "missing-driver": ("postgresql+pg8000://u@localhost/x", ["postgresql+pg8000://u@localhost/x", "driver"]),
 }
 DB_COMMANDS = {
     "status": ["status", "c1"],
@@ -455,6 +455,10 @@ def _rows():
     row("bench-train-sizes", ["bench", "train", "--sizes", "x"], "--sizes")
     row("bench-train-unknown-engine", ["bench", "train", "--sizes", "8", "--sim", "bullet"], "--sim", "bullet",
         "motrixsim")
+    start = ["--mode", "full", "--plan", "smoke", "--budget-hours", "0.1", "--db", "sqlite:///{tmp}/new.db"]
+    row("start-parallel-0", [*start, "--parallel", "0"], "--parallel 0", "greater than or equal to 1")
+    row("start-unknown-executor", [*start, "--executor", "slurm"], "--executor 'slurm'", "'local' or 'ray'")
+    row("start-cpus-per-trial-0", [*start, "--cpus-per-trial", "0"], "--cpus-per-trial 0")
     row("bench-share-unknown-case", ["bench", "share", "--case", "crowded"], "--case", "crowded")
     row("bench-sim-missing-checkpoint", ["bench", "sim", "--checkpoint", "{tmp}/gone.pt"], "gone.pt")
     row("bench-sim-unknown-candidate", ["bench", "sim", "--only", "ode"], "--only", "ode")
@@ -496,6 +500,7 @@ USAGE_ROWS = [  # typer's own refusals: one line naming the command and the opti
     pytest.param(["bench", "course", "--num-envs", "0"], "--num-envs", id="bench-course-num-envs"),
     pytest.param(["bench", "reliability", "--campaigns", "1"], "--campaigns", id="bench-reliability-campaigns"),
     pytest.param(["bench", "sim", "--worlds", "0"], "--worlds", id="bench-sim-worlds"),
+    pytest.param(["bench", "cluster", "--steps", "10"], "--steps", id="bench-cluster-steps"),
     pytest.param(["eval", "--checkpoint", str(WALKER), "--episodes", "0"], "--episodes", id="eval-episodes-0"),
     pytest.param(["play", "--checkpoint", str(WALKER), "--seconds", "nan"], "--seconds", id="play-seconds-nan"),
     pytest.param(["probe", "--checkpoint", str(WALKER), "--min-error", "nan"], "--min-error", id="probe-min-error-nan"),
@@ -531,6 +536,18 @@ def _command_paths(group, prefix=()) -> set[tuple[str, ...]]:
         sub = getattr(cmd, "commands", None)
         out |= _command_paths(cmd, (*prefix, name)) if sub is not None else {(*prefix, name)}
     return out
+
+
+def test_every_command_has_help_in_its_panel():
+    paths = _command_paths(get_command(app))
+    assert len(paths) > 30
+    for path in sorted(paths):
+        res = CliRunner().invoke(app, [*path, "--help"])
+        assert res.exit_code == 0 and "Usage: " in res.output and "error:" not in res.output, (path, res.output)
+    top = CliRunner().invoke(app, ["--help"]).output
+    from starter_kit_schedule.cli import PANELS
+    for panel in PANELS:
+        assert panel.split(" (")[0] in top
 
 
 def test_the_table_walks_every_command():

@@ -4,7 +4,6 @@ import json
 import os
 import signal
 import subprocess
-import sys
 import time
 from pathlib import Path
 
@@ -15,26 +14,12 @@ from starter_kit_schedule.cli import app
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.plan import Param, PlanError, load_plan
-from starter_kit_schedule.scheduler import CampaignError, Scheduler, create_campaign
+from starter_kit_schedule.scheduler import Scheduler, create_campaign
 from starter_kit_schedule.states import TrialStatus
 
 from helpers import campaign_cmd, check_finished_campaign
 
 ROOT = Path(__file__).resolve().parents[1]
-
-
-            for t in search:
-                assert (Path(t.run_dir) / "resolved_config.json").is_file()
-                kinds = [e.kind for e in repo.trial_evaluations(s, t.id)]
-                assert kinds[-1] == "final" and "intermediate" in kinds
-        # the second stage warm-started from the first stage's champion at half its LR, read back
-        for t in [t for t in bumps.trials if t.kind == "search"]:
-            assert t.warm_start_checkpoint_id == flat.champion_checkpoint_id
-            assert t.effective_lr == pytest.approx(t.params["learning_rate"] * 0.5)
-            resolved = json.loads((Path(t.run_dir) / "resolved_config.json").read_text())
-            assert resolved["warm_start_effective_lr"] == pytest.approx(t.effective_lr)
-        assert not (Path(camp.run_root) / "optuna.db").exists()  # one record: the search is rebuilt from ours
-        return camp
 
 
 def test_smoke_campaign_killed_and_resumed(tmp_path, monkeypatch):

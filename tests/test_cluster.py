@@ -82,6 +82,7 @@ def _running(store, name: str, n: int, timeout: float = 240.0, after: int = 0) -
 
 def test_two_trials_at_once_on_ray_with_postgres_through_a_database_restart(pg, cluster, tmp_path):
     store = Store(pg)
+    before = set(Path("/tmp").glob("motrix_trial_*"))
     proc = subprocess.Popen(campaign_cmd(pg, "c1", *ray_args(cluster)), cwd=tmp_path, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)
     _running(store, "c1", 2)  # both trials of the first stage train at once
@@ -101,7 +102,7 @@ def test_two_trials_at_once_on_ray_with_postgres_through_a_database_restart(pg, 
         check_finished_campaign(store, "c1")
     finally:
         os.chdir(Path(__file__).resolve().parents[1])
-    assert not list(Path("/tmp").glob("motrix_trial_*"))  # the nodes' scratch folders are gone
+    assert not set(Path("/tmp").glob("motrix_trial_*")) - before  # the nodes' scratch folders are gone
 
 
 def _worker_raylet() -> int:

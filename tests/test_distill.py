@@ -138,6 +138,9 @@ def test_the_config_hash_covers_the_keys_of_its_schema():
     assert set(TrainConfig().hashed()) == set(SCHEMA_1) and set(TrainConfig().hashed()["ppo"]) == set(SCHEMA_1["ppo"])
     warm = TrainConfig(warm_start={"checkpoint": "w.pt", "learning_rate": 1e-4}).hashed()["warm_start"]
     assert set(warm) == {"checkpoint", "learning_rate", "schedule", "freeze_normalizer"}
+    warmed = TrainConfig(warm_start={"checkpoint": "w.pt", "learning_rate": 1e-4, "critic_warmup_iterations": 5,
+                                     "noise_std": 0.2}).hashed()["warm_start"]
+    assert {"critic_warmup_iterations", "noise_std"} <= set(warmed)  # once set, they count
     distilled = TrainConfig(distill=Distill(teacher="t.pt"))
     assert set(distilled.hashed()["distill"]) == {"teacher", "teacher_iterations", "epochs"}
     assert distilled.config_hash() != SCHEMA_1_HASH  # once set, it counts

@@ -7,7 +7,7 @@ from starter_kit import env_config, make_env
 from starter_kit.config import ObservationConfig
 from starter_kit.observation import SLICES, navigation
 from starter_kit.registry import EnvConfigError, UnknownEnvError
-from starter_kit.rotations import wrap_angle, yaw_quat
+from starter_kit.rotations import wrap_angle
 
 from helpers import FLAT, zeros
 

@@ -1,7 +1,6 @@
 """MotrixSim, the judges' engine, behind the physics seam: the scene it loads, the same observation
 for the same state in both engines, the judges' timing, and a short evaluation in it."""
 
-import os
 import xml.etree.ElementTree as ET
 
 import numpy as np

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 from typing import Iterable
 
-from starter_kit.scoring.events import VOIDING, Event, as_events, first_times
+from starter_kit.scoring.events import VOIDING, as_events, first_times
 from starter_kit.validation import Frozen
 
 END_PLATFORM = {1: "platform_2026", 2: "platform_bingwu", 3: "platform_zhongguojie"}

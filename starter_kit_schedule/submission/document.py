@@ -85,7 +85,7 @@ def write_document(store, campaign_id: str, out_dir: Path, exports: dict[str, di
                 [row.key, row.change, f"{_fmt(row.a_weight, 'g')} → {_fmt(row.b_weight, 'g')}",
                  f"{_fmt(row.a_effective)} → {_fmt(row.b_effective)}"] for row in changed])
         elif previous is not None:
-            md += [f"The same variant as the stage before.", ""]
+            md += ["The same variant as the stage before.", ""]
         previous = variant
 
     md += ["## Hyperparameters", ""]

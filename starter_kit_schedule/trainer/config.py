@@ -24,6 +24,7 @@ MAX_TRAIN_SEED = 2**31 - 1  # evaluation seeds live above this, so they are neve
 CONFIG_SCHEMA = 1
 UNHASHED = frozenset({"run_dir", "deadline_s", "stop_at_steps"})  # where and how long, not what is trained
 LATER_UNSET = {"distill": None}  # added after schema 1: hashed once set
+WARM_START_LATER_UNSET = {"critic_warmup_iterations": 0, "noise_std": None}  # warm_start's, likewise
 # rsl-rl's resolve_nn_activation names (checked against it in tests): a misspelt one used to pass
 # validation and fail in the worker, or in eval, long after the config was accepted
 ACTIVATIONS = ("elu", "selu", "relu", "crelu", "lrelu", "tanh", "sigmoid", "softplus", "gelu", "swish", "mish",
@@ -142,6 +143,9 @@ class TrainConfig(FrozenFinite):
         for key, unset in LATER_UNSET.items():
             if data[key] == unset:
                 del data[key]
+        for key, unset in WARM_START_LATER_UNSET.items():
+            if data["warm_start"] is not None and data["warm_start"].get(key) == unset:
+                del data["warm_start"][key]
         if CONFIG_SCHEMA > 1:  # schema 1's hashes predate the version, so they do not carry it
             data["schema"] = CONFIG_SCHEMA
         return data
