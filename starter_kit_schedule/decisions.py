@@ -79,19 +79,33 @@ class Decision:
     reason: str
 
 
+def meets_threshold(champion_score: float | None, champion_fall_rate: float | None, threshold: float,
+                    max_fall_rate: float) -> bool:
+    return champion_score is not None and champion_score >= threshold and (champion_fall_rate or 0.0) <= max_fall_rate
+
+
+def screen_failure(results: Sequence[tuple[str, int, int, float]]) -> str | None:
+    """Why the champion fails its screens, from (name, failures, episodes, max failure rate) each; None: passed."""
+    for name, failures, episodes, max_rate in results:
+        if failures > max_rate * episodes:
+            return f"screen {name}: {failures} of {episodes} failed > {max_rate:g}"
+    return None
+
+
 def decide_promotion(champion_score: float | None, champion_fall_rate: float | None, champion_steps: int,
                      threshold: float, max_fall_rate: float, min_steps: int, rounds_used: int, patience: int,
-                     budget_left_s: float, retrain_allowed: bool) -> Decision:
-    """Promote when the re-evaluated champion meets the stage's thresholds; otherwise retrain the
-    best with more steps while patience and budget last; otherwise stop."""
+                     budget_left_s: float, retrain_allowed: bool, screened: str | None = None) -> Decision:
+    """Promote when the re-evaluated champion meets the stage's thresholds and passed its screens
+    (`screened`: why it failed one, else None); otherwise retrain the best with more steps while
+    patience and budget last; otherwise stop."""
     if champion_score is None:
         return Decision("stop", "no complete trial to name champion")
-    meets = champion_score >= threshold and (champion_fall_rate or 0.0) <= max_fall_rate
-    if meets and champion_steps >= min_steps:
+    meets = meets_threshold(champion_score, champion_fall_rate, threshold, max_fall_rate)
+    if meets and champion_steps >= min_steps and screened is None:
         return Decision("promote", f"score {champion_score:.3g} ≥ {threshold:g}, {champion_steps:,} steps")
     why = (f"score {champion_score:.3g} < {threshold:g}" if champion_score < threshold else
            f"fall rate {champion_fall_rate:.2f} > {max_fall_rate:g}" if not meets else
-           f"{champion_steps:,} steps < {min_steps:,}")
+           f"{champion_steps:,} steps < {min_steps:,}" if champion_steps < min_steps else screened)
     if retrain_allowed and rounds_used < patience and budget_left_s > 0:
         return Decision("continue", f"{why}: retrain the best with more steps (round {rounds_used + 1}/{patience})")
     if not retrain_allowed:

@@ -61,6 +61,17 @@ class WarmStartRule(FrozenFinite):
                                     "champion whose std sits at its floor cannot explore a new reward")
 
 
+class Screen(FrozenFinite):
+    """A targeted check a champion must pass before promotion, run in the stage's judged engine. The
+    face-away screen: stage-1 episodes that all start with the target behind the dog, each side apart
+    (`automl probe`): where walkers' last failures come from, about four times as dense as official
+    spawns."""
+
+    kind: Literal["face_away"] = "face_away"
+    episodes: int = Field(50, ge=1, description="episodes per side")
+    max_failure_rate: float = Field(0.0, ge=0, le=1, description="falls and lying-down time-outs over both sides")
+
+
 class Promotion(FrozenFinite):
     """Held-out evaluation thresholds, with explicit units (see Metric)."""
 
@@ -72,6 +83,7 @@ class Promotion(FrozenFinite):
     sim: Literal["mujoco", "motrixsim"] | None = Field(
         None, description="the engine every held-out evaluation of the stage runs in (motrixsim: the judges' engine "
                           "and timing); None: the stage's own env")
+    screens: tuple[Screen, ...] = Field((), description="checks a champion that meets the threshold must also pass")
 
 
 class Stage(FrozenFinite):

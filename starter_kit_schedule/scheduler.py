@@ -19,8 +19,8 @@ from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.executors import Launch, LocalExecutor, kill_group
-from starter_kit_schedule.decisions import (decide_promotion, metric_value, reeval_candidates, stage_budget,
-                                            trial_deadline, unclocked_s)
+from starter_kit_schedule.decisions import (decide_promotion, meets_threshold, metric_value, reeval_candidates,
+                                            screen_failure, stage_budget, trial_deadline, unclocked_s)
 from starter_kit_schedule.plan import Plan, PlanError, plan_from_json
 from starter_kit_schedule.states import TERMINAL, CampaignStatus, StageStatus, TrialKind, TrialStatus
 
@@ -30,6 +30,7 @@ CHARGE_S = 5.0  # while a stage runs, its clock is persisted this often: the mos
 # a worker that dies of these was killed from outside (OOM killer, an operator): its trial is re-run
 KILL_SIGNALS = (signal.SIGKILL, signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
 REEVAL_SEED_OFFSET = 20_000  # fresh seeds for re-evaluating the top trials
+SCREEN_SEED_OFFSET = 30_000  # and for screening a champion
 
 
 class CampaignError(ValueError):
@@ -156,6 +157,11 @@ def _register_external_champion(store: Store, campaign_id: str, stage_index: int
         prev = next(st for st in repo.campaign(s, campaign_id).stages if st.index == stage_index - 1)
         prev.champion_checkpoint_id = record_external(s, prev.id, path).id
         prev.decision = f"external champion {path}"
+
+
+def repo_path(store: Store, checkpoint_id: int) -> str:
+    with store.session() as s:
+        return repo.checkpoint(s, checkpoint_id).path
 
 
 def make_executor(execution, ray_address: str | None = None):
@@ -349,12 +355,16 @@ class Scheduler:
                 score = fall = steps = None
                 if champion is not None:
                     ck = repo.checkpoint(s, champion)
-                    reeval = [e for e in ck.evaluations if e.kind == "reeval"] or ck.evaluations
+                    reeval = ([e for e in ck.evaluations if e.kind == "reeval"]
+                              or [e for e in ck.evaluations if e.kind != "screen"])
                     score, fall, steps = reeval[-1].score, reeval[-1].metrics["fall_rate"], ck.env_steps
                 left = self._stage_left(s, stage_id)
             p = cfg.promotion
+            screened = None
+            if p.screens and meets_threshold(score, fall, p.threshold, p.max_fall_rate):
+                screened = self._screen(champion, cfg)
             decision = decide_promotion(score, fall, steps or 0, p.threshold, p.max_fall_rate, p.min_steps, rounds,
-                                        p.patience, left - MIN_TRIAL_S, self._mode() != "hp-search")
+                                        p.patience, left - MIN_TRIAL_S, self._mode() != "hp-search", screened)
             self._event("decision", f"stage {cfg.name}: {decision.action} ({decision.reason})")
             if decision.action == "promote":
                 return self._end_stage(stage_id, StageStatus.PROMOTED, decision.reason)
@@ -412,6 +422,34 @@ class Scheduler:
                 s.get(Stage, stage_id).champion_checkpoint_id = best
         self._charge(stage_id)
         return best
+
+    def _screen(self, checkpoint_id: int, cfg) -> str | None:
+        """Run the stage's screens on the champion (once: a resumed campaign reads the recorded
+        result), in the stage's judged engine; why it failed one, else None."""
+        from starter_kit_schedule.trainer.probe import run_probe
+
+        results = []
+        for screen in cfg.promotion.screens:
+            name = f"{screen.kind}:{screen.episodes}"
+            with self.store.session() as s:
+                done = [e for e in repo.checkpoint(s, checkpoint_id).evaluations
+                        if e.kind == "screen" and e.metric == name]
+                recorded = done[-1].metrics if done else None
+            if recorded is None:
+                base = self.plan.eval_env_overrides(cfg)
+                cells = run_probe(Path(repo_path(self.store, checkpoint_id)), cfg.env_id,
+                                  [SCREEN_SEED_OFFSET + checkpoint_id], screen.episodes, base_overrides=base)
+                recorded = {"cells": [c.model_dump(mode="json") for c in cells],
+                            "failures": sum(c.failures for c in cells), "episodes": sum(c.episodes for c in cells)}
+                with self.store.session() as s:
+                    repo.add_evaluation(s, checkpoint_id, "screen", cfg.env_id, SCREEN_SEED_OFFSET + checkpoint_id,
+                                        recorded["episodes"], name, recorded["failures"] / recorded["episodes"],
+                                        recorded)
+                self.report.line(f"  screened checkpoint {checkpoint_id} ({screen.kind}): {recorded['failures']} of "
+                                 f"{recorded['episodes']} failed")
+            results.append((screen.kind, recorded["failures"], recorded["episodes"], screen.max_failure_rate))
+        self._charge(self._stage_id)
+        return screen_failure(results)
 
     def _end_stage(self, stage_id: int, status: StageStatus, reason: str) -> StageStatus:
         with self._clock_lock:

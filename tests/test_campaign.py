@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 from starter_kit_schedule.cli import app
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
-from starter_kit_schedule.plan import Param, PlanError, load_plan
+from starter_kit_schedule.plan import Param, PlanError, Screen, load_plan
 from starter_kit_schedule.scheduler import Scheduler, create_campaign
 from starter_kit_schedule.states import TrialStatus
 
@@ -196,6 +196,25 @@ def test_a_retrain_continues_at_the_learning_rate_its_champion_ran_at(tmp_path):
         assert retrain.effective_lr == pytest.approx(search.effective_lr)
         assert repo.checkpoint(s, retrain.warm_start_checkpoint_id).trial_id == search.id
         assert "patience (1)" in st.decision
+
+
+def test_a_champion_that_meets_the_bar_is_screened_before_promotion(tmp_path):
+    """A stage's screens run on a champion that meets its threshold, once, in the stage's engine;
+    the decision follows the recorded result."""
+    promotion = load_plan("smoke").stages[0].promotion.model_copy(update={
+        "screens": (Screen(kind="face_away", episodes=2, max_failure_rate=0.0),)})
+    plan = walker_stage_plan(promotion=promotion)
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "stage", 0.1, "screened", tmp_path / "runs")
+    Scheduler(store, "screened").run()
+    with store.session() as s:
+        st = repo.campaign(s, "screened").stages[0]
+        (screen,) = [e for e in repo.checkpoint(s, st.champion_checkpoint_id).evaluations if e.kind == "screen"]
+        cells = screen.metrics["cells"]
+        assert [c["side"] for c in cells] == ["left", "right"] and screen.episodes == 4
+        failed = screen.metrics["failures"]
+        assert (st.status == "promoted") == (failed == 0)
+        assert failed == 0 or "screen face_away" in st.decision
 
 
 def test_retraining_an_external_champion_uses_its_configured_lr_and_a_trials_steps(tmp_path):

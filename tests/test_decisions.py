@@ -3,7 +3,8 @@
 import pytest
 
 from starter_kit_schedule.decisions import (
-    checkpoint_rank_key, decide_promotion, metric_value, pick_checkpoints, stage_budget, trial_deadline, trial_score,
+    checkpoint_rank_key, decide_promotion, metric_value, pick_checkpoints, screen_failure, stage_budget, trial_deadline,
+    trial_score,
 )
 
 
@@ -31,6 +32,17 @@ def test_promotion_needs_score_fall_rate_and_steps():
     assert falls.action == "continue" and "fall rate" in falls.reason
     assert decide_promotion(19.5, 0.05, 5000, **{**args, "rounds_used": 2}).action == "stop"
     assert decide_promotion(None, None, 0, **args).action == "stop"
+
+
+def test_a_failed_screen_keeps_a_champion_that_meets_the_bar_from_promotion():
+    args = dict(threshold=19.0, max_fall_rate=0.01, min_steps=1000, rounds_used=0, patience=2,
+                budget_left_s=60.0, retrain_allowed=True)
+    why = screen_failure([("face_away", 0, 100, 0.0), ("face_away", 3, 100, 0.02)])
+    assert why == "screen face_away: 3 of 100 failed > 0.02"
+    assert screen_failure([("face_away", 2, 100, 0.02)]) is None  # at the limit passes
+    held = decide_promotion(19.5, 0.0, 5000, **args, screened=why)
+    assert held.action == "continue" and held.reason.startswith(why)
+    assert decide_promotion(19.5, 0.0, 5000, **args, screened=None).action == "promote"
 
 
 def test_metric_value_reads_official_and_course_metrics():

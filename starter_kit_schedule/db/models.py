@@ -146,7 +146,7 @@ class Evaluation(Base):
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
     checkpoint_id: Mapped[int] = mapped_column(ForeignKey("checkpoints.id"))
-    kind: Mapped[str] = mapped_column(String(16))  # intermediate | final | reeval | manual
+    kind: Mapped[str] = mapped_column(String(16))  # intermediate | final | reeval | manual | screen
     env_id: Mapped[str] = mapped_column(String(64))
     seed: Mapped[int] = mapped_column(Integer)
     episodes: Mapped[int] = mapped_column(Integer)

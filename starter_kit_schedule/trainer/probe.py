@@ -54,14 +54,18 @@ def probe_cell(result: EvalResult, side: Side) -> ProbeCell:
 
 def run_probe(checkpoint: Path, env_id: str | None, seeds: list[int], episodes: int,
               min_error: float = PROBE_MIN_ERROR, episode_seconds: float = PROBE_EPISODE_SECONDS,
-              progress: Callable[[int], None] | None = None) -> list[ProbeCell]:
-    """Both sides under each seed, seed-major; progress gets the episodes done so far."""
+              progress: Callable[[int], None] | None = None, base_overrides: dict | None = None) -> list[ProbeCell]:
+    """Both sides under each seed, seed-major; progress gets the episodes done so far. base_overrides:
+    the env the probe's spawns are set in (e.g. a stage's judged engine)."""
+    from starter_kit.registry import merge_overrides
+
     cells = []
     for seed in seeds:
         for side in PROBE_SIDES:
             done = len(cells) * episodes
             show = None if progress is None else (lambda n, d=done: progress(d + n))
             result = evaluate(checkpoint, env_id, episodes=episodes, seed=seed, progress=show,
-                              env_overrides=probe_overrides(side, min_error, episode_seconds))
+                              env_overrides=merge_overrides(base_overrides or {},
+                                                            probe_overrides(side, min_error, episode_seconds)))
             cells.append(probe_cell(result, side))
     return cells
