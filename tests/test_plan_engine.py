@@ -1,5 +1,9 @@
 """Plans: a promotion rule names the engine its held-out evaluations run in; warm-start rules reach the trial."""
 
+from pathlib import Path
+
+import pytest
+
 from starter_kit_schedule.plan import Plan, Promotion, Stage
 
 
@@ -31,3 +35,10 @@ def test_a_warm_start_rule_warms_the_critic_and_resets_noise_but_a_retrain_does_
     assert (fresh.critic_warmup_iterations, fresh.noise_std, fresh.learning_rate) == (30, 0.2, 1e-4)
     again = train_config(plan, st, {}, retrain=True, **common).warm_start
     assert (again.critic_warmup_iterations, again.noise_std, again.learning_rate) == (0, None, 1e-3)
+
+
+@pytest.mark.parametrize("name", sorted(p.stem for p in (Path(__file__).parents[1] / "starter_kit_schedule" /
+                                                          "plans").glob("*.yaml")))
+def test_every_shipped_plan_passes_the_checks_a_campaign_runs(name):
+    from starter_kit_schedule.plan import check_plan, load_plan
+    check_plan(load_plan(name), name)  # references (initial checkpoints, rewards, envs) and every train config
