@@ -8,6 +8,7 @@ time not explained by that work run K at a time.
 
 from __future__ import annotations
 
+import shutil
 import subprocess
 import sys
 import tempfile
@@ -75,11 +76,17 @@ def run_case(case: BenchCase, db_url: str | None, steps: int | None = None, budg
         raise RuntimeError(f"{case.name}: the campaign failed ({proc.returncode}): "
                            f"{(proc.stderr or proc.stdout).strip().splitlines()[-1:]}")
     store = Store(db, readonly=True)
+    try:
+        return _row(store, name, case, wall)
+    finally:
+        store.dispose()
+        shutil.rmtree(work, ignore_errors=True)  # the bench's own scratch campaign
+
+
+def _row(store: Store, name: str, case: BenchCase, wall: float) -> BenchRow:
     with store.session() as s:
         trials = [t for st in repo.campaign(s, name).stages for t in st.trials if t.kind == TrialKind.SEARCH]
         reeval = [e.metrics.get("wall_s", 0.0) for t in trials for c in t.checkpoints for e in c.evaluations
                   if e.kind == "reeval"]
         worked = sum((repo.as_utc(t.finished_at) - repo.as_utc(t.started_at)).total_seconds() for t in trials)
-        row = BenchRow(case.name, case.parallel, wall, worked, sum(reeval), len(trials))
-    store.dispose()
-    return row
+        return BenchRow(case.name, case.parallel, wall, worked, sum(reeval), len(trials))
