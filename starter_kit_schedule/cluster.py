@@ -27,7 +27,7 @@ import ray
 from sqlalchemy.engine import make_url
 
 from starter_kit.threads import CPUS_ENV
-from starter_kit_schedule.executors import ClusterError, Launch
+from starter_kit_schedule.executors import ClusterError, Launch, worker_argv
 
 REMOTE_ENV = "MOTRIX_REMOTE_WORKER"  # set in a task: the worker's pid means nothing to the head
 KILLED = -signal.SIGKILL
@@ -65,7 +65,7 @@ def _pack(folder: Path) -> bytes:
 def _run_worker(db_url: str, trial_id: int, run_dir: str, cpus: int, inputs: dict[str, bytes]) -> tuple[int, bytes, str]:
     """On some node: run the worker (this node's Python) in a scratch folder; return its exit code,
     its run folder and the node."""
-    argv = [sys.executable, "-m", "starter_kit_schedule.worker", "--db", db_url, "--trial", str(trial_id)]
+    argv = worker_argv(db_url, trial_id, sys.executable)
     _remove_abandoned_scratch()
     scratch = Path(tempfile.mkdtemp(prefix=f"{SCRATCH_PREFIX}{os.getpid()}_"))
     try:

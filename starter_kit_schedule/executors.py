@@ -41,9 +41,9 @@ class Launch:
     inputs: tuple[Path, ...] = ()  # files the trial reads (its warm start): a remote node gets copies
 
 
-def worker_argv(launch: Launch) -> list[str]:
-    return [sys.executable, "-m", "starter_kit_schedule.worker", "--db", launch.db_url, "--trial",
-            str(launch.trial_id)]
+def worker_argv(db_url: str, trial_id: int, python: str = sys.executable) -> list[str]:
+    """The worker's command line (on a remote node, with that node's Python)."""
+    return [python, "-m", "starter_kit_schedule.worker", "--db", db_url, "--trial", str(trial_id)]
 
 
 class _LocalProcess:
@@ -51,7 +51,8 @@ class _LocalProcess:
         launch.run_dir.mkdir(parents=True, exist_ok=True)
         self._log = open(launch.run_dir / "worker.log", "ab")
         env = {**os.environ, CPUS_ENV: str(launch.cpus)}  # its share of the box (starter_kit.threads)
-        self._proc = subprocess.Popen(worker_argv(launch), stdout=self._log, stderr=subprocess.STDOUT,
+        self._proc = subprocess.Popen(worker_argv(launch.db_url, launch.trial_id), stdout=self._log,
+                                      stderr=subprocess.STDOUT,
                                       start_new_session=True, env=env)
         self.pid = self._proc.pid
 

@@ -159,11 +159,6 @@ def _register_external_champion(store: Store, campaign_id: str, stage_index: int
         prev.decision = f"external champion {path}"
 
 
-def repo_path(store: Store, checkpoint_id: int) -> str:
-    with store.session() as s:
-        return repo.checkpoint(s, checkpoint_id).path
-
-
 def make_executor(execution, ray_address: str | None = None):
     """The plan's executor: local subprocesses, or tasks on a Ray cluster."""
     if execution.executor == "ray":
@@ -432,12 +427,12 @@ class Scheduler:
         for screen in cfg.promotion.screens:
             name = f"{screen.kind}:{screen.episodes}"
             with self.store.session() as s:
-                done = [e for e in repo.checkpoint(s, checkpoint_id).evaluations
-                        if e.kind == "screen" and e.metric == name]
-                recorded = done[-1].metrics if done else None
+                ck = repo.checkpoint(s, checkpoint_id)
+                done = [e for e in ck.evaluations if e.kind == "screen" and e.metric == name]
+                recorded, path = (done[-1].metrics if done else None), Path(ck.path)
             if recorded is None:
                 base = self.plan.eval_env_overrides(cfg)
-                cells = run_probe(Path(repo_path(self.store, checkpoint_id)), cfg.env_id,
+                cells = run_probe(path, cfg.env_id,
                                   [SCREEN_SEED_OFFSET + checkpoint_id], screen.episodes, base_overrides=base)
                 recorded = {"cells": [c.model_dump(mode="json") for c in cells],
                             "failures": sum(c.failures for c in cells), "episodes": sum(c.episodes for c in cells)}
