@@ -373,7 +373,9 @@ def _rows():
     for value in ("inf", "nan"):
         row(f"train-lr-{value}", ["train", *run, "--warm-start", str(WALKER), "--lr", value], "--lr", value)
     row("train-lr-negative", ["train", *run, "--warm-start", str(WALKER), "--lr", "-1"], "learning_rate", "-1")
-    row("train-lr-without-warm-start", ["train", *run, "--lr", "1e-4"], "--lr", "--warm-start")
+    row("train-lr-without-warm-start", ["train", *run, "--lr", "1e-4"], "warm_start.checkpoint", "--warm-start")
+    row("train-warm-start-without-lr", ["train", *run, "--warm-start", str(WALKER)], "warm_start.learning_rate", "--lr")
+    row("train-flag-and-set", ["train", *run, "--set", "total_steps=5"], "total_steps", "--steps")
     row("train-deadline-nan", ["train", *run, "--deadline-minutes", "nan"], "--deadline-minutes", "nan")
     row("train-deadline-negative", ["train", *run, "--deadline-minutes", "-5"], "deadline_s", "-300")
     row("train-unknown-reward", ["train", *run, "--reward", "nope_v9"], "nope_v9")

@@ -234,7 +234,7 @@ def test_shipped_train_configs_load_with_their_env_and_reward(path):
     from starter_kit import env_config
     from starter_kit_schedule.cli.training import _load_train_config
 
-    cfg = _load_train_config(path, {})
+    cfg, _ = _load_train_config(path)
     env_config(cfg.env_id, **cfg.env_overrides)
     assert load_variant(cfg.reward).name == cfg.reward
 

@@ -41,8 +41,36 @@ def parse_sets(sets: list[str]) -> dict:
     return out
 
 
-def _load_train_config(path: Path | None, overrides: dict, sets: dict | None = None):
-    """TrainConfig from an optional YAML file, `--set` keys, then the named flags; errors name file and key."""
+# The named flags are shorthands for TrainConfig keys: they and `--set` are one override, a key given
+# twice is an error, and what may go with what is the config's rule (TrainConfig), not the command's.
+FLAG_KEYS = {"--env": "env_id", "--steps": "total_steps", "--seed": "seed", "--num-envs": "num_envs",
+             "--reward": "reward", "--run-dir": "run_dir", "--deadline-minutes": "deadline_s",
+             "--warm-start": "warm_start.checkpoint", "--lr": "warm_start.learning_rate",
+             "--freeze-normalizer": "warm_start.freeze_normalizer", "--schedule": "warm_start.schedule",
+             "--distill-from": "distill.teacher"}
+
+
+def with_flags(sets: dict, flags: dict[str, object]) -> dict:
+    """`sets` with each given flag's key added; a key that `--set` gave too is an error."""
+    out = json.loads(json.dumps(sets))  # a deep copy of plain data
+    for flag, value in flags.items():
+        if value is None:
+            continue
+        *parents, leaf = FLAG_KEYS[flag].split(".")
+        node = out
+        for part in parents:
+            node = node.setdefault(part, {})
+            if not isinstance(node, dict):
+                raise UserError(f"{flag} sets {FLAG_KEYS[flag]}, but --set gave {part} a value")
+        if leaf in node:
+            raise UserError(f"{flag} and --set {FLAG_KEYS[flag]}={node[leaf]} both set {FLAG_KEYS[flag]}: give it once")
+        node[leaf] = str(value) if isinstance(value, Path) else value
+    return out
+
+
+def _load_train_config(path: Path | None, sets: dict | None = None):
+    """TrainConfig from an optional YAML file with the overrides merged over it; errors name the file,
+    the key, and the flag that sets it. Returns the config and whether a run folder was given."""
     from reward_library.yaml_files import read_yaml
     from starter_kit.registry import merge_overrides
     from starter_kit_schedule.trainer.config import TrainConfig
@@ -55,11 +83,13 @@ def _load_train_config(path: Path | None, overrides: dict, sets: dict | None = N
         if not isinstance(data, dict):
             raise UserError(f"{path}: expected a mapping of train config keys")
     data = merge_overrides(data, sets or {})
-    data.update({k: v for k, v in overrides.items() if v is not None})
     try:
-        return TrainConfig.model_validate(data)
+        return TrainConfig.model_validate(data), "run_dir" in data
     except ValidationError as err:
-        raise UserError(f"{path or 'train config'}: {first_error(err).line()}") from None
+        fe = first_error(err)
+        named = [f for f, key in FLAG_KEYS.items() if key == fe.key or (not fe.key and key in fe.msg)]
+        hint = f" ({', '.join(named)} {'sets it' if len(named) == 1 else 'set them'})" if named else ""
+        raise UserError(f"{path or 'train config'}: {fe.line()}{hint}") from None
 
 
 def _check_train_inputs(cfg, fresh: bool) -> None:
@@ -95,12 +125,12 @@ def train(
     run_dir: Optional[Path] = typer.Option(None, help="default: runs/train/<env>-<reward>-s<seed>-<time>"),
     deadline_minutes: Optional[float] = typer.Option(None, help="wall-clock budget; stops cleanly and saves"),
     warm_start: Optional[Path] = typer.Option(None, help="checkpoint to warm-start from (actor, critic, normaliser)"),
-    lr: Optional[float] = typer.Option(None, help="learning rate of the warm start (required with --warm-start)"),
+    lr: Optional[float] = typer.Option(None, help="learning rate of the warm start (a warm start needs one)"),
     freeze_normalizer: Optional[bool] = typer.Option(None, "--freeze-normalizer/--no-freeze-normalizer",
                                                      help="warm start: keep the observation normaliser fixed "
                                                           "[default: no]"),
-    schedule: Optional[str] = typer.Option(None, help="warm start LR schedule: fixed (keeps --lr, the default) or "
-                                                      "adaptive (KL target)"),
+    schedule: Optional[str] = typer.Option(None, help="warm start LR schedule: fixed (keeps --lr) or adaptive (KL "
+                                                      "target) [default: fixed]"),
     distill_from: Optional[Path] = typer.Option(None, help="teacher checkpoint: train a fresh actor and critic of "
                                                 "this config's sizes to copy it (DAgger) instead of running PPO"),
     resume: Optional[Path] = typer.Option(None, help="resume an interrupted run folder (only --deadline-minutes "
@@ -108,9 +138,16 @@ def train(
     set_: Optional[list[str]] = typer.Option(None, "--set", help="KEY=VALUE config override, dotted for nested keys "
                                              "(ppo.min_noise_std=0.2, env_overrides.termination.episode_seconds=10)"),
 ) -> None:
-    """Train a PPO policy; writes checkpoints, TensorBoard logs and the resolved config to a run folder."""
+    """Train a PPO policy; writes checkpoints, TensorBoard logs and the resolved config to a run folder.
+
+    Settings come from --config, then --set KEY=VALUE and the named flags (each a shorthand for one
+    config key: --lr is warm_start.learning_rate); a key given twice is an error."""
     from starter_kit_schedule.trainer.trainer import Trainer
 
+    flags = {"--env": env, "--steps": steps, "--seed": seed, "--num-envs": num_envs, "--reward": reward,
+             "--run-dir": run_dir, "--warm-start": warm_start, "--lr": lr, "--freeze-normalizer": freeze_normalizer,
+             "--schedule": schedule, "--distill-from": distill_from,
+             "--deadline-minutes": None if deadline_minutes is None else deadline_minutes * 60}
     if resume is not None:
         resolved = resume / "resolved_config.json"
         if not resolved.is_file():
@@ -118,10 +155,8 @@ def train(
         from starter_kit_schedule.trainer.checkpoint import load_checkpoint
         from starter_kit_schedule.trainer.config import TrainConfig
 
-        changing = [flag for flag, value in (("--env", env), ("--steps", steps), ("--seed", seed),
-                    ("--num-envs", num_envs), ("--reward", reward), ("--config", config), ("--run-dir", run_dir),
-                    ("--warm-start", warm_start), ("--lr", lr), ("--freeze-normalizer", freeze_normalizer),
-                    ("--schedule", schedule), ("--distill-from", distill_from), ("--set", set_)) if value is not None]
+        changing = [flag for flag, value in (*flags.items(), ("--config", config), ("--set", set_))
+                    if value is not None and flag != "--deadline-minutes"]
         if changing:
             raise UserError(f"--resume {resume} continues the run as it was configured; {', '.join(changing)} "
                             "would change it (only --deadline-minutes may go with --resume)")
@@ -139,32 +174,13 @@ def train(
         _check_train_inputs(cfg, fresh=False)
         trainer = Trainer(cfg, resume=True)
     else:
-        ws = None
-        if warm_start is None and (given := [flag for flag, value in (("--lr", lr), ("--schedule", schedule),
-                                   ("--freeze-normalizer", freeze_normalizer)) if value is not None]):
-            raise UserError(f"{', '.join(given)} set how a warm start trains: they need --warm-start CKPT")
-        if warm_start is not None and distill_from is not None:
-            raise UserError(f"--distill-from {distill_from} trains a fresh student: it cannot go with --warm-start "
-                            f"{warm_start}")
-        if warm_start is not None:
-            if lr is None:
-                raise UserError("--warm-start needs --lr (the new learning rate, e.g. previous × 0.5)")
-            schedule = schedule or "fixed"
-            if schedule not in ("fixed", "adaptive"):
-                raise UserError(f"--schedule {schedule!r}: known: fixed, adaptive")
-            ws = {"checkpoint": warm_start, "learning_rate": lr, "freeze_normalizer": bool(freeze_normalizer),
-                  "schedule": schedule}
-        overrides = {"env_id": env, "total_steps": steps, "seed": seed, "num_envs": num_envs, "reward": reward,
-                     "deadline_s": None if deadline_minutes is None else deadline_minutes * 60, "warm_start": ws}
-        sets = parse_sets(set_ or [])
-        if distill_from is not None:
-            sets.setdefault("distill", {})["teacher"] = str(distill_from)
-        cfg = _load_train_config(config, overrides, sets)
-        if run_dir is None:
-            run_dir = Path("runs/train") / f"{cfg.env_id}-{cfg.reward}-s{cfg.seed}-{time.strftime('%Y%m%d-%H%M%S')}"
-        cfg = cfg.model_copy(update={"run_dir": run_dir})
-        if (run_dir / "checkpoints" / "latest.pt").exists():
-            raise UserError(f"run folder {run_dir} already holds a run; use --resume {run_dir} or another --run-dir")
+        cfg, named_run_dir = _load_train_config(config, with_flags(parse_sets(set_ or []), flags))
+        if not named_run_dir:
+            cfg = cfg.model_copy(update={"run_dir": Path("runs/train") / f"{cfg.env_id}-{cfg.reward}-s{cfg.seed}-"
+                                                                          f"{time.strftime('%Y%m%d-%H%M%S')}"})
+        if (Path(cfg.run_dir) / "checkpoints" / "latest.pt").exists():
+            raise UserError(f"run folder {cfg.run_dir} already holds a run; use --resume {cfg.run_dir} or another "
+                            "--run-dir")
         _check_train_inputs(cfg, fresh=True)
         trainer = Trainer(cfg)
     console.print(f"run folder: {cfg.run_dir}  (tensorboard --logdir {cfg.run_dir})")

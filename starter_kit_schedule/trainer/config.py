@@ -123,7 +123,7 @@ class TrainConfig(FrozenFinite):
             raise ValueError(f"num_envs × num_steps_per_env = {batch} is smaller than num_mini_batches")
         if self.warm_start is not None and self.distill is not None:
             raise ValueError("a distillation starts a fresh student: it cannot also warm-start "
-                             f"(warm_start {self.warm_start.checkpoint}, distill.teacher {self.distill.teacher})")
+                             f"(warm_start.checkpoint {self.warm_start.checkpoint}, distill.teacher {self.distill.teacher})")
         if self.distill is not None and self.ppo.symmetry_augmentation:
             raise ValueError("ppo.symmetry_augmentation is a PPO extension: a distillation does not mirror its "
                              "batches (distil from a symmetric teacher instead)")
