@@ -11,31 +11,25 @@ Ray cancels, comes back as killed, and the scheduler re-queues the trial.
 
 from __future__ import annotations
 
-import ctypes
 import hashlib
 import io
 import os
 import shutil
 import signal
-import subprocess
-import sys
 import tarfile
 import tempfile
 from pathlib import Path
 
 import ray
-from sqlalchemy.engine import make_url
 
 from starter_kit.threads import CPUS_ENV
-from starter_kit_schedule.executors import ClusterError, Launch, worker_argv
+from starter_kit_schedule.db.store import absolute_sqlite
+from starter_kit_schedule.executors import ClusterError, Launch, worker_args
+from starter_kit_schedule.warm_workers import WarmWorker
 
 REMOTE_ENV = "MOTRIX_REMOTE_WORKER"  # set in a task: the worker's pid means nothing to the head
 KILLED = -signal.SIGKILL
 SCRATCH_PREFIX = "motrix_trial_"  # + the task's pid: a folder whose process is gone was abandoned
-
-
-def _die_with_parent() -> None:  # the worker must not outlive a cancelled task (Linux: PR_SET_PDEATHSIG)
-    ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGKILL)
 
 
 def _sha256(data: bytes) -> str:
@@ -61,11 +55,10 @@ def _pack(folder: Path) -> bytes:
     return buf.getvalue()
 
 
-@ray.remote(max_calls=1, max_retries=0)
+@ray.remote(max_retries=0)  # Ray keeps the task's process for the next task: its forkserver stays warm
 def _run_worker(db_url: str, trial_id: int, run_dir: str, cpus: int, inputs: dict[str, bytes]) -> tuple[int, bytes, str]:
-    """On some node: run the worker (this node's Python) in a scratch folder; return its exit code,
-    its run folder and the node."""
-    argv = worker_argv(db_url, trial_id, sys.executable)
+    """On some node: run the worker (forked warm in this node's Python) in a scratch folder; return
+    its exit code, its run folder and the node."""
     _remove_abandoned_scratch()
     scratch = Path(tempfile.mkdtemp(prefix=f"{SCRATCH_PREFIX}{os.getpid()}_"))
     try:
@@ -73,9 +66,9 @@ def _run_worker(db_url: str, trial_id: int, run_dir: str, cpus: int, inputs: dic
         out = scratch / run_dir if not Path(run_dir).is_absolute() else Path(run_dir)
         out.mkdir(parents=True, exist_ok=True)
         env = {**os.environ, CPUS_ENV: str(cpus), REMOTE_ENV: "1"}
-        with open(out / "worker.log", "ab") as log:
-            code = subprocess.call(argv, cwd=scratch, stdout=log, stderr=subprocess.STDOUT, env=env,
-                                   preexec_fn=_die_with_parent)
+        # tied: a cancelled task (its process killed) takes the forkserver and so the worker with it
+        code = WarmWorker(worker_args(db_url, trial_id), out / "worker.log", env, cwd=scratch,
+                          tied_to_parent=True).wait()
         return code, _pack(out), ray.util.get_node_ip_address()
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
@@ -150,19 +143,11 @@ class RayExecutor:
     def launch(self, launch: Launch) -> _RayTrial:
         inputs = {str(p): Path(p).read_bytes() for p in launch.inputs if Path(p).is_file()}
         ref = _run_worker.options(num_cpus=self.cpus_per_trial, num_gpus=self.gpus).remote(
-            _absolute_sqlite(launch.db_url), launch.trial_id, str(launch.run_dir), self.cpus_per_trial, inputs)
+            absolute_sqlite(launch.db_url), launch.trial_id, str(launch.run_dir), self.cpus_per_trial, inputs)
         return _RayTrial(ref, launch.run_dir)
 
     def close(self) -> None:
         ray.shutdown()
-
-
-def _absolute_sqlite(db_url: str) -> str:
-    """A worker runs in a scratch folder: a relative SQLite path must name the head's file."""
-    url = make_url(db_url)
-    if url.get_backend_name() == "sqlite" and url.database and not Path(url.database).is_absolute():
-        return url.set(database=str(Path(url.database).resolve())).render_as_string(hide_password=False)
-    return db_url
 
 
 def node_count() -> int:

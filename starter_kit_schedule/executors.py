@@ -1,4 +1,4 @@
-"""Where a trial's worker runs: a local subprocess (the embedded default) or a Ray task on a cluster
+"""Where a trial's worker runs: a local process (the embedded default) or a Ray task on a cluster
 (`cluster.py`, the module that owns Ray). Both give the scheduler the same handle: poll for the
 exit code, signal it, wait for it. The worker itself (`worker.py`) is the same program either way,
 and writes its progress to the campaign database, which every node reaches by its URL."""
@@ -7,13 +7,12 @@ from __future__ import annotations
 
 import os
 import signal
-import subprocess
-import sys
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
 
 from starter_kit.threads import CPUS_ENV, owned_cpus
+from starter_kit_schedule.warm_workers import WarmWorker, warm_up
 
 
 class ClusterError(Exception):
@@ -41,47 +40,25 @@ class Launch:
     inputs: tuple[Path, ...] = ()  # files the trial reads (its warm start): a remote node gets copies
 
 
-def worker_argv(db_url: str, trial_id: int, python: str = sys.executable) -> list[str]:
-    """The worker's command line (on a remote node, with that node's Python)."""
-    return [python, "-m", "starter_kit_schedule.worker", "--db", db_url, "--trial", str(trial_id)]
-
-
-class _LocalProcess:
-    def __init__(self, launch: Launch):
-        launch.run_dir.mkdir(parents=True, exist_ok=True)
-        self._log = open(launch.run_dir / "worker.log", "ab")
-        env = {**os.environ, CPUS_ENV: str(launch.cpus)}  # its share of the box (starter_kit.threads)
-        self._proc = subprocess.Popen(worker_argv(launch.db_url, launch.trial_id), stdout=self._log,
-                                      stderr=subprocess.STDOUT,
-                                      start_new_session=True, env=env)
-        self.pid = self._proc.pid
-
-    def poll(self) -> int | None:
-        code = self._proc.poll()
-        if code is not None:
-            self._log.close()
-        return code
-
-    def signal(self, sig: int) -> None:
-        kill_group(self.pid, sig)
-
-    def wait(self) -> int:
-        code = self._proc.wait()
-        self._log.close()
-        return code
+def worker_args(db_url: str, trial_id: int) -> list[str]:
+    """The worker's arguments (`python -m starter_kit_schedule.worker ARGS` runs one by hand)."""
+    return ["--db", db_url, "--trial", str(trial_id)]
 
 
 class LocalExecutor:
-    """Workers as subprocesses of the orchestrator, `parallel` at a time, sharing this box's cores."""
+    """Workers as processes of this box (forked warm: `warm_workers`), `parallel` at a time, sharing this box's cores."""
 
     name = "local"
 
     def __init__(self, parallel: int = 1, cpus_per_trial: int | None = None):
         self.parallel = parallel
         self.cpus_per_trial = cpus_per_trial or max(1, owned_cpus() // parallel)  # this process's share, split
+        warm_up()
 
     def launch(self, launch: Launch) -> TrialProcess:
-        return _LocalProcess(launch)
+        launch.run_dir.mkdir(parents=True, exist_ok=True)
+        env = {**os.environ, CPUS_ENV: str(launch.cpus)}  # its share of the box (starter_kit.threads)
+        return WarmWorker(worker_args(launch.db_url, launch.trial_id), launch.run_dir / "worker.log", env)
 
     def close(self) -> None:
         pass

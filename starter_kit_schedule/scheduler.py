@@ -17,15 +17,17 @@ from typing import Callable
 from starter_kit_schedule import history, search
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
-from starter_kit_schedule.db.store import Store
+from starter_kit_schedule.db.store import Session, Store
 from starter_kit_schedule.executors import Launch, LocalExecutor, kill_group
 from starter_kit_schedule.decisions import (decide_promotion, meets_threshold, metric_value, reeval_candidates,
                                             screen_failure, stage_budget, trial_deadline, unclocked_s)
 from starter_kit_schedule.plan import Plan, PlanError, plan_from_json
+from starter_kit_schedule.plan import Stage as StagePlan  # a stage as planned; db.models.Stage: as run
 from starter_kit_schedule.states import TERMINAL, CampaignStatus, StageStatus, TrialKind, TrialStatus
 
 MIN_TRIAL_S = 20.0  # do not start a trial with less budget than this
-POLL_S = 1.0
+POLL_S = 1.0  # between looks at a running trial's heartbeat and evaluations
+EXIT_POLL_S = 0.1  # between checks that a worker has ended
 CHARGE_S = 5.0  # while a stage runs, its clock is persisted this often: the most a SIGKILL can lose
 # a worker that dies of these was killed from outside (OOM killer, an operator): its trial is re-run
 KILL_SIGNALS = (signal.SIGKILL, signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
@@ -167,6 +169,14 @@ def make_executor(execution, ray_address: str | None = None):
         return RayExecutor(execution.parallel, execution.cpus_per_trial or 1, execution.gpus_per_trial,
                            ray_address or execution.ray_address)
     return LocalExecutor(execution.parallel, execution.cpus_per_trial)
+
+
+def _nap(watches) -> None:
+    """Wait up to POLL_S between looks at the running trials, waking as soon as one's worker ends
+    (its successor starts then, not up to a poll later)."""
+    end = time.monotonic() + POLL_S
+    while time.monotonic() < end and all(w.proc.poll() is None for w in watches):
+        time.sleep(EXIT_POLL_S)
 
 
 @dataclass
@@ -320,7 +330,7 @@ class Scheduler:
                 trial_id = self._new_trial(stage_id, cfg, params, number, TrialKind.SEARCH, cfg.steps_per_trial, prev,
                                            trial_deadline(left, rounds_left))
                 running[trial_id] = self._start_trial(trial_id, study, number)
-            time.sleep(POLL_S)
+            _nap(running.values())
             for trial_id, w in list(running.items()):
                 if not self._poll_trial(w):
                     continue
@@ -340,7 +350,7 @@ class Scheduler:
                 return self._end_stage(stage_id, StageStatus.STOPPED, msg)
         return self._choose_and_decide(stage_id, cfg, prev)
 
-    def _choose_and_decide(self, stage_id: int, cfg, prev) -> StageStatus:
+    def _choose_and_decide(self, stage_id: int, cfg: StagePlan, prev: int | None) -> StageStatus:
         rounds = 0
         while True:
             champion = self._name_champion(stage_id, cfg)
@@ -376,7 +386,7 @@ class Scheduler:
                                        trial_deadline(left, 1), same_lr=True)
             self._run_trial(trial_id, None, None)
 
-    def _name_champion(self, stage_id: int, cfg) -> int | None:
+    def _name_champion(self, stage_id: int, cfg: StagePlan) -> int | None:
         """Re-evaluate the top-k completed trials' final checkpoints on fresh seeds; the best wins.
 
         The stage's initial checkpoint (an external trial of this stage) is a candidate too, so a
@@ -418,7 +428,7 @@ class Scheduler:
         self._charge(stage_id)
         return best
 
-    def _screen(self, checkpoint_id: int, cfg) -> str | None:
+    def _screen(self, checkpoint_id: int, cfg: StagePlan) -> str | None:
         """Run the stage's screens on the champion (once: a resumed campaign reads the recorded
         result), in the stage's judged engine; why it failed one, else None."""
         from starter_kit_schedule.trainer.probe import run_probe
@@ -458,7 +468,7 @@ class Scheduler:
 
     # ------------------------------------------------------------ trials
 
-    def _new_trial(self, stage_id: int, cfg, params: dict, number: int | None, kind: TrialKind, steps: int,
+    def _new_trial(self, stage_id: int, cfg: StagePlan, params: dict, number: int | None, kind: TrialKind, steps: int,
                    warm_checkpoint_id: int | None, deadline: float, same_lr: bool = False) -> int:
         with self.store.session() as s:
             st = s.get(Stage, stage_id)
@@ -479,7 +489,7 @@ class Scheduler:
         """Run one trial to its end (retrains; a stage's search keeps several going in run_stage)."""
         watch = self._start_trial(trial_id, study, number)
         while not self._poll_trial(watch):
-            time.sleep(POLL_S)
+            _nap([watch])
         return self._finish_trial(watch)
 
     def _start_trial(self, trial_id: int, study, number: int | None) -> _Watch:
@@ -505,27 +515,33 @@ class Scheduler:
             w.proc.signal(signal.SIGTERM)
             w.proc.wait()
             return True
-        timeout = self.plan.trial_timeout_s
-        with self.store.session() as s:
-            t = repo.trial(s, w.trial_id)
-            evals = repo.trial_evaluations(s, w.trial_id, ("intermediate",))
-            if repo.seconds_since(t.heartbeat_at) > timeout:
-                w.proc.signal(signal.SIGKILL)
-                w.proc.wait()
-                t.status, t.finished_at = TrialStatus.FAILED, utcnow()
-                t.error = f"hung: no heartbeat for {timeout:.0f} s; killed (pid {w.proc.pid})"
-                repo.add_event(s, self.campaign_id, "trial_hung", f"trial {w.trial_id}: {t.error}", level="error")
-                return True
-            for ev in evals[w.reported:]:
-                w.reported += 1
-                if w.study is not None and w.study.report(w.number, ev.checkpoint.iteration, ev.score):
-                    t.stop_requested = True
-                    repo.add_event(s, self.campaign_id, "pruned",
-                                   f"trial {w.trial_id} pruned at iteration {ev.checkpoint.iteration}")
-            info = {"trial": w.trial_id, "iteration": t.iteration, "env_steps": t.env_steps or 0,
-                    "steps": t.steps, "last": evals[-1].score if evals else None}
+        info = self.store.transact(lambda s: self._look_at(s, w))
+        if info is None:
+            return True
+        w.reported = info.pop("reported")  # only once the transaction that told the pruner is committed
         self.report.trial(info)
         return False
+
+    def _look_at(self, s: Session, w: _Watch) -> dict | None:
+        """One transaction over a running trial: a hung one is killed (None); new intermediate
+        evaluations go to the pruner; returns its progress for the reporter."""
+        timeout = self.plan.trial_timeout_s
+        t = repo.trial(s, w.trial_id)
+        evals = repo.trial_evaluations(s, w.trial_id, ("intermediate",))
+        if repo.seconds_since(t.heartbeat_at) > timeout:
+            w.proc.signal(signal.SIGKILL)
+            w.proc.wait()
+            t.status, t.finished_at = TrialStatus.FAILED, utcnow()
+            t.error = f"hung: no heartbeat for {timeout:.0f} s; killed (pid {w.proc.pid})"
+            repo.add_event(s, self.campaign_id, "trial_hung", f"trial {w.trial_id}: {t.error}", level="error")
+            return None
+        for ev in evals[w.reported:]:
+            if w.study is not None and w.study.report(w.number, ev.checkpoint.iteration, ev.score):
+                t.stop_requested = True
+                repo.add_event(s, self.campaign_id, "pruned",
+                               f"trial {w.trial_id} pruned at iteration {ev.checkpoint.iteration}")
+        return {"trial": w.trial_id, "iteration": t.iteration, "env_steps": t.env_steps or 0,
+                "steps": t.steps, "last": evals[-1].score if evals else None, "reported": len(evals)}
 
     def _finish_trial(self, w: _Watch, raise_stop: bool = True) -> TrialStatus:
         """Record how an ended trial ended, tell the search, charge the clock."""
@@ -610,7 +626,7 @@ class Scheduler:
         camp = repo.campaign(s, self.campaign_id)
         return camp.budget_s - camp.spent_s
 
-    def _stage_budget(self, s, st: Stage) -> float:
+    def _stage_budget(self, s: Session, st: Stage) -> float:
         """What this stage may use: what it spent already (a resumed stage) plus its share of what
         is left of the campaign, shared with the stages after it."""
         camp = repo.campaign(s, self.campaign_id)
@@ -623,7 +639,7 @@ class Scheduler:
         st = s.get(Stage, stage_id)
         return min(st.budget_s - st.spent_s, self._budget_left(s))
 
-    def _previous_champion(self, s, st: Stage) -> int | None:
+    def _previous_champion(self, s: Session, st: Stage) -> int | None:
         cfg = self.plan.stage(st.name)
         if cfg.warm_start is None:
             return None
@@ -634,11 +650,11 @@ class Scheduler:
             raise CampaignError(f"stage {st.name!r} warm-starts from stage {prev.name!r}, which has no champion")
         return prev.champion_checkpoint_id
 
-    def _has_previous_champion(self, s, st: Stage) -> bool:
+    def _has_previous_champion(self, s: Session, st: Stage) -> bool:
         prev = [x for x in repo.campaign(s, self.campaign_id).stages if x.index == st.index - 1]
         return bool(prev and prev[0].champion_checkpoint_id)
 
-    def _initial_checkpoint(self, s, st: Stage, cfg) -> int:
+    def _initial_checkpoint(self, s: Session, st: Stage, cfg: StagePlan) -> int:
         """The plan's initial checkpoint, recorded once as an external trial of this stage."""
         from starter_kit_schedule.plan import resolve_checkpoint
 

@@ -62,11 +62,13 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
         data = result.model_dump(mode="json")
         value = metric_value(data, metric)
         meta, _ = load_checkpoint(path)
-        with store.session() as s:
+        def write(s) -> None:
             ck = repo.add_checkpoint(s, trial_id, str(path), trainer.iteration, trainer.env_steps,
                                      "final" if kind == "final" else "periodic", meta.model_dump(mode="json"))
             repo.add_evaluation(s, ck.id, kind, stage.env_id, result.seed, result.episodes, metric, value, data)
             repo.heartbeat(s, trial_id)  # an evaluation is work too: a resume charges up to the last beat
+
+        store.transact(write)
         scores.append(value)
         return value
 
@@ -79,8 +81,7 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
         every = eval_every(stage, cfg)
 
         def callback(progress) -> bool:
-            with store.session() as s:
-                stop = repo.heartbeat(s, trial_id, progress.iteration, progress.env_steps)
+            stop = store.transact(lambda s: repo.heartbeat(s, trial_id, progress.iteration, progress.env_steps))
             if progress.iteration % every == 0 and progress.iteration < progress.total_iterations:
                 record(trainer, "intermediate")
             return stop

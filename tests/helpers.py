@@ -57,8 +57,8 @@ def recorded_campaign(tmp_path):
     return store
 
 
-def campaign_cmd(db, name, *extra):
-    return [sys.executable, str(ROOT / "starter_kit_schedule" / "automl.py"), "--mode", "full", "--plan", "smoke",
+def campaign_cmd(db, name, *extra, plan="smoke"):
+    return [sys.executable, str(ROOT / "starter_kit_schedule" / "automl.py"), "--mode", "full", "--plan", str(plan),
             "--budget-hours", "0.25", "--db", db, "--campaign", name, *extra]
 
 
@@ -70,7 +70,8 @@ def check_finished_campaign(store, name, trials_per_stage=2):
         assert flat.status == bumps.status == "promoted"
         for st in (flat, bumps):
             search = [t for t in st.trials if t.kind == "search"]
-            assert len(search) == trials_per_stage and all(t.status == TrialStatus.COMPLETED for t in search)
+            seen = [(t.id, t.kind, str(t.status), t.error) for t in st.trials]
+            assert len(search) == trials_per_stage and all(t.status == TrialStatus.COMPLETED for t in search), seen
             assert all(t.score is not None and t.env_steps >= t.steps for t in search)
             champion = repo.checkpoint(s, st.champion_checkpoint_id)
             assert Path(champion.path).is_file() and champion.kind == "final"

@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from helpers import campaign_cmd, check_finished_campaign
+from helpers import ROOT, campaign_cmd, check_finished_campaign
 from starter_kit_schedule.cli import app
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
@@ -66,6 +66,15 @@ def ray_args(address: str) -> list[str]:
     return ["--executor", "ray", "--ray-address", address, "--parallel", "2"]
 
 
+def long_smoke(tmp_path: Path) -> Path:
+    """The smoke plan with 4× longer first-stage trials: a worker forked warm starts in about a
+    second, and a fault must land while both trials train, not after they ended."""
+    text = (ROOT / "starter_kit_schedule" / "plans" / "smoke.yaml").read_text()
+    path = tmp_path / "smoke_long.yaml"
+    path.write_text(text.replace("steps_per_trial: 1024", "steps_per_trial: 4096", 1))
+    return path
+
+
 def _running(store, name: str, n: int, timeout: float = 240.0, after: int = 0) -> list[int]:
     deadline = time.time() + timeout
     while time.time() < deadline:
@@ -83,7 +92,7 @@ def _running(store, name: str, n: int, timeout: float = 240.0, after: int = 0) -
 def test_two_trials_at_once_on_ray_with_postgres_through_a_database_restart(pg, cluster, tmp_path):
     store = Store(pg)
     before = set(Path("/tmp").glob("motrix_trial_*"))
-    proc = subprocess.Popen(campaign_cmd(pg, "c1", *ray_args(cluster)), cwd=tmp_path, stdout=subprocess.PIPE,
+    proc = subprocess.Popen(campaign_cmd(pg, "c1", *ray_args(cluster), plan=long_smoke(tmp_path)), cwd=tmp_path, stdout=subprocess.PIPE,
                             stderr=subprocess.STDOUT, text=True)
     _running(store, "c1", 2)  # both trials of the first stage train at once
     subprocess.run(["pg_ctlcluster", os.environ.get("MOTRIX_TEST_PG_VERSION", "15"), "main", "restart"],
@@ -117,7 +126,7 @@ def _worker_raylet() -> int:
 
 def test_killed_orchestrator_and_a_lost_node_lose_no_completed_trial(pg, cluster, tmp_path):
     store = Store(pg)
-    proc = subprocess.Popen(campaign_cmd(pg, "c2", *ray_args(cluster)), cwd=tmp_path, start_new_session=True,
+    proc = subprocess.Popen(campaign_cmd(pg, "c2", *ray_args(cluster), plan=long_smoke(tmp_path)), cwd=tmp_path, start_new_session=True,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     killed = _running(store, "c2", 2)
     os.killpg(proc.pid, signal.SIGKILL)  # the orchestrator dies; Ray ends the tasks it owned

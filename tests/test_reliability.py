@@ -9,7 +9,7 @@ import pytest
 
 from starter_kit_schedule import reliability as rel
 from starter_kit_schedule.db import repo
-from starter_kit_schedule.db.models import Trial
+from starter_kit_schedule.db.models import Event, Trial
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.decisions import unclocked_s
 from starter_kit_schedule.plan import load_plan
@@ -90,3 +90,32 @@ def test_concurrent_writers_lose_no_rows_and_meet_no_lock(tmp_path):
     assert run.problems == [] and run.commits > 300, run
     assert run.lock_errors == 0 and run.lost_rows == 0, run
     assert rel.integrity(tmp_path / "automl.db") == "ok"
+
+
+def test_a_transaction_cut_off_by_a_lost_connection_runs_again_and_others_errors_do_not(tmp_path):
+    from sqlalchemy.exc import OperationalError
+
+    store = Store(f"sqlite:///{tmp_path / 'a.db'}")
+    create_campaign(store, load_plan("smoke"), "full", 1.0, "c", tmp_path / "runs")
+    calls = []
+
+    def cut_once(s):
+        calls.append(1)
+        repo.add_event(s, "c", "probe", f"attempt {len(calls)}")
+        if len(calls) == 1:  # the server went away mid-transaction: nothing of this attempt is kept
+            raise OperationalError("SELECT 1", {}, Exception("terminating connection"), connection_invalidated=True)
+        return len(calls)
+
+    assert store.transact(cut_once) == 2
+    with store.session() as s:
+        probes = [e.message for e in s.query(Event).filter_by(campaign_id="c", kind="probe")]
+    assert probes == ["attempt 2"]
+
+    def broken(s):
+        calls.append(1)
+        raise OperationalError("SELECT 1", {}, Exception("syntax error"))
+
+    calls.clear()
+    with pytest.raises(OperationalError):
+        store.transact(broken)
+    assert len(calls) == 1

@@ -18,7 +18,7 @@ import sqlite3
 import time
 from contextlib import contextmanager
 from pathlib import Path
-from typing import Iterator
+from typing import Callable, Iterator, TypeVar
 
 from sqlalchemy import create_engine, event, inspect, text
 from sqlalchemy.engine import URL, Engine, make_url
@@ -27,11 +27,16 @@ from sqlalchemy.orm import Session, sessionmaker
 
 MIGRATIONS = Path(__file__).parent / "migrations"
 DEFAULT_URL = "sqlite:///runs/automl.db"
+T = TypeVar("T")
 RECONNECT_S = 120.0  # how long a session waits for a server database that went away
+TRANSACT_ATTEMPTS = 5  # a transaction cut off by a lost connection is run again up to this often
 
 
 class StoreError(Exception):
     """A campaign database that cannot be opened or is not one of ours; the message names it."""
+
+
+BusyError = OperationalError  # what a locked, unreachable or restarting database raises mid-transaction
 
 
 class NoDatabase(StoreError):
@@ -74,6 +79,23 @@ def sqlite_path(url: URL) -> Path | None:
     if url.get_backend_name() != "sqlite" or url.database in (None, "", ":memory:") or url.database.startswith("file:"):
         return None
     return Path(url.database)
+
+
+def default_sqlite_file() -> Path | None:
+    """The default database's file (MOTRIX_DB or runs/automl.db); None when it is no SQLite file or
+    the URL is malformed (opening it says so)."""
+    try:
+        return sqlite_path(make_url(default_url()))
+    except ArgumentError:
+        return None
+
+
+def absolute_sqlite(db_url: str) -> str:
+    """The URL with a relative SQLite path made absolute (for a process that runs in another folder)."""
+    url = make_url(db_url)
+    if url.get_backend_name() == "sqlite" and url.database and not Path(url.database).is_absolute():
+        return url.set(database=str(Path(url.database).resolve())).render_as_string(hide_password=False)
+    return db_url
 
 
 def make_engine(url: str, readonly: bool = False) -> Engine:
@@ -228,6 +250,19 @@ class Store:
             raise
         finally:
             s.close()
+
+    def transact(self, work: Callable[[Session], T]) -> T:
+        """work(session) in one transaction, run again if a server database dropped the connection
+        under it (a restart: nothing of the cut-off transaction was kept); the session waits for the
+        server to come back as any session does. For the writes that run every second or so (polls,
+        heartbeats), where a restart is most likely to land."""
+        for attempt in range(TRANSACT_ATTEMPTS):
+            try:
+                with self.session() as s:
+                    return work(s)
+            except DBAPIError as err:
+                if not err.connection_invalidated or attempt == TRANSACT_ATTEMPTS - 1:
+                    raise
 
     def _connect(self, s: Session) -> None:
         """A server database that is restarting is waited for (up to RECONNECT_S), so that a campaign
