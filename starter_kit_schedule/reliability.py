@@ -22,7 +22,7 @@ from pathlib import Path
 
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import Trial, utcnow
-from starter_kit_schedule.db.store import Store
+from starter_kit_schedule.db.store import BusyError, Store
 from starter_kit_schedule.states import CampaignStatus, StageStatus, TrialKind, TrialStatus
 
 AUTOML = Path(__file__).resolve().parent / "automl.py"
@@ -253,8 +253,6 @@ def write_hard(db: str, name: str, seconds: float, ready=lambda: None) -> dict:
     them (insert, heartbeats, checkpoint + evaluation, clock charge + event, finish), one short
     transaction each, for `seconds` after ready() returns. Returns what it committed and how many
     lock errors it met."""
-    from sqlalchemy.exc import OperationalError
-
     from starter_kit_schedule.plan import load_plan
     from starter_kit_schedule.scheduler import create_campaign
 
@@ -272,7 +270,7 @@ def write_hard(db: str, name: str, seconds: float, ready=lambda: None) -> dict:
         try:
             with store.session() as s:
                 fn(s)
-        except OperationalError as err:
+        except BusyError as err:
             if LOCKED not in str(err):
                 raise
             locks += 1

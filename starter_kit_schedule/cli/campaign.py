@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import time
 from pathlib import Path
@@ -173,10 +174,8 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
 
 
 def _check_ray() -> None:
-    try:
-        import ray  # noqa: F401
-    except ImportError:
-        raise UserError("--executor ray needs Ray, which is not installed: pip install -e '.[cluster]'") from None
+    if importlib.util.find_spec("ray") is None:
+        raise UserError("--executor ray needs Ray, which is not installed: pip install -e '.[cluster]'")
 
 
 def _run_campaign(store, campaign: str, ray_address: Optional[str] = None) -> None:

@@ -66,16 +66,10 @@ def reward_show(name: str, db: Optional[str] = typer.Option(None, help="campaign
 def _results_store(db: Optional[str]):
     """The campaign database to link results from, read-only; None when no --db is given and the
     default database file does not exist (yet)."""
-    from sqlalchemy.engine import make_url
-    from sqlalchemy.exc import ArgumentError
-
-    from starter_kit_schedule.db.store import Store, default_url, sqlite_path
+    from starter_kit_schedule.db.store import Store, default_sqlite_file
 
     if db is None:
-        try:
-            path = sqlite_path(make_url(default_url()))
-        except ArgumentError:  # a malformed MOTRIX_DB: Store says so below
-            path = None
+        path = default_sqlite_file()  # None for a malformed MOTRIX_DB: Store says so below
         if path is not None and not path.exists():
             return None
     return Store(db, readonly=True)
