@@ -17,6 +17,7 @@ import numpy as np
 from starter_kit import observation as obs_mod
 from starter_kit import symmetry
 from starter_kit.config import MAX_ACTION_DELAY, EnvConfig
+from starter_kit.events import EventManager, Worlds, build_terms
 from starter_kit.physics import make_physics
 from starter_kit.rotations import quat_to_mat, world_to_body, yaw_of, yaw_quat
 from starter_kit.scene import BODY_GEOMS, FOOT_GEOMS, JOINT_NAMES, build_spec, compile_model, default_joint_pose, torque_limits
@@ -103,6 +104,7 @@ class VBotEnv:
         spec = build_spec(cfg, self.arena)
         self.model = compile_model(spec)
         self.arena.after_compile(self.model)
+        self.events = EventManager(build_terms(cfg, self.arena))
         self.task = make_task(cfg.task, num_envs, self.arena, self.dt)
         self.physics = make_physics(cfg.sim.backend, spec, self.model, num_envs, cfg.sim.nthread or owned_cpus())
         self._bind()
@@ -127,8 +129,6 @@ class VBotEnv:
         self.base_mass0 = float(m.body_mass[self.base_body])
         assert all(m.body_rootid[m.geom(g).bodyid[0]] == self.base_body for g in BODY_GEOMS)
         self.cos_tilt_limit = float(np.cos(np.deg2rad(cfg.termination.tilt_limit_deg)))
-        rz = cfg.randomization
-        self._push_every = None if rz.push_interval_s is None else max(1, round(rz.push_interval_s / self.dt))
 
     def _init_buffers(self) -> None:
         n = self.num_envs
@@ -196,14 +196,13 @@ class VBotEnv:
             return
         self.physics.reset(ids)
         spawn = np.array([self.task.spawn(self.rngs[i]) for i in ids])
-        self._randomize(ids)
+        self.events.reset(self._worlds(), ids)  # randomisation, dynamic obstacles
         self.qpos[ids, 0:2] = spawn[:, :2]
         self.qpos[ids, 2] = self.arena.surface_height(spawn[:, :2]) + self.cfg.task.spawn_height
         self.qpos[ids, 3:7] = yaw_quat(spawn[:, 2])
         self.qpos[ids, Q] = self.default_q
         self.qvel[ids] = 0.0
         self.ctrl[ids] = 0.0
-        self.arena.reset_dynamic(self, ids)
         self.physics.forward(ids)
         self.spawn_pose[ids] = spawn
         self.task.reset(ids, [self.rngs[i] for i in ids])
@@ -226,21 +225,10 @@ class VBotEnv:
         self.spawn_heading_error[ids] = kin["heading_error"]
         self._write_obs(ids, kin, np.zeros(len(ids), bool))
 
-    def _randomize(self, ids: np.ndarray) -> None:
-        """Domain randomisation at reset (each hook off unless configured)."""
-        rz = self.cfg.randomization
-        if rz.terrain_friction_scale is not None:  # the world's side: the robot's 0.4 is below it (max rule)
-            lo, hi = rz.terrain_friction_scale.low, rz.terrain_friction_scale.high
-            self.physics.scale_world_friction(ids, np.array([self.rngs[i].uniform(lo, hi) for i in ids]))
-        if rz.added_base_mass is not None:
-            dm = np.array([self.rngs[i].uniform(rz.added_base_mass.low, rz.added_base_mass.high) for i in ids])
-            self.physics.set_body_mass(ids, self.base_body, self.base_mass0 + dm)
-        if rz.motor_strength_scale is not None:
-            lo, hi = rz.motor_strength_scale.low, rz.motor_strength_scale.high
-            self.motor_strength[ids, 0] = [self.rngs[i].uniform(lo, hi) for i in ids]
-        if rz.action_delay_steps is not None:
-            lo, hi = rz.action_delay_steps.low, rz.action_delay_steps.high
-            self.action_delay[ids] = [round(self.rngs[i].uniform(lo, hi)) for i in ids]
+    def _worlds(self) -> Worlds:
+        """The view event terms act through."""
+        return Worlds(self.qpos, self.qvel, self.episode_step, self.rngs, self.batch_rng, self.dt, self.physics,
+                      self.motor_strength, self.action_delay, self.base_body, self.base_mass0)
 
     # ---------------------------------------------------------------- step
 
@@ -251,7 +239,7 @@ class VBotEnv:
         prev_filtered = self.filtered.copy()
         self.filtered = c.action_filter_new * actions + (1.0 - c.action_filter_new) * self.filtered
         target_q = self._delayed(self.default_q + c.action_scale * self.filtered)
-        self.arena.step_dynamic(self)
+        self.events.interval(self._worlds())  # pushes, ball launches
         torques = self._physics(target_q)
         self.episode_step += 1
         diverged = self._diverged()
@@ -266,7 +254,6 @@ class VBotEnv:
         self._write_obs(slice(None), self._last_kin, state.stop_ready)
         if self.auto_reset and done.any():
             self.reset_worlds(np.flatnonzero(done))
-        self._maybe_push()
         return StepResult(
             obs=self.obs, reward=reward, terminated=state.terminated, truncated=state.timed_out & ~state.terminated,
             state=state, reward_terms=terms, episodes=episodes,
@@ -444,19 +431,7 @@ class VBotEnv:
         if "height_scan" in self.obs:
             self.obs["height_scan"][ids] = obs_mod.height_scan(kin, self.arena, self.cfg.observation)
         if "balls" in self.obs:
-            q, v = self.arena._ball_q, self.arena._ball_v
-            pos = np.stack([self.qpos[ids, a:a + 3] for a in q], axis=1)
-            vel = np.stack([self.qvel[ids, a:a + 3] for a in v], axis=1)
-            self.obs["balls"][ids] = obs_mod.ball_obs(kin, pos, vel)
-
-    def _maybe_push(self) -> None:
-        """Random horizontal velocity kicks every push interval (off by default)."""
-        if self._push_every is None:
-            return
-        due = np.flatnonzero(self.episode_step % self._push_every == self._push_every - 1)
-        if due.size:
-            v = self.cfg.randomization.push_velocity
-            self.qvel[due, 0:2] += self.batch_rng.uniform(-v, v, (due.size, 2))
+            self.obs["balls"][ids] = obs_mod.ball_obs(kin, *self.arena.balls.state(self.qpos, self.qvel, ids))
 
     # ---------------------------------------------------------------- helpers
 

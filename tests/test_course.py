@@ -171,7 +171,7 @@ def test_section3_ball_touch_then_terrain():
 
     def ball(env, k):  # roll ball 0 into the dog while it crosses the zone
         if k == 150:
-            q, v = env.arena._ball_q[0], env.arena._ball_v[0]
+            q, v = env.arena.balls.qadr[0], env.arena.balls.vadr[0]
             env.qpos[0, q:q + 3] = [env.qpos[0, 0] + 0.8, env.qpos[0, 1], 1.294 + 0.375]
             env.qvel[0, v:v + 6] = [-1.0, 0, 0, 0, -1.0 / 0.375, 0]
 
@@ -194,10 +194,10 @@ def test_falling_off_the_side_is_out_of_bounds_and_voids():
 
 def test_balls_roll_across_the_zone():
     env = make_env("vbot_navigation_section03", num_envs=4, seed=3)
-    start = np.stack([env.qpos[:, a] for a in env.arena._ball_q], 1)
+    start = np.stack([env.qpos[:, a] for a in env.arena.balls.qadr], 1)
     for _ in range(900):
         env.step(np.zeros((4, 12)))
-    end = np.stack([env.qpos[:, a] for a in env.arena._ball_q], 1)
+    end = np.stack([env.qpos[:, a] for a in env.arena.balls.qadr], 1)
     assert np.abs(end - start).max() > 3.0  # at least one ball crossed most of the zone
     assert env.model.body("ball_0").mass[0] == pytest.approx(221, abs=1)
 

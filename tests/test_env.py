@@ -240,10 +240,13 @@ def test_domain_randomisation_hooks():
     mass = env.physics.batch.expanded("body_mass")[:, env.base_body]
     assert ((mass >= env.base_mass0 + 1.0) & (mass <= env.base_mass0 + 2.0)).all() and np.ptp(mass) > 0
     assert not env.qvel[:, :2].any()
-    env.step(zeros(env))  # step 1 of every 2: the push lands at its end (robot still airborne)
-    assert np.abs(env.qvel[:, :2]).max() > 0.1
+    env.step(zeros(env))
+    assert np.abs(env.qvel[:, :2]).max() < 0.05  # a push every 2 steps lands before the physics of steps 2, 4, ...
+    env.step(zeros(env))
+    assert np.abs(env.qvel[:, :2]).max() > 0.1  # (the robot is still airborne: nothing has braked it)
+    assert env.events.names() == ["terrain_friction", "added_base_mass", "push"]
     default = make_env(FLAT, num_envs=2)
-    assert default.physics.batch.expanded("body_mass") is None and default._push_every is None
+    assert default.physics.batch.expanded("body_mass") is None and default.events.names() == []
 
 
 def _foot_contact_frictions(env, world: int) -> list[float]:

@@ -34,11 +34,11 @@ class Arena(ABC):
     def after_compile(self, model: mujoco.MjModel) -> None:
         """Work that needs the compiled model (e.g. ray-cast height maps)."""
 
-    def reset_dynamic(self, env, ids: np.ndarray) -> None:
-        """Place dynamic obstacles of worlds ids for a new episode (after the robot is placed)."""
+    balls = None  # a RollingBalls term where the arena has them (its ball bodies' state for observations)
 
-    def step_dynamic(self, env) -> None:
-        """Drive dynamic obstacles before a control step (e.g. launch rolling balls)."""
+    def event_terms(self) -> list:
+        """Event terms that move the arena's dynamic obstacles (`starter_kit.events`)."""
+        return []
 
 
 def add_skybox_and_light(spec: mujoco.MjSpec) -> None:

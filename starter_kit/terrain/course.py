@@ -10,6 +10,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
+from starter_kit.terrain.balls import RollingBalls
 from starter_kit.terrain.base import TERRAIN_CONAFFINITY, TERRAIN_CONTYPE, Arena, add_skybox_and_light
 from starter_kit.terrain.course_geometry import CourseGeometry, HeightFieldSpec
 from starter_kit.terrain.heightfields import GENERATORS
@@ -39,6 +40,7 @@ class CourseGround(Arena):
         rng = np.random.default_rng(self.cfg.terrain_seed)
         self.fields = {name: self._field(name, spec, rng) for name, spec in self._field_specs().items()}
         self.ball_count = self.cfg.balls.count if (self.cfg.balls and 3 in self.cfg.sections) else 0
+        self.balls = RollingBalls(self.cfg.balls, self.g, self.ball_count, self.scale) if self.ball_count else None
         self.layers: np.ndarray | None = None  # (2, ny, nx) after `after_compile`
 
     # ---------------------------------------------------------------- heights
@@ -257,69 +259,17 @@ class CourseGround(Arena):
                                            reftype=mujoco.mjtObj.mjOBJ_BODY, refname=f"ball_{k}")
             sensor.intprm[:3] = [1, 1, 1]  # data "found", reduce "mindist", one slot
 
-    # ---------------------------------------------------------------- rolling balls
-
-    def _ball_slices(self, model: mujoco.MjModel) -> None:
-        qadr = [model.jnt_qposadr[model.joint(f"ball_{k}_joint").id] for k in range(self.ball_count)]
-        vadr = [model.jnt_dofadr[model.joint(f"ball_{k}_joint").id] for k in range(self.ball_count)]
-        self._ball_q, self._ball_v = np.array(qadr), np.array(vadr)
-
-    def reset_dynamic(self, env, ids: np.ndarray) -> None:
-        """Park every ball at its lane's end, on a random side, and draw its first launch time."""
-        if not self.ball_count:
-            return
-        b, g = self.cfg.balls, self.g
-        if not hasattr(self, "_ball_side"):
-            self._ball_slices(env.model)
-            self._ball_side = np.ones((env.num_envs, self.ball_count))
-            self._ball_next = np.zeros((env.num_envs, self.ball_count), int)
-        floor = g.platform_bingwu[2]
-        for i in ids:
-            rng = env.rngs[i]
-            side = rng.choice([-1.0, 1.0], self.ball_count)
-            self._ball_side[i] = side
-            self._ball_next[i] = np.rint(rng.uniform(*b.first_launch_s, self.ball_count) / env.dt).astype(int)
-            for k in range(self.ball_count):
-                q = self._ball_q[k]
-                env.qpos[i, q:q + 7] = [side[k] * self._park_x(k), b.lanes_y[k % len(b.lanes_y)], floor + b.radius,
-                                        1, 0, 0, 0]
-                env.qvel[i, self._ball_v[k]:self._ball_v[k] + 6] = 0.0
-
-    def _park_x(self, k: int) -> float:
-        """|x| where ball k waits: odd balls stand 0.5 m further in, so lane neighbours never overlap."""
-        b = self.cfg.balls
-        return self.g.ball_wall_x - b.radius - 0.05 - 0.5 * (k % 2)
-
-    def step_dynamic(self, env) -> None:
-        """Launch the balls whose time has come across the zone, rolling, at a random speed."""
-        if not self.ball_count:
-            return
-        due = self._ball_next <= env.episode_step[:, None]
-        if not due.any():
-            return
-        b, g = self.cfg.balls, self.g
-        worlds, balls = np.nonzero(due)
-        lo, hi = b.speed
-        speed = env.batch_rng.uniform(lo, hi, len(worlds)) * max(self.scale, 0.2)
-        direction = -self._ball_side[worlds, balls]
-        floor = g.platform_bingwu[2] + b.radius
-        for w, k, v, d in zip(worlds, balls, speed, direction):
-            q, a = self._ball_q[k], self._ball_v[k]
-            lane = b.lanes_y[k % len(b.lanes_y)]
-            if abs(env.qpos[w, q + 1] - lane) > 1.0 or env.qpos[w, q + 2] < floor - 0.1:  # knocked out: re-park
-                env.qpos[w, q:q + 3] = [-d * self._park_x(k), lane, floor]
-            env.qpos[w, q + 3:q + 7] = [1.0, 0.0, 0.0, 0.0]  # a free joint's ω is in the body frame: align it
-            env.qvel[w, a:a + 6] = [d * v, 0.0, 0.0, 0.0, d * v / b.radius, 0.0]  # rolling: ω_y = v / r
-        travel = 2 * (g.ball_wall_x - b.radius) / speed
-        pause = env.batch_rng.uniform(*b.pause_s, len(worlds))
-        self._ball_side[worlds, balls] = direction
-        self._ball_next[worlds, balls] = env.episode_step[worlds] + np.rint((travel + pause) / env.dt).astype(int)
+    def event_terms(self) -> list:
+        return [self.balls] if self.balls is not None else []
 
     # ---------------------------------------------------------------- queries
 
     def after_compile(self, model: mujoco.MjModel) -> None:
         """Ray-cast the ground and bridge layers of the height map from the compiled model."""
         import mujoco.batch as mjb
+
+        if self.balls is not None:
+            self.balls.bind(model)
 
         xs = np.arange(MAP_X[0], MAP_X[1] + 1e-9, MAP_CELL)
         ys = np.arange(MAP_Y[0], MAP_Y[1] + 1e-9, MAP_CELL)
