@@ -48,6 +48,11 @@ class BenchRow:
     def overhead(self) -> float:
         return (self.wall_s - self.ideal_s) / self.wall_s
 
+    @property
+    def per_trial_s(self) -> float:
+        """The unexplained wall time per trial, as one of the K slots sees it."""
+        return (self.wall_s - self.ideal_s) * self.parallel / max(1, self.trials)
+
 
 def cases(ray_address: str | None) -> list[BenchCase]:
     out = [BenchCase("one node, serial (local)", 1, ("--executor", "local", "--cpus-per-trial", "1"))]

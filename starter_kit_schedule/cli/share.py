@@ -48,9 +48,10 @@ def bench_cluster(
 
     rows = [run_case(c, db, steps) for c in cases(ray_address)]
     table = Table(title="orchestration overhead, plan bench_cluster (4 trials, 1 CPU each)")
-    for col in ("case", "K", "campaign wall s", "Σ trials s", "Σ re-evals s", "ideal s", "overhead", "speed-up"):
+    for col in ("case", "K", "campaign wall s", "Σ trials s", "Σ re-evals s", "ideal s", "overhead", "s / trial", "speed-up"):
         table.add_column(col, justify="left" if col == "case" else "right")
     for r in rows:
         table.add_row(r.case, str(r.parallel), f"{r.wall_s:.0f}", f"{r.trial_s:.0f}", f"{r.reeval_s:.0f}",
-                      f"{r.ideal_s:.0f}", f"{r.overhead:.1%}", f"{rows[0].wall_s / r.wall_s:.2f}×")
+                      f"{r.ideal_s:.0f}", f"{r.overhead:.1%}", f"{r.per_trial_s:.1f}",
+                      f"{rows[0].wall_s / r.wall_s:.2f}×")
     console.print(table)
