@@ -8,7 +8,7 @@ from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.decisions import metric_value
 from starter_kit_schedule.plan import plan_from_json
-from starter_kit_schedule.scheduler import REEVAL_SEED_OFFSET, CampaignError, record_external
+from starter_kit_schedule.scheduler import CampaignError, record_external, reeval_seed
 from starter_kit_schedule.states import StageStatus, TrialKind
 
 
@@ -39,8 +39,8 @@ def pin_champion(store: Store, campaign_id: str, stage_name: str, trial_id: int 
             path = Path(checkpoint_path)
             load_checkpoint(path)  # a broken file is refused before anything runs
             ck_id = None
-        seed_id = ck_id if ck_id is not None else repo.next_checkpoint_id(s)  # the id the file will get
-    result = evaluate(path, cfg.env_id, episodes=cfg.reeval_episodes, seed=REEVAL_SEED_OFFSET + seed_id,
+        stage_id = st.id
+    result = evaluate(path, cfg.env_id, episodes=cfg.reeval_episodes, seed=reeval_seed(stage_id),
                       env_overrides=plan.eval_env_overrides(cfg))
     data = result.model_dump(mode="json")
     value = metric_value(data, cfg.promotion.metric)

@@ -32,6 +32,13 @@ CHARGE_S = 5.0  # while a stage runs, its clock is persisted this often: the mos
 # a worker that dies of these was killed from outside (OOM killer, an operator): its trial is re-run
 KILL_SIGNALS = (signal.SIGKILL, signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
 REEVAL_SEED_OFFSET = 20_000  # fresh seeds for re-evaluating the top trials
+
+
+def reeval_seed(stage_id: int) -> int:
+    """The episodes every candidate of a stage is re-evaluated on: the same ones, so that the champion
+    is chosen by a paired comparison (on a set of its own each, 200 episodes put the same checkpoint
+    0.6 points apart: 18.8 and 18.2 / 20 for judge_flat_wip3 in judge-flat-5 and -6)."""
+    return REEVAL_SEED_OFFSET + stage_id
 SCREEN_SEED_OFFSET = 30_000  # and for screening a champion
 
 
@@ -412,7 +419,7 @@ class Scheduler:
         for trial_id, ck_id, path, value in candidates:
             if value is None:  # not re-evaluated yet (a resumed campaign keeps the earlier result)
                 result = evaluate(Path(path), cfg.env_id, episodes=cfg.reeval_episodes,
-                                  seed=REEVAL_SEED_OFFSET + ck_id, env_overrides=overrides)
+                                  seed=reeval_seed(stage_id), env_overrides=overrides)
                 data = result.model_dump(mode="json")
                 value = metric_value(data, cfg.promotion.metric)
                 with self.store.session() as s:

@@ -76,6 +76,9 @@ def check_finished_campaign(store, name, trials_per_stage=2):
             champion = repo.checkpoint(s, st.champion_checkpoint_id)
             assert Path(champion.path).is_file() and champion.kind == "final"
             assert any(e.kind == "reeval" for e in champion.evaluations)
+            reevals = [e for t in st.trials for c in t.checkpoints for e in c.evaluations if e.kind == "reeval"]
+            assert len(reevals) >= (2 if st is flat else 1)  # flat re-evaluates its top 2
+            assert len({e.seed for e in reevals}) == 1, [(e.checkpoint_id, e.seed) for e in reevals]  # the same episodes
             for t in search:
                 assert (Path(t.run_dir) / "resolved_config.json").is_file()
                 kinds = [e.kind for e in repo.trial_evaluations(s, t.id)]

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from datetime import datetime, timezone
 
-from sqlalchemy import func, select, update
+from sqlalchemy import select, update
 from sqlalchemy.orm import Session
 
 from starter_kit_schedule.db.models import Campaign, Checkpoint, Evaluation, Event, Stage, Trial, utcnow
@@ -57,11 +57,6 @@ def campaign_checkpoints(s: Session, campaign_id: str) -> list[Checkpoint]:
     q = (select(Checkpoint).join(Trial, Checkpoint.trial_id == Trial.id).join(Stage, Trial.stage_id == Stage.id)
          .where(Stage.campaign_id == campaign_id).order_by(Checkpoint.id))
     return list(s.scalars(q))
-
-
-def next_checkpoint_id(s: Session) -> int:
-    """The id the next checkpoint row gets, barring another writer in between."""
-    return (s.scalar(select(func.max(Checkpoint.id))) or 0) + 1
 
 
 def final_checkpoint(s: Session, trial_id: int) -> Checkpoint | None:
