@@ -7,7 +7,9 @@
 # iteration 700 with flat_nav_v24 (a stand that does not rock); judge-flat-5 from the same with flat_nav_v25
 # (the default pose held once reached), its action std reset from the 0.05 floor that froze 2-4 to 0.2
 # after 50 critic-only iterations, the LR left to the KL-bounded schedule (18.8 / 20 in MotrixSim, 1.5 %
-# falls: candidates/judge_flat_wip3.pt); the next campaign goes on from that. docs/experiments/judge_flat.md.
+# falls: candidates/judge_flat_wip3.pt); judge-flat-6 from wip3, where the reset std hurt again and the
+# retrains helped (promoted: 19.48 / 20 on 1000 MotrixSim episodes, 0.9 % falls: candidates/judge_flat_wip4.pt);
+# the next campaign goes on from wip4 with its own std and no critic-only warm-up. docs/experiments/judge_flat.md.
 name: judge_flat
 seed: 3
 trial_timeout_s: 900
@@ -25,8 +27,8 @@ stages:
       task: {spawn_radius: [6.0, 11.5], facing_away_share: 0.3}
       termination: {episode_seconds: 40.0}
       randomization: {push_interval_s: 4.0, push_velocity: 0.4}
-    initial_checkpoint: starter_kit_schedule/pretrained/candidates/judge_flat_wip3.pt
-    warm_start: {lr_multiplier: 1.0, schedule: adaptive, critic_warmup_iterations: 50, noise_std: 0.2}
+    initial_checkpoint: starter_kit_schedule/pretrained/candidates/judge_flat_wip4.pt
+    warm_start: {lr_multiplier: 1.0, schedule: adaptive}
     steps_per_trial: 5000000
     num_envs: 256
     trials: 1
