@@ -6,7 +6,6 @@ and writes its progress to the campaign database, which every node reaches by it
 from __future__ import annotations
 
 import os
-import signal
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Protocol
@@ -61,14 +60,4 @@ class LocalExecutor:
         return WarmWorker(worker_args(launch.db_url, launch.trial_id), launch.run_dir / "worker.log", env)
 
     def close(self) -> None:
-        pass
-
-
-def kill_group(pid: int | None, sig: int = signal.SIGKILL) -> None:
-    """Signal a local worker's whole process group (it runs in its own session)."""
-    if not pid:
-        return
-    try:
-        os.killpg(os.getpgid(pid), sig)
-    except (ProcessLookupError, PermissionError):
         pass

@@ -18,7 +18,8 @@ from starter_kit_schedule import history, search
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
 from starter_kit_schedule.db.store import Session, Store
-from starter_kit_schedule.executors import Launch, LocalExecutor, kill_group
+from starter_kit_schedule.executors import Launch, LocalExecutor
+from starter_kit_schedule.warm_workers import kill_group
 from starter_kit_schedule.decisions import (decide_promotion, meets_threshold, metric_value, reeval_candidates,
                                             screen_failure, stage_budget, trial_deadline, unclocked_s)
 from starter_kit_schedule.plan import Plan, PlanError, plan_from_json
@@ -32,14 +33,14 @@ CHARGE_S = 5.0  # while a stage runs, its clock is persisted this often: the mos
 # a worker that dies of these was killed from outside (OOM killer, an operator): its trial is re-run
 KILL_SIGNALS = (signal.SIGKILL, signal.SIGTERM, signal.SIGINT, signal.SIGHUP)
 REEVAL_SEED_OFFSET = 20_000  # fresh seeds for re-evaluating the top trials
+SCREEN_SEED_OFFSET = 30_000  # and for screening a champion
 
 
 def reeval_seed(stage_id: int) -> int:
     """The episodes every candidate of a stage is re-evaluated on: the same ones, so that the champion
-    is chosen by a paired comparison (on a set of its own each, 200 episodes put the same checkpoint
-    0.6 points apart: 18.8 and 18.2 / 20 for judge_flat_wip3 in judge-flat-5 and -6)."""
+    is chosen by a paired comparison (on a set of its own each, 200 MotrixSim episodes put the same
+    checkpoint 0.6 points apart: 18.8 and 18.2 / 20 for judge_flat_wip3 in judge-flat-5 and -6)."""
     return REEVAL_SEED_OFFSET + stage_id
-SCREEN_SEED_OFFSET = 30_000  # and for screening a champion
 
 
 class CampaignError(ValueError):

@@ -65,6 +65,20 @@ def _serve(worker_args: list[str], cwd: str, env: dict[str, str], log: str, tied
     os._exit(code)  # no interpreter teardown: the trial's rows are committed, its files closed
 
 
+def kill_group(pid: int | None, sig: int = signal.SIGKILL) -> None:
+    """Signal a local worker's whole session; a process that leads none (a fork before its setsid)
+    alone, never the group it would share with its launcher."""
+    if not pid:
+        return
+    try:
+        if os.getpgid(pid) == pid:
+            os.killpg(pid, sig)
+        else:
+            os.kill(pid, sig)
+    except (ProcessLookupError, PermissionError):
+        pass
+
+
 class WarmWorker:
     """A running worker; `poll`, `signal` and `wait` behave as `subprocess.Popen`'s do."""
 
@@ -82,13 +96,7 @@ class WarmWorker:
         return self._proc.exitcode
 
     def signal(self, sig: int) -> None:
-        try:  # the whole session, once the fork has made one (before that: the process alone)
-            if os.getpgid(self.pid) == self.pid:
-                os.killpg(self.pid, sig)
-            else:
-                os.kill(self.pid, sig)
-        except (ProcessLookupError, PermissionError):
-            pass
+        kill_group(self.pid, sig)
 
     def wait(self) -> int:
         self._proc.join()
