@@ -67,8 +67,14 @@ def _run_worker(db_url: str, trial_id: int, run_dir: str, cpus: int, inputs: dic
         out.mkdir(parents=True, exist_ok=True)
         env = {**os.environ, CPUS_ENV: str(cpus), REMOTE_ENV: "1"}
         # tied: a cancelled task (its process killed) takes the forkserver and so the worker with it
-        code = WarmWorker(worker_args(db_url, trial_id), out / "worker.log", env, cwd=scratch,
-                          tied_to_parent=True).wait()
+        worker = WarmWorker(worker_args(db_url, trial_id), out / "worker.log", env, cwd=scratch,
+                            tied_to_parent=True)
+        try:
+            code = worker.wait()
+        except BaseException:  # Ray ends a task of a dead driver with SystemExit: this `finally` runs
+            worker.signal(signal.SIGKILL)  # before the scratch goes, or the worker fails on its files
+            worker.wait()
+            raise
         return code, _pack(out), ray.util.get_node_ip_address()
     finally:
         shutil.rmtree(scratch, ignore_errors=True)
