@@ -9,7 +9,8 @@
 # after 50 critic-only iterations, the LR left to the KL-bounded schedule (18.8 / 20 in MotrixSim, 1.5 %
 # falls: candidates/judge_flat_wip3.pt); judge-flat-6 from wip3, where the reset std hurt again and the
 # retrains helped (promoted: 19.48 / 20 on 1000 MotrixSim episodes, 0.9 % falls: candidates/judge_flat_wip4.pt);
-# the next campaign goes on from wip4 with its own std and no critic-only warm-up. docs/experiments/judge_flat.md.
+# judge-flat-7 goes on from wip4 with its own std and no critic-only warm-up, its candidates re-evaluated
+# on 500 shared episodes (200 let a lucky pick through). docs/experiments/judge_flat.md.
 name: judge_flat
 seed: 3
 trial_timeout_s: 900
@@ -37,5 +38,5 @@ stages:
     eval_episodes: 50
     eval_every: 100
     top_k: 1
-    reeval_episodes: 200
+    reeval_episodes: 500
     reeval_peak: true
