@@ -124,6 +124,30 @@ class BallConfig(Frozen):
     pause_s: tuple[float, float] = (1.0, 4.0)  # wait after a crossing before the ball rolls back
 
 
+class TerrainLevels(Frozen):
+    """Training curriculum inside a stage: each world walks its own copy of the course at one of
+    `count` difficulties from `min_difficulty` up to the terrain's own `difficulty` (the top level). A
+    world moves up a level when its episode covered `promote_progress` of the route and down when it
+    covered less than `demote_progress` (the legged_gym rule over route progress); a world that
+    finishes the top level goes to a random level, so the easy ones are not forgotten. MuJoCo only
+    (each world steps its own level's model); evaluations build the course without levels."""
+
+    count: int = Field(10, ge=2, le=20)
+    min_difficulty: float = Field(0.0, ge=0.0, le=1.0)
+    start_max_level: int = Field(0, ge=0, description="new worlds start on a level drawn from 0..this")
+    promote_progress: float = Field(0.8, gt=0.0, le=1.0)
+    demote_progress: float = Field(0.4, ge=0.0, lt=1.0)
+
+    @model_validator(mode="after")
+    def _ordered(self) -> "TerrainLevels":
+        if self.demote_progress >= self.promote_progress:
+            raise ValueError(f"demote_progress ({self.demote_progress}) must be below promote_progress "
+                             f"({self.promote_progress})")
+        if self.start_max_level >= self.count:
+            raise ValueError(f"start_max_level ({self.start_max_level}) must be below count ({self.count})")
+        return self
+
+
 class CourseArena(Frozen):
     """The stage-2 obstacle course, or the sections of it an env uses."""
 
@@ -134,12 +158,16 @@ class CourseArena(Frozen):
     stairs_only: bool = Field(False, description="section 2 as stairs and platforms: no waves, bridge, riverbed")
     balls: BallConfig | None = BallConfig()
     geometry: CourseGeometry = CourseGeometry()
+    levels: TerrainLevels | None = Field(None, description="per-world difficulty levels (training only)")
 
     @model_validator(mode="after")
     def _known_sections(self) -> "CourseArena":
         bad = [s for s in self.sections if s not in (1, 2, 3)]
         if bad or not self.sections:
             raise ValueError(f"unknown course section(s) {bad or '()'}; known: 1, 2, 3")
+        if self.levels is not None and self.levels.min_difficulty >= self.difficulty:
+            raise ValueError(f"levels.min_difficulty ({self.levels.min_difficulty}) must be below the top "
+                             f"level's difficulty ({self.difficulty})")
         return self
 
 
@@ -283,6 +311,18 @@ class EnvConfig(Frozen):
     task: TaskConfig = CentreTask()
     termination: TerminationConfig = TerminationConfig()
     randomization: RandomizationConfig = RandomizationConfig()
+
+    @model_validator(mode="after")
+    def _levels_supported(self) -> "EnvConfig":
+        if getattr(self.terrain, "levels", None) is None:
+            return self
+        if self.sim.backend != "mujoco":
+            raise ValueError(f"terrain.levels needs sim.backend 'mujoco' (MotrixSim steps one model for "
+                             f"every world), got {self.sim.backend!r}")
+        if self.task.kind != "route":
+            raise ValueError(f"terrain.levels moves worlds by route progress: it needs task.kind 'route', "
+                             f"got {self.task.kind!r}")
+        return self
 
     @property
     def episode_steps(self) -> int:

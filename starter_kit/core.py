@@ -23,7 +23,8 @@ from starter_kit.rotations import quat_to_mat, world_to_body, yaw_of, yaw_quat
 from starter_kit.scene import BODY_GEOMS, FOOT_GEOMS, JOINT_NAMES, build_spec, compile_model, default_joint_pose, torque_limits
 from starter_kit.state import RewardFn, StepState
 from starter_kit.tasks import TaskInputs, make_task
-from starter_kit.terrain import make_arena
+from starter_kit.terrain import LeveledCourse, make_arena
+from starter_kit.terrain.levels import LevelCurriculum
 from starter_kit.threads import owned_cpus
 
 NUM_ACTIONS = 12
@@ -107,6 +108,9 @@ class VBotEnv:
         self.events = EventManager(build_terms(cfg, self.arena))
         self.task = make_task(cfg.task, num_envs, self.arena, self.dt)
         self.physics = make_physics(cfg.sim.backend, spec, self.model, num_envs, cfg.sim.nthread or owned_cpus())
+        self.levels = None if not isinstance(self.arena, LeveledCourse) else LevelCurriculum(
+            self.arena, self.arena.level_models(self.model, lambda a: compile_model(build_spec(cfg, a))),
+            self.physics, num_envs, seed)
         self._bind()
         self._init_constants()
         self._init_buffers()
@@ -194,11 +198,14 @@ class VBotEnv:
         ids = np.asarray(ids, dtype=np.int64)
         if ids.size == 0:
             return
+        if self.levels is not None:  # before the physics resets: the world's next level's model
+            self.levels.episodes_end(ids, self.task.progress(ids, self.qpos[ids, :2], self.spawn_pose[ids, :2]),
+                                     self.episode_step[ids] > 0)
         self.physics.reset(ids)
         spawn = np.array([self.task.spawn(self.rngs[i]) for i in ids])
         self.events.reset(self._worlds(), ids)  # randomisation, dynamic obstacles
         self.qpos[ids, 0:2] = spawn[:, :2]
-        self.qpos[ids, 2] = self.arena.surface_height(spawn[:, :2]) + self.cfg.task.spawn_height
+        self.qpos[ids, 2] = self.arena.surface_height(spawn[:, :2], worlds=ids) + self.cfg.task.spawn_height
         self.qpos[ids, 3:7] = yaw_quat(spawn[:, 2])
         self.qpos[ids, Q] = self.default_q
         self.qvel[ids] = 0.0
@@ -318,6 +325,7 @@ class VBotEnv:
         kin = dict(
             rot=rot, qpos=qpos, qvel=qvel, lin_vel_body=world_to_body(rot, lin_w), ang_vel_body=ang_b,
             gravity=-rot[:, 2, :], yaw_rate=(rot @ ang_b[:, :, None])[:, 2, 0], **nav,
+            worlds=np.arange(self.num_envs)[ids],  # whose terrain a point is on (terrain levels)
         )
         return kin
 
@@ -339,9 +347,10 @@ class VBotEnv:
         self.feet_air_time[contact_filt] = 0.0
         foot_vel = (foot_pos - self.prev_foot_pos) / self.dt
         self.prev_foot_pos = foot_pos
-        ground = self.arena.surface_height(qpos[:, :2], qpos[:, 2])
-        foot_ground = self.arena.surface_height(foot_pos[:, :, :2].reshape(-1, 2),
-                                                foot_pos[:, :, 2].ravel()).reshape(-1, 4)
+        worlds = np.arange(self.num_envs)
+        ground = self.arena.surface_height(qpos[:, :2], qpos[:, 2], worlds=worlds)
+        foot_ground = self.arena.surface_height(foot_pos[:, :, :2].reshape(-1, 2), foot_pos[:, :, 2].ravel(),
+                                                worlds=np.repeat(worlds, 4)).reshape(-1, 4)
         # over a void (off the course's edge) there is no surface: report 1 m, never ±inf into a reward
         ground = np.where(np.isfinite(ground), ground, qpos[:, 2] - 1.0)
         foot_ground = np.where(np.isfinite(foot_ground), foot_ground, foot_pos[:, :, 2] - 1.0)
@@ -353,7 +362,7 @@ class VBotEnv:
         if term.body_contact_is_fall:
             fell |= body_contact
         fell &= ~diverged
-        oob = self.arena.out_of_bounds(qpos[:, :3]) & ~diverged & ~fell
+        oob = self.arena.out_of_bounds(qpos[:, :3], worlds=worlds) & ~diverged & ~fell
         timed_out = self.episode_step >= self.max_episode_steps
         reached = kin["reached"]
         self.steps_since_reached = np.where(reached, self.steps_since_reached + 1, 0)

@@ -89,7 +89,7 @@ def height_scan(kin: dict, arena, cfg: ObservationConfig) -> np.ndarray:
     wy = base[:, 1:2] + s[:, None] * local[:, 0] + c[:, None] * local[:, 1]
     pts = np.stack([wx, wy], axis=2).reshape(-1, 2)
     z = np.repeat(base[:, 2], local.shape[0])
-    h = arena.surface_height(pts, z).reshape(base.shape[0], -1)
+    h = arena.surface_height(pts, z, worlds=np.repeat(kin["worlds"], local.shape[0])).reshape(base.shape[0], -1)
     return np.clip(np.nan_to_num(h - base[:, 2:3], neginf=-1.0), -1.0, 1.0)
 
 
@@ -108,5 +108,5 @@ def ball_obs(kin: dict, ball_pos: np.ndarray, ball_vel: np.ndarray) -> np.ndarra
 def privileged_extra(kin: dict, arena) -> np.ndarray:
     """Critic-only inputs: true base height above the terrain and world linear velocity."""
     qpos = kin["qpos"]
-    height = qpos[:, 2] - arena.surface_height(qpos[:, :2])
+    height = qpos[:, 2] - arena.surface_height(qpos[:, :2], worlds=kin["worlds"])
     return np.concatenate([height[:, None], kin["qvel"][:, 0:3]], axis=1)

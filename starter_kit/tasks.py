@@ -178,6 +178,7 @@ class RouteTask:
         self.arena = arena
         self.zones = tuple(z for z in course_zones(arena) if z.section in cfg.sections or z.name == "platform_bingwu")
         self.celebration_zones = tuple(z for z in self.zones if z.celebrate)
+        self._bands = self._level_bands(course_zones)
         self.waypoints = np.array([[w.x, w.y] for w in cfg.waypoints])
         self.radii = np.array([w.radius for w in cfg.waypoints])
         self.index = np.zeros(num_envs, int)
@@ -203,6 +204,36 @@ class RouteTask:
             if abs(x) > self.arena.g.side_limit or not np.isfinite(h):
                 raise EnvConfigError(f"{what} at ({x}, {y}) does not lie on the course (sections {sections})")
 
+    def _level_bands(self, course_zones) -> dict[str, tuple[np.ndarray, np.ndarray]] | None:
+        """With terrain levels: each zone's height band on every level, (levels,) z_min and z_max."""
+        arenas = getattr(self.arena, "arenas", None)
+        if arenas is None:
+            return None
+        per_level = [{z.name: z for z in course_zones(a)} for a in arenas]
+        return {z.name: (np.array([lv[z.name].z_min for lv in per_level]), np.array([lv[z.name].z_max for lv in per_level]))
+                for z in self.zones}
+
+    def _entered(self, zone, base: np.ndarray, body: np.ndarray) -> np.ndarray:
+        if self._bands is None:
+            return zone.entered(base, body)
+        z_min, z_max = self._bands[zone.name]
+        level = self.arena.world_level
+        return zone.entered(base, body, band=(z_min[level], z_max[level]))
+
+    def progress(self, ids: np.ndarray, xy: np.ndarray, spawn_xy: np.ndarray) -> np.ndarray:
+        """(len(ids),) share of the route's length covered, 0..1: the legs from the spawn point to
+        each waypoint, those passed whole and the current one as far as the dog came along it."""
+        legs = np.diff(self.waypoints, axis=0, prepend=np.zeros((1, 2)))
+        lengths = np.hypot(*legs.T)  # leg 0 (spawn → first waypoint) is replaced per world
+        first = np.hypot(*(self.waypoints[0] - spawn_xy).T)
+        index = self.index[ids]
+        done_before = np.cumsum(np.r_[0.0, 0.0, lengths[1:]])[index] + np.where(index > 0, first, 0.0)
+        current = np.where(index > 0, lengths[index], first)
+        along = np.clip(current - np.hypot(*(self.waypoints[index] - xy).T), 0.0, current)
+        total = first + lengths[1:].sum()
+        covered = np.where(self.flags.done["route_done"][ids], total, done_before + along)
+        return np.clip(covered / np.maximum(total, 1e-9), 0.0, 1.0)
+
     def spawn(self, rng: np.random.Generator) -> tuple[float, float, float]:
         s = self.cfg.spawn
         return (rng.uniform(*s.x), rng.uniform(*s.y), s.yaw + rng.uniform(-s.yaw_spread, s.yaw_spread))
@@ -220,9 +251,9 @@ class RouteTask:
         base, body = inputs.base_pos, inputs.body_xy
         events = {}
         for z in self.zones:
-            events[z.name] = self.flags.fire(z.name, z.entered(base, body))
+            events[z.name] = self.flags.fire(z.name, self._entered(z, base, body))
         for z in self.celebration_zones:
-            inside = z.entered(base, body) & inputs.upright
+            inside = self._entered(z, base, body) & inputs.upright
             done = self.trackers[z.name].update(inputs.yaw, base[:, :2], inside)
             events[f"celebrate_{z.name}"] = self.flags.fire(f"celebrate_{z.name}", done)
         events["ball_touch"] = self.flags.fire("ball_touch", inputs.ball_touch)

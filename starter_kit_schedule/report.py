@@ -23,6 +23,7 @@ from starter_kit_schedule.db import repo  # noqa: E402
 from starter_kit_schedule.db.store import Store  # noqa: E402
 from starter_kit_schedule.plan import plan_from_json  # noqa: E402
 from starter_kit_schedule.states import StageStatus, TrialKind, TrialStatus  # noqa: E402
+from starter_kit_schedule.status import mean_level  # noqa: E402
 from starter_kit_schedule.status import report as status_report  # noqa: E402
 
 STYLE = """
@@ -88,6 +89,26 @@ def curves_png(stage_name: str, curves: dict[int, list[tuple[int, float]]], cham
     ax.set_xlabel("env steps")
     ax.set_ylabel(f"held-out {metric}")
     ax.set_title(f"{stage_name}: learning curves")
+    ax.legend(fontsize=7)
+    return figure_png(fig)
+
+
+def levels_png(stage_name: str, trials: list[dict]) -> bytes:
+    """Terrain levels over training: each trial's mean level and its share of worlds on the top
+    (official) level, at each checkpoint."""
+    fig, (ax, top) = plt.subplots(1, 2, figsize=(9, 3.2))
+    for t in trials:
+        steps = [s for s, _ in t["levels"]]
+        ax.plot(steps, [mean_level(c) for _, c in t["levels"]], marker="o", label=f"trial {t['id']}")
+        top.plot(steps, [c[-1] / max(sum(c), 1) for _, c in t["levels"]], marker="o", label=f"trial {t['id']}")
+    count = len(trials[0]["levels"][0][1])
+    ax.set_ylim(-0.2, count - 0.8)
+    ax.set_xlabel("env steps")
+    ax.set_ylabel(f"mean level (0 … {count - 1})")
+    top.set_ylim(0, 1)
+    top.set_xlabel("env steps")
+    top.set_ylabel("share on the top level")
+    ax.set_title(f"{stage_name}: terrain levels")
     ax.legend(fontsize=7)
     return figure_png(fig)
 
@@ -175,6 +196,9 @@ def build(store: Store, campaign_id: str | None, png_dir: Path | None = None,
             sec.append(_img(pngs[key], f"learning curves of {st['name']}", "curves"))
         elif trials:
             sec.append(_missing("No held-out evaluations recorded yet."))
+        if leveled := [t for t in trials if t["levels"]]:
+            pngs[f"levels_{st['name']}"] = levels_png(st["name"], leveled)
+            sec.append(_img(pngs[f"levels_{st['name']}"], f"terrain levels of {st['name']}", "levels"))
         study_pngs = {k: figure_png(f) for k, f in search.study_figures(cfg.search, histories[st["name"]]).items()}
         if study_pngs:
             sec.append('<div class="grid">' + "".join(

@@ -40,7 +40,7 @@ def report(store: Store, campaign_id: str | None = None) -> dict:
                     "params": t.params, "reward": t.reward_id or t.reward_variant, "seed": t.seed,
                     "score": t.score, "peak": t.peak_score, "peak_then_decline": t.peak_then_decline,
                     "env_steps": t.env_steps, "steps": t.steps, "wall_s": t.wall_s, "effective_lr": t.effective_lr,
-                    "run_dir": t.run_dir, "error": t.error,
+                    "run_dir": t.run_dir, "error": t.error, "levels": trial_levels(t),
                 })
                 if t.status == TrialStatus.FAILED and t.kind != TrialKind.LOST:
                     warnings.append(f"trial {t.id} ({st.name}) failed: {t.error}")
@@ -62,3 +62,15 @@ def report(store: Store, campaign_id: str | None = None) -> dict:
             "events": [{"at": e.at.isoformat(), "level": e.level, "kind": e.kind, "message": e.message}
                        for e in repo.events(s, camp.id)[-20:]],
         }
+
+
+def trial_levels(trial) -> list[tuple[int, list[int]]]:
+    """A trial's terrain-level distribution over training: (env steps, worlds per level) at each
+    checkpoint; empty for a stage without terrain levels."""
+    return [(c.env_steps, list(c.meta["terrain_levels"])) for c in trial.checkpoints
+            if (c.meta or {}).get("terrain_levels")]
+
+
+def mean_level(counts: list[int]) -> float:
+    return sum(k * c for k, c in enumerate(counts)) / max(sum(counts), 1)
+

@@ -52,8 +52,13 @@ def recorded_campaign(tmp_path):
         bumps.status = StageStatus.RUNNING  # a stage stops only once it ran
         bumps.status, bumps.decision, bumps.spent_s = StageStatus.STOPPED, "3 trials failed in a row", 30.0
         for k in range(2):
-            s.add(Trial(stage_id=bumps.id, params={"learning_rate": 1e-4}, reward_variant="course_s1_v1", seed=9 + k,
-                        steps=3000, status=TrialStatus.FAILED, error="RuntimeError: boom", wall_s=5.0))
+            t = Trial(stage_id=bumps.id, params={"learning_rate": 1e-4}, reward_variant="course_s1_v1", seed=9 + k,
+                      steps=3000, status=TrialStatus.FAILED, error="RuntimeError: boom", wall_s=5.0)
+            s.add(t)
+            s.flush()
+            for i, levels in enumerate(([16, 0, 0], [9, 5, 2]) if k == 0 else ()):  # on terrain levels
+                repo.add_checkpoint(s, t.id, str(tmp_path / f"t{t.id}_{i}.pt"), i, 1000 * (i + 1), "periodic",
+                                    {"terrain_levels": levels})
     return store
 
 
@@ -76,6 +81,11 @@ def check_finished_campaign(store, name, trials_per_stage=2):
             champion = repo.checkpoint(s, st.champion_checkpoint_id)
             assert Path(champion.path).is_file() and champion.kind == "final"
             assert any(e.kind == "reeval" for e in champion.evaluations)
+            levels = [c.meta.get("terrain_levels") for t in search for c in t.checkpoints]
+            if st is bumps:  # trained on terrain levels: every checkpoint says where its worlds were
+                assert levels and all(lv and len(lv) == 3 and sum(lv) == 16 for lv in levels), levels
+            else:
+                assert not any(levels)
             reevals = [e for t in st.trials for c in t.checkpoints for e in c.evaluations if e.kind == "reeval"]
             assert len(reevals) >= (2 if st is flat else 1)  # flat re-evaluates its top 2
             assert len({e.seed for e in reevals}) == 1, [(e.checkpoint_id, e.seed) for e in reevals]  # the same episodes

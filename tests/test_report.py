@@ -25,6 +25,7 @@ def test_report_sections_and_missing_parts(tmp_path):
     assert "course_s1_v1@" in page and "flat_nav_v3" in page  # champion reward and the next stage's diff
     pngs = sorted(p.name for p in (tmp_path / "png").iterdir())
     assert "curves_flat.png" in pngs and "timeline.png" in pngs and any(p.startswith("optuna_flat") for p in pngs)
+    assert 'data-section="levels"' in page and "levels_bumps.png" in pngs and "levels_flat.png" not in pngs
     create_campaign(store, load_plan("smoke"), "full", 0.5, "empty", tmp_path / "runs2")
     empty = build(store, "empty")
     assert empty.count("No trials yet.") == 2 and "No champion." in empty
@@ -47,3 +48,13 @@ def test_report_loads_in_headless_chromium(tmp_path):
     subprocess.run([CHROMIUM, *flags, f"--screenshot={shot}", "--window-size=1200,2400", page.as_uri()],
                    capture_output=True, timeout=120)
     assert shot.stat().st_size > 20_000  # a real page, not a blank one
+
+
+def test_status_shows_each_trials_terrain_levels(tmp_path):
+    from starter_kit_schedule.cli.common import fmt_levels
+    from starter_kit_schedule.status import report
+
+    trials = report(recorded_campaign(tmp_path), "rec")["trials"]
+    leveled = [t for t in trials if t["levels"]]
+    assert [(t["stage"], t["levels"]) for t in leveled] == [("bumps", [(1000, [16, 0, 0]), (2000, [9, 5, 2])])]
+    assert fmt_levels(leveled[0]["levels"]) == "0.6 / 2 [9 5 2]" and fmt_levels([]) == "—"

@@ -68,6 +68,11 @@ class Physics(ABC):
     def world(self, i: int) -> tuple[mujoco.MjModel, mujoco.MjData]:
         """World i as a forwarded MuJoCo model and data, to render or inspect."""
 
+    def use_models(self, ids: np.ndarray, models: list[mujoco.MjModel]) -> None:
+        """Worlds ids step on models (one per id, laid out as the scene's model: the same course at
+        another difficulty), nominal until randomised again. Before `reset` of those worlds."""
+        raise PhysicsError(f"{type(self).__name__} steps one model for every world")
+
 
 def make_physics(backend: str, spec: mujoco.MjSpec, model: mujoco.MjModel, num_envs: int, nthread: int) -> Physics:
     """The backend by name, over the scene (its spec, compiled to `model`)."""

@@ -7,6 +7,8 @@ always had; `forward()` brings them up to the state.
 
 from __future__ import annotations
 
+import copy
+
 import mujoco
 import mujoco.batch as mjb
 import numpy as np
@@ -40,6 +42,8 @@ class MujocoPhysics(Physics):
         self._world_geoms = colliding[~robot]
         self._world_friction0 = model.geom_friction[self._world_geoms, 0].copy()
         self._mass0 = model.body_mass.copy()
+        self._models: list[mujoco.MjModel] | None = None  # per world, once `use_models` is called
+        self._owned = np.zeros(num_envs, bool)  # world i's model is its own copy (randomised)
 
     @property
     def geom_xpos(self) -> np.ndarray:
@@ -78,12 +82,40 @@ class MujocoPhysics(Physics):
             balls=sd[:, self._balls] > 0 if self._balls.size else np.zeros((n, 0), bool))
 
     def scale_world_friction(self, ids: np.ndarray, scale: np.ndarray) -> None:
+        if self._models is not None:
+            for i, s in zip(ids, scale):
+                self._own(i).geom_friction[self._world_geoms, 0] = s * self._world_friction0
+            self.batch.set_models(tuple(self._models))
+            return
         fr = self.batch.expand("geom_friction")
         fr[np.ix_(ids, self._world_geoms, [0])] = scale[:, None, None] * self._world_friction0[None, :, None]
 
     def set_body_mass(self, ids: np.ndarray, body: int, mass: np.ndarray) -> None:
+        if self._models is not None:
+            for i, m in zip(ids, mass):
+                model = self._own(i)
+                model.body_mass[body] = m
+                mujoco.mj_setConst(model, mujoco.MjData(model))
+            self.batch.set_models(tuple(self._models))
+            return
         self.batch.expand("body_mass")[ids, body] = mass
         self.batch.set_const(ids)
+
+    # per-world models (terrain levels): the batch's expanded fields cannot be used beside them, so a
+    # randomised world gets its own copy of its level's model
+    def use_models(self, ids: np.ndarray, models: list[mujoco.MjModel]) -> None:
+        if self._models is None:
+            self._models = [self.model] * self.num_envs
+        for i, model in zip(ids, models):
+            self._models[i] = model
+        self._owned[ids] = False
+        self.batch.set_models(tuple(self._models))
+
+    def _own(self, i: int) -> mujoco.MjModel:
+        if not self._owned[i]:
+            self._models[i] = copy.copy(self._models[i])
+            self._owned[i] = True
+        return self._models[i]
 
     def world(self, i: int) -> tuple[mujoco.MjModel, mujoco.MjData]:
         model, data = self.batch.get_model(i), self.batch.get_data(i)

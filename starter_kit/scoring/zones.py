@@ -31,9 +31,11 @@ class Zone(Frozen):
             return np.hypot(xy[..., 0] - self.x[0], xy[..., 1] - self.y[0]) < self.x[1]
         return (xy[..., 0] > self.x[0]) & (xy[..., 0] < self.x[1]) & (xy[..., 1] > self.y[0]) & (xy[..., 1] < self.y[1])
 
-    def entered(self, base: np.ndarray, body_xy: np.ndarray) -> np.ndarray:
-        """(N,) for base positions (N, 3) and body points (N, K, 2)."""
-        band = (base[:, 2] >= self.z_min) & (base[:, 2] <= self.z_max)
+    def entered(self, base: np.ndarray, body_xy: np.ndarray, band: tuple | None = None) -> np.ndarray:
+        """(N,) for base positions (N, 3) and body points (N, K, 2); band: per-world (z_min, z_max)
+        arrays instead of the zone's own (worlds on other terrain levels)."""
+        z_min, z_max = band if band is not None else (self.z_min, self.z_max)
+        band = (base[:, 2] >= z_min) & (base[:, 2] <= z_max)
         if self.body:
             return self.contains(body_xy).any(axis=1) & band
         return self.contains(base[:, :2]) & band

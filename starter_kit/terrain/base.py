@@ -19,13 +19,15 @@ class Arena(ABC):
         """Add the terrain's geoms, materials and lights to the world body of spec."""
 
     @abstractmethod
-    def surface_height(self, xy: np.ndarray, z: np.ndarray | None = None) -> np.ndarray:
+    def surface_height(self, xy: np.ndarray, z: np.ndarray | None = None,
+                       worlds: np.ndarray | None = None) -> np.ndarray:
         """Height of the surface under each xy point, (N, 2) → (N,). With z (the points' own
-        heights), the highest surface below each point (e.g. the riverbed under a bridge)."""
+        heights), the highest surface below each point (e.g. the riverbed under a bridge). worlds:
+        the world each point is in, for arenas whose worlds differ (terrain levels)."""
 
     @abstractmethod
-    def out_of_bounds(self, pos: np.ndarray) -> np.ndarray:
-        """Whether each base position (N, 3) is outside the playable area."""
+    def out_of_bounds(self, pos: np.ndarray, worlds: np.ndarray | None = None) -> np.ndarray:
+        """Whether each base position (N, 3) is outside the playable area (worlds: as above)."""
 
     @abstractmethod
     def extent(self) -> tuple[float, float, float, float]:

@@ -298,7 +298,7 @@ class CourseGround(Arena):
         r, c = self._cells(xy)
         return self.layers[0][r, c].astype(float), self.layers[1][r, c].astype(float)
 
-    def surface_height(self, xy: np.ndarray, z: np.ndarray | None = None) -> np.ndarray:
+    def surface_height(self, xy: np.ndarray, z: np.ndarray | None = None, worlds=None) -> np.ndarray:
         """The surface under each point: the bridge deck if the point is above it, else the ground."""
         ground, deck = self.layer_heights(xy)
         if z is None:
@@ -306,7 +306,7 @@ class CourseGround(Arena):
         on_deck = np.isfinite(deck) & (np.asarray(z) >= deck - 0.05)
         return np.where(on_deck, deck, ground)
 
-    def out_of_bounds(self, pos: np.ndarray) -> np.ndarray:
+    def out_of_bounds(self, pos: np.ndarray, worlds=None) -> np.ndarray:
         """Beyond the side limit (the walls, where "丙午大吉" is wider), off the course, or fallen below it."""
         g = self.g
         surface = self.surface_height(pos[:, :2], pos[:, 2])

@@ -56,10 +56,10 @@ class DiscGround(Arena):
             rgba=[0.85, 0.1, 0.08, 1], **visual,
         )
 
-    def surface_height(self, xy: np.ndarray, z: np.ndarray | None = None) -> np.ndarray:
+    def surface_height(self, xy: np.ndarray, z: np.ndarray | None = None, worlds=None) -> np.ndarray:
         return np.zeros(xy.shape[0])
 
-    def out_of_bounds(self, pos: np.ndarray) -> np.ndarray:
+    def out_of_bounds(self, pos: np.ndarray, worlds=None) -> np.ndarray:
         return ~(np.hypot(pos[:, 0], pos[:, 1]) < self.cfg.radius)  # inside is strictly inside (scoring convention)
 
     def extent(self) -> tuple[float, float, float, float]:

@@ -11,7 +11,7 @@ from typing import Optional
 import typer
 from rich.table import Table
 
-from starter_kit_schedule.cli.common import UserError, app, console, fmt_seconds, stop_on_signals, user_errors
+from starter_kit_schedule.cli.common import UserError, app, console, fmt_levels, fmt_seconds, stop_on_signals, user_errors
 
 DB_HELP = "campaign database URL (default: sqlite:///runs/automl.db, or $MOTRIX_DB)"
 
@@ -256,13 +256,13 @@ def status(campaign: Optional[str] = typer.Argument(None, help="default: the new
                    s["decision"] or "")
     console.print(st)
     tt = Table(title="trials")
-    for col in ("id", "stage", "kind", "status", "score", "peak", "steps", "time", "lr", "params"):
+    for col in ("id", "stage", "kind", "status", "score", "peak", "steps", "time", "lr", "levels", "params"):
         tt.add_column(col)
     for t in r["trials"]:
         tt.add_row(str(t["id"]), t["stage"], t["kind"], t["status"], "—" if t["score"] is None else f"{t['score']:.3g}",
                    "—" if t["peak"] is None else f"{t['peak']:.3g}" + (" ↘" if t["peak_then_decline"] else ""),
                    f"{(t['env_steps'] or 0):,}", fmt_seconds(t["wall_s"]),
-                   "—" if t["effective_lr"] is None else f"{t['effective_lr']:.2e}",
+                   "—" if t["effective_lr"] is None else f"{t['effective_lr']:.2e}", fmt_levels(t["levels"]),
                    ", ".join(f"{k}={v:.3g}" if isinstance(v, float) else f"{k}={v}" for k, v in t["params"].items()))
     console.print(tt)
     for w in r["warnings"]:

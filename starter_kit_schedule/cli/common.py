@@ -67,6 +67,16 @@ def fmt_seconds(seconds: float | None) -> str:
     return f"{seconds / 3600:.2f} h" if seconds >= 3600 else f"{seconds / 60:.1f} min"
 
 
+def fmt_levels(levels: list[tuple[int, list[int]]]) -> str:
+    """A trial's latest terrain-level distribution: mean level of the top, worlds per level."""
+    if not levels:
+        return "—"
+    from starter_kit_schedule.status import mean_level
+
+    counts = levels[-1][1]
+    return f"{mean_level(counts):.1f} / {len(counts) - 1} [{' '.join(map(str, counts))}]"
+
+
 class UserError(Exception):
     """Bad input from the user: printed as one line, exit code 2."""
 

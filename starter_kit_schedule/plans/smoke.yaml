@@ -33,6 +33,8 @@ stages:
     reward: course_s1_v1
     env_overrides:
       termination: {episode_seconds: 1.0}
+    train_overrides:  # trains on three terrain levels up to 0.3; evaluated at 0.3 alone
+      terrain: {levels: {count: 3, start_max_level: 2}}
     steps_per_trial: 1024
     num_envs: 16
     trials: 2

@@ -82,6 +82,7 @@ class CheckpointMeta(Frozen):
     run_started: float | None = None  # when the run first started training (time.time(); kept over resumes)
     lineage: tuple[Leg, ...] = ()  # the legs this run was warm-started through, oldest first (see lineage.py)
     lineage_gap: str | None = None  # why the lineage stops short of a run from scratch, if it does
+    terrain_levels: tuple[NonNegativeInt, ...] | None = None  # worlds on each terrain level when saved
 
     # checked here, not where the networks are rebuilt: eval, play and warm starts read these first
     _activation = field_validator("activation")(check_activation)

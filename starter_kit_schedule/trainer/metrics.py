@@ -18,6 +18,8 @@ MEAN_REWARD = "Train/mean_reward"
 MEAN_EPISODE_LENGTH = "Train/mean_episode_length"
 # ours
 ENV_STEPS = "Train/env_steps"
+MEAN_LEVEL = "Terrain/mean_level"  # terrain levels: the worlds' mean level (0 = easiest)
+TOP_LEVEL_SHARE = "Terrain/top_level_share"  # share of worlds on the top (official) level
 
 
 def read_scalars(run_dir: Path) -> dict[str, list[tuple[int, float]]]:

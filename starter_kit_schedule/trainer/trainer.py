@@ -323,6 +323,7 @@ class Trainer:
             learning_rate=self.learning_rate, train_config_json=self.cfg.model_dump_json(),
             train_wall_s=self._train_wall_s(), run_started=self._run_started, lineage=self.lineage,
             lineage_gap=self.lineage_gap,
+            terrain_levels=None if self.env.levels is None else tuple(int(c) for c in self.env.levels.distribution()),
         )
 
     def _train_wall_s(self) -> float | None:
@@ -456,6 +457,10 @@ class Trainer:
         writer.add_scalar(metrics.ENV_STEPS, self.env_steps, it)
         for tag, value in stats.flush().items():
             writer.add_scalar(tag, value, it)
+        if self.env.levels is not None:  # where on the terrain curriculum the worlds are
+            dist = self.env.levels.distribution()
+            writer.add_scalar(metrics.MEAN_LEVEL, float(np.arange(len(dist)) @ dist / dist.sum()), it)
+            writer.add_scalar(metrics.TOP_LEVEL_SHARE, float(dist[-1] / dist.sum()), it)
 
 
 class _EpisodeStats:
