@@ -138,3 +138,10 @@ def reeval_candidates(final_id: int | None, intermediate: Sequence[tuple[int, fl
         if best not in out:
             out.append(best)
     return out
+
+
+def continuation(stage, round_index: int):
+    """The leg retrain round `round_index` (0-based) runs: the stage's legs in order, then None
+    (a plain retrain, on as the champion trained)."""
+    return stage.legs[round_index] if round_index < len(stage.legs) else None
+

@@ -86,6 +86,22 @@ class Promotion(FrozenFinite):
     screens: tuple[Screen, ...] = Field((), description="checks a champion that meets the threshold must also pass")
 
 
+LEG_KEY = "leg"  # in a retrain's recorded params: which of the stage's legs it runs (not a PPO setting)
+
+
+class Leg(FrozenFinite):
+    """One retrain round that changes what the champion goes on training with — what a hand-run leg
+    did: another reward variant, longer episodes, another spawn mix or terrain levels, a lower LR.
+    The stage's evaluations (and so its promotion) are unchanged by it."""
+
+    reward: str | None = Field(None, description="reward variant of this leg (None: the stage's, with its "
+                               "searched weights)")
+    train_overrides: dict[str, Any] = Field(default_factory=dict, description="merged over the stage's "
+                                            "training overrides")
+    lr_multiplier: float = Field(1.0, gt=0, le=1, description="× the LR the champion ran at")
+    steps: int | None = Field(None, gt=0, description="env steps (None: twice the champion's trial)")
+
+
 class Stage(FrozenFinite):
     name: str = Field(pattern=r"^[a-z0-9_]+$")
     env_id: str
@@ -109,9 +125,14 @@ class Stage(FrozenFinite):
     reeval_peak: bool = Field(False, description="also re-evaluate each top trial's checkpoint with the best "
                               "intermediate evaluation (its peak), not only its final one; the better one counts")
     seed_params: tuple[dict[str, Any], ...] = Field((), description="parameter sets tried first (seed configs)")
+    legs: tuple[Leg, ...] = Field((), description="retrain round k continues the champion with legs[k] (rounds "
+                                  "past the last leg: plain retrains); promotion.patience bounds the rounds")
 
     @model_validator(mode="after")
     def _searchable(self) -> "Stage":
+        if len(self.legs) > self.promotion.patience:
+            raise ValueError(f"{len(self.legs)} legs but promotion.patience {self.promotion.patience}: "
+                             f"a leg past the patience never runs")
         for key in self.search:
             if key not in SEARCHABLE and not key.startswith("reward."):
                 raise ValueError(f"search parameter {key!r} is not searchable; known: {', '.join(sorted(SEARCHABLE))}"
@@ -224,10 +245,12 @@ def check_references(plan: Plan, source: str) -> None:
         if s.env_id not in starter_kit.known_env_ids():
             raise PlanError(f"{source}: key 'stages.{i}.env_id': unknown env id {s.env_id!r}; known: "
                             f"{', '.join(starter_kit.known_env_ids())}")
-        try:
-            load_variant(s.reward)
-        except ValueError as err:
-            raise PlanError(f"{source}: key 'stages.{i}.reward': {err}") from None
+        for key, reward in ((f"stages.{i}.reward", s.reward),
+                            *((f"stages.{i}.legs.{j}.reward", leg.reward) for j, leg in enumerate(s.legs) if leg.reward)):
+            try:
+                load_variant(reward)
+            except ValueError as err:
+                raise PlanError(f"{source}: key '{key}': {err}") from None
 
 
 def _search_points(stage: Stage) -> list[dict[str, Any]]:
@@ -274,6 +297,11 @@ def check_train_configs(plan: Plan, source: str) -> None:
                 env_config(s.env_id, **overrides)
             except EnvConfigError as err:
                 raise PlanError(f"{at}.{key}': {err}") from None
+        for j, leg in enumerate(s.legs):
+            try:
+                env_config(s.env_id, **merge_overrides(merge_overrides(env, s.train_overrides), leg.train_overrides))
+            except EnvConfigError as err:
+                raise PlanError(f"{at}.legs.{j}.train_overrides': {err}") from None
         points = _search_points(s)
         for params in [*points, *({**points[0], **p} for p in s.seed_params)]:
             try:  # a stand-in warm-start path: only the warm start's LR is checked here

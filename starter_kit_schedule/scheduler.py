@@ -20,9 +20,10 @@ from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
 from starter_kit_schedule.db.store import Session, Store
 from starter_kit_schedule.executors import Launch, LocalExecutor
 from starter_kit_schedule.warm_workers import kill_group
-from starter_kit_schedule.decisions import (decide_promotion, meets_threshold, metric_value, reeval_candidates,
-                                            screen_failure, stage_budget, trial_deadline, unclocked_s)
-from starter_kit_schedule.plan import Plan, PlanError, plan_from_json
+from starter_kit_schedule.decisions import (continuation, decide_promotion, meets_threshold, metric_value,
+                                            reeval_candidates, screen_failure, stage_budget, trial_deadline,
+                                            unclocked_s)
+from starter_kit_schedule.plan import LEG_KEY, Plan, PlanError, plan_from_json
 from starter_kit_schedule.plan import Stage as StagePlan  # a stage as planned; db.models.Stage: as run
 from starter_kit_schedule.states import TERMINAL, CampaignStatus, StageStatus, TrialKind, TrialStatus
 
@@ -385,13 +386,21 @@ class Scheduler:
                 return self._end_stage(stage_id, StageStatus.STOPPED, decision.reason)
             with self.store.session() as s:
                 st = s.get(Stage, stage_id)
+                leg = continuation(cfg, st.rounds)
                 st.rounds += 1
                 best = repo.checkpoint(s, champion).trial
                 # twice the best's steps; an external champion's steps are its whole history, not a trial's
                 steps_more = 2 * (cfg.steps_per_trial if best.kind == TrialKind.EXTERNAL else best.steps)
-                params = dict(best.params)
+                params = dict(best.params)  # past the last leg: on as the champion trained
+                if leg is not None:
+                    params[LEG_KEY] = st.rounds - 1
+                    steps_more = cfg.legs[st.rounds - 1].steps or steps_more
+                reward = cfg.legs[params[LEG_KEY]].reward if LEG_KEY in params else None
+            if leg is not None:
+                self._event("continuation", f"stage {cfg.name}: round {params[LEG_KEY] + 1} continues checkpoint "
+                            f"{champion} with leg {params[LEG_KEY]} ({leg.model_dump(exclude_defaults=True)})")
             trial_id = self._new_trial(stage_id, cfg, params, None, TrialKind.RETRAIN, steps_more, champion,
-                                       trial_deadline(left, 1), same_lr=True)
+                                       trial_deadline(left, 1), same_lr=True, reward=reward)
             self._run_trial(trial_id, None, None)
 
     def _name_champion(self, stage_id: int, cfg: StagePlan) -> int | None:
@@ -477,7 +486,8 @@ class Scheduler:
     # ------------------------------------------------------------ trials
 
     def _new_trial(self, stage_id: int, cfg: StagePlan, params: dict, number: int | None, kind: TrialKind, steps: int,
-                   warm_checkpoint_id: int | None, deadline: float, same_lr: bool = False) -> int:
+                   warm_checkpoint_id: int | None, deadline: float, same_lr: bool = False,
+                   reward: str | None = None) -> int:
         with self.store.session() as s:
             st = s.get(Stage, stage_id)
             n = len(repo.stage_trials(s, stage_id))
@@ -485,7 +495,7 @@ class Scheduler:
             if same_lr and warm_checkpoint_id is not None:  # a retrain continues at the LR its champion ran at
                 champ = repo.checkpoint(s, warm_checkpoint_id).trial  # an external one: its configured LR
                 params = {**params, "learning_rate": champ.effective_lr or champ.params["learning_rate"]}
-            t = Trial(stage_id=stage_id, optuna_number=number, kind=kind, params=params, reward_variant=cfg.reward,
+            t = Trial(stage_id=stage_id, optuna_number=number, kind=kind, params=params, reward_variant=reward or cfg.reward,
                       seed=seed, steps=steps, status=TrialStatus.QUEUED, deadline_s=deadline,
                       warm_start_checkpoint_id=warm_checkpoint_id)
             s.add(t)

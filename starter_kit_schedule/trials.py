@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from starter_kit_schedule.plan import Plan, Stage, WarmStartRule
+from starter_kit_schedule.plan import LEG_KEY, Plan, Stage, WarmStartRule
 from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig, WarmStart
 from starter_kit.registry import merge_overrides
 
@@ -18,21 +18,25 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
     """The trial's training: plan PPO defaults ← searched PPO params; reward.<term> → weights; warm
     start at (the trial's LR, else the champion's) × the stage's LR multiplier. A retrain continues
     its own champion at that champion's LR (multiplier 1), with neither critic warm-up nor a noise reset."""
-    ppo_params = {k: v for k, v in params.items() if not k.startswith("reward.") and k not in TRAIN_KEYS}
+    leg = stage.legs[params[LEG_KEY]] if LEG_KEY in params else None
+    ppo_params = {k: v for k, v in params.items() if not k.startswith("reward.") and k not in TRAIN_KEYS | {LEG_KEY}}
     ppo = PPOConfig.model_validate({**plan.ppo, **ppo_params})
     warm = None
     if warm_checkpoint is not None and (stage.warm_start is not None or retrain):
         base = params.get("learning_rate", warm_base_lr if warm_base_lr is not None else ppo.learning_rate)
         rule = stage.warm_start or WarmStartRule()
-        multiplier = 1.0 if retrain else rule.lr_multiplier
+        multiplier = (leg.lr_multiplier if leg else 1.0) if retrain else rule.lr_multiplier
         fresh_reward = {} if retrain else {"critic_warmup_iterations": rule.critic_warmup_iterations,
                                            "noise_std": rule.noise_std}  # a retrain continues its own run
         warm = WarmStart(checkpoint=warm_checkpoint, learning_rate=base * multiplier, schedule=rule.schedule,
                          freeze_normalizer=rule.freeze_normalizer, **fresh_reward)
     env = merge_overrides(plan.stage_env_overrides(stage), stage.train_overrides)
+    if leg is not None:
+        env = merge_overrides(env, leg.train_overrides)
+    weights = {k.removeprefix("reward."): float(v) for k, v in params.items() if k.startswith("reward.")}
     return TrainConfig(
-        env_id=stage.env_id, env_overrides=env, reward=stage.reward,
-        reward_weights={k.removeprefix("reward."): float(v) for k, v in params.items() if k.startswith("reward.")},
+        env_id=stage.env_id, env_overrides=env, reward=(leg and leg.reward) or stage.reward,
+        reward_weights={} if leg and leg.reward else weights,  # another variant: its own weights
         num_envs=int(params.get("num_envs", stage.num_envs)), total_steps=steps, seed=seed, ppo=ppo,
         callback_every=1, save_every=10**9, deadline_s=deadline_s, run_dir=run_dir, warm_start=warm,
     )

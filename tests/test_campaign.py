@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 from starter_kit_schedule.cli import app
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
-from starter_kit_schedule.plan import Param, PlanError, Screen, load_plan
+from starter_kit_schedule.plan import Leg, Param, PlanError, Screen, load_plan
 from starter_kit_schedule.scheduler import Scheduler, create_campaign
 from starter_kit_schedule.states import TrialStatus
 
@@ -304,3 +304,51 @@ def test_reeval_peak_lets_a_trials_best_intermediate_checkpoint_be_champion(tmp_
     with store.session() as s:
         reevals = {ck: [e.score for e in repo.checkpoint(s, ck).evaluations if e.kind == "reeval"] for ck in cks.values()}
     assert reevals == {cks[100]: [], cks[200]: [0.95], cks[300]: [0.7]}
+
+
+def test_legs_continue_the_champion_with_their_own_reward_episodes_and_lr(tmp_path):
+    """Retrain rounds run the stage's legs in order (what hand-run legs did), then plain retrains on
+    as the champion trained; each leg's settings are in its trial's row and resolved config."""
+    plan = load_plan("smoke")
+    flat, bumps = plan.stages
+    never = bumps.promotion.model_copy(update={"threshold": 1e9, "patience": 2})
+    legs = (Leg(reward="course_nav_v1", train_overrides={"termination": {"episode_seconds": 2.0}}, lr_multiplier=0.5,
+                steps=512),)
+    plan = plan.model_copy(update={"stages": (flat.model_copy(update={"trials": 1, "top_k": 1}),
+                                              bumps.model_copy(update={"trials": 1, "promotion": never, "legs": legs}))})
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "full", 0.2, "legs", tmp_path / "runs")
+    assert Scheduler(store, "legs").run() == "stopped"
+    with store.session() as s:
+        st = repo.campaign(s, "legs").stages[1]
+        (search,) = [t for t in st.trials if t.kind == "search"]
+        first, second = [t for t in st.trials if t.kind == "retrain"]
+        assert first.params["leg"] == 0 and first.reward_variant == "course_nav_v1" and first.steps == 512
+        assert first.effective_lr == pytest.approx(0.5 * search.effective_lr)
+        resolved = json.loads((Path(first.run_dir) / "resolved_config.json").read_text())
+        assert resolved["env"]["termination"]["episode_seconds"] == 2.0 and resolved["reward"]["name"] == "course_nav_v1"
+        assert resolved["env"]["terrain"]["levels"]["count"] == 3  # the stage's own training overrides stay
+        # past the last leg: on as its champion trained (the leg, if the leg's trial is the champion)
+        champ = repo.checkpoint(s, second.warm_start_checkpoint_id).trial
+        assert second.params.get("leg") == champ.params.get("leg") and second.reward_variant == champ.reward_variant
+        evals = {e.env_id for t in st.trials for c in t.checkpoints for e in c.evaluations}
+        assert evals == {"vbot_navigation_section01"}
+        assert any("with leg 0" in e.message for e in repo.events(s, "legs") if e.kind == "continuation")
+
+
+def test_legs_past_the_patience_and_bad_leg_overrides_are_refused(tmp_path):
+    import yaml
+
+    bad = tmp_path / "p.yaml"
+    data = yaml.safe_load((ROOT / "starter_kit_schedule" / "plans" / "smoke.yaml").read_text())
+    bumps = data["stages"][1]
+
+    def refused(legs, patience, match):
+        bumps["legs"], bumps["promotion"]["patience"] = legs, patience
+        bad.write_text(yaml.safe_dump(data))
+        with pytest.raises(PlanError, match=match):
+            load_plan(bad)
+
+    refused([{"reward": "course_nav_v1"}, {"lr_multiplier": 0.5}], 0, r"stages.1.*2 legs but promotion.patience 0")
+    refused([{"reward": "nope_v2"}], 1, r"stages.1.legs.0.reward.*unknown reward variant 'nope_v2'")
+    refused([{"train_overrides": {"termination": {"episode_secs": 3}}}], 1, r"stages.1.legs.0.train_overrides.*episode_secs")
