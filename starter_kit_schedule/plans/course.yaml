@@ -1,0 +1,135 @@
+# The course curriculum judged in MotrixSim (issue 35): each section from the judges'-engine walker
+# (or the previous stage's champion), trained in MuJoCo on terrain levels up to the official difficulty
+# (MotrixSim steps one model for all worlds, so levels train in MuJoCo), then a leg in MotrixSim at
+# the official difficulty with the judges' timing. Every held-out evaluation, promotion included, runs
+# in MotrixSim at difficulty 1.0 with the official scorer. The control law is the walker's (raw
+# outputs, no clip). Minimums to resolve the issue: section 1 ≥ 12 / 20, stairs ≥ 50 % finished,
+# section 2 ≥ 20 / 60, section 3 ≥ 10 / 25, long course ≥ 35 / 105; falls ≤ 10 %.
+name: course
+seed: 11
+trial_timeout_s: 900
+ppo: {actor_hidden_dims: [256, 128, 64], critic_hidden_dims: [256, 128, 64], num_learning_epochs: 5,
+      num_mini_batches: 4, entropy_coef: 0.002, desired_kl: 0.01, min_noise_std: 0.05}
+stages:
+  - name: section1
+    env_id: vbot_navigation_section01
+    difficulty: 1.0
+    reward: course_s1_v1
+    env_overrides:
+      control: {action_clip: null}
+    train_overrides:
+      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 2}}
+    initial_checkpoint: starter_kit_schedule/pretrained/candidates/judge_flat_wip4.pt
+    # a new task: the walker's std sits at its 0.05 floor and its critic knows only flat ground
+    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.3, critic_warmup_iterations: 30}
+    search:
+      learning_rate: {kind: fixed, value: 3.0e-4}
+    steps_per_trial: 12000000
+    num_envs: 256
+    trials: 1
+    legs:
+      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+        steps: 3000000
+    promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 1, sim: motrixsim}
+    budget_share: 0.2
+    eval_episodes: 30
+    eval_every: 150
+    top_k: 1
+    reeval_episodes: 100
+    reeval_peak: true
+  - name: stairs
+    env_id: vbot_navigation_stairs
+    difficulty: 1.0
+    reward: course_s2_v1
+    env_overrides:
+      control: {action_clip: null}
+    train_overrides:
+      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 2}}
+    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.25, critic_warmup_iterations: 30}
+    search:
+      learning_rate: {kind: fixed, value: 3.0e-4}
+    steps_per_trial: 12000000
+    num_envs: 256
+    trials: 1
+    legs:
+      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+        steps: 3000000
+    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 1, sim: motrixsim}
+    budget_share: 0.2
+    eval_episodes: 30
+    eval_every: 150
+    top_k: 1
+    reeval_episodes: 100
+    reeval_peak: true
+  - name: section2
+    env_id: vbot_navigation_section02
+    difficulty: 1.0
+    reward: course_s2_v1
+    env_overrides:
+      control: {action_clip: null}
+    train_overrides:
+      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 2}}
+    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.2, critic_warmup_iterations: 30}
+    search:
+      learning_rate: {kind: fixed, value: 3.0e-4}
+    steps_per_trial: 12000000
+    num_envs: 256
+    trials: 1
+    legs:
+      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+        steps: 3000000
+    promotion: {metric: course_mean, threshold: 20.0, max_fall_rate: 0.1, patience: 1, sim: motrixsim}
+    budget_share: 0.2
+    eval_episodes: 30
+    eval_every: 150
+    top_k: 1
+    reeval_episodes: 100
+    reeval_peak: true
+  - name: section3
+    env_id: vbot_navigation_section03
+    difficulty: 1.0
+    reward: course_s3_v1
+    env_overrides:
+      control: {action_clip: null}
+    train_overrides:
+      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 2}}
+    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.2, critic_warmup_iterations: 30}
+    search:
+      learning_rate: {kind: fixed, value: 3.0e-4}
+    steps_per_trial: 12000000
+    num_envs: 256
+    trials: 1
+    legs:
+      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+        steps: 3000000
+    promotion: {metric: course_mean, threshold: 10.0, max_fall_rate: 0.1, patience: 1, sim: motrixsim}
+    budget_share: 0.2
+    eval_episodes: 30
+    eval_every: 150
+    top_k: 1
+    reeval_episodes: 100
+    reeval_peak: true
+  - name: long
+    env_id: vbot_navigation_long_course
+    difficulty: 1.0
+    reward: course_long_v1
+    env_overrides:
+      control: {action_clip: null}
+    train_overrides:
+      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 2}}
+    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.2, critic_warmup_iterations: 30}
+    search:
+      learning_rate: {kind: fixed, value: 3.0e-4}
+    steps_per_trial: 12000000
+    num_envs: 256
+    trials: 1
+    legs:
+      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+        steps: 3000000
+    promotion: {metric: course_mean, threshold: 35.0, max_fall_rate: 0.1, patience: 1, sim: motrixsim}
+    budget_share: 0.2
+    eval_episodes: 30
+    eval_every: 150
+    top_k: 1
+    reeval_episodes: 60
+    reeval_peak: true
