@@ -35,11 +35,12 @@ class ThroughputRow:
 
 
 def env_throughput(env_id: str, num_envs: int, steps: int = 200, warmup: int = 20, amplitude: float = 0.3,
-                   seed: int = 0) -> ThroughputRow:
-    """Full env step vs raw physics on the same trajectory (random actions of the given amplitude)."""
+                   seed: int = 0, overrides: dict | None = None) -> ThroughputRow:
+    """Full env step vs raw physics on the same trajectory (random actions of the given amplitude);
+    overrides: env config overrides (e.g. terrain levels)."""
 
     def run(record: bool):
-        env = make_env(env_id, num_envs=num_envs, seed=seed)
+        env = make_env(env_id, num_envs=num_envs, seed=seed, **(overrides or {}))
         act = _policy(num_envs, seed, amplitude)
         for _ in range(warmup):
             env.step(act())
@@ -56,6 +57,8 @@ def env_throughput(env_id: str, num_envs: int, steps: int = 200, warmup: int = 2
     env, env_time, _, _ = run(record=False)
     _, _, states, ctrls = run(record=True)  # deterministic: the same trajectory again
     raw = mjb.Batch(env.model, num_envs, env.physics.batch.nthread)
+    if env.physics.batch.models is not None:  # terrain levels: each world on its own level's model
+        raw.set_models(env.physics.batch.models)
     sim, ctrl = raw.state, raw.bind("ctrl")
     physics_time = 0.0
     for s, u in zip(states, ctrls):

@@ -457,6 +457,10 @@ def _rows():
     row("bench-train-sizes", ["bench", "train", "--sizes", "x"], "--sizes")
     row("bench-train-unknown-engine", ["bench", "train", "--sizes", "8", "--sim", "bullet"], "--sim", "bullet",
         "motrixsim")
+    row("bench-train-unknown-env", ["bench", "train", "--sizes", "8", "--env", "vbot_moon"], "--env", "vbot_moon",
+        "vbot_navigation_section01")
+    row("bench-train-levels-on-flat", ["bench", "train", "--sizes", "8", "--levels", "3"], "--levels",
+        "vbot_navigation_section001")
     start = ["--mode", "full", "--plan", "smoke", "--budget-hours", "0.1", "--db", "sqlite:///{tmp}/new.db"]
     row("start-parallel-0", [*start, "--parallel", "0"], "--parallel 0", "greater than or equal to 1")
     row("start-unknown-executor", [*start, "--executor", "slurm"], "--executor 'slurm'", "'local' or 'ray'")

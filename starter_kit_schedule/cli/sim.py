@@ -153,8 +153,12 @@ def bench_train(
     iterations: int = typer.Option(5, min=1),
     sim: list[str] = typer.Option(["mujoco"], help="engines to train in, each at its default timing, side by "
                                   "side; ratios are to the first (--sim mujoco --sim motrixsim)"),
+    env: list[str] = typer.Option(["vbot_navigation_section001"], help="env ids, each measured in turn"),
+    levels: int = typer.Option(0, min=0, help="course envs in MuJoCo: train on this many terrain levels "
+                               "(0: none), the worlds spread over all of them"),
 ) -> None:
     """End-to-end PPO training steps/s beside env-only and raw physics steps/s, same run."""
+    import starter_kit
     from starter_kit.physics import BACKENDS
     from starter_kit_schedule.trainer.bench import training_throughput
 
@@ -162,17 +166,24 @@ def bench_train(
     unknown = [s for s in sim if s not in BACKENDS]
     if unknown:
         raise UserError(f"--sim: unknown engine {unknown[0]!r}; known: {', '.join(BACKENDS)}")
-    table = Table(title=f"training throughput (default PPO, {iterations} iterations of 24 steps per env)")
-    for col in ("engine", "worlds", "training steps/s", f"× {sim[0]}", "env-only steps/s", "raw physics steps/s",
-                "time in env", "time in update"):
+    if bad := [e for e in env if e not in starter_kit.known_env_ids()]:
+        raise UserError(f"--env: unknown env id {bad[0]!r}; known: {', '.join(starter_kit.known_env_ids())}")
+    if levels and (flat := [e for e in env if starter_kit.env_config(e).terrain.kind != "course"]):
+        raise UserError(f"--levels: {flat[0]} has no course terrain to level; pick course envs")
+    table = Table(title=f"training throughput (default PPO, {iterations} iterations of 24 steps per env"
+                        + (f", {levels} terrain levels in MuJoCo" if levels else "") + ")")
+    for col in ("env", "engine", "worlds", "training steps/s", f"× {sim[0]}", "env-only steps/s",
+                "raw physics steps/s", "time in env", "time in update"):
         table.add_column(col, justify="right")
-    first: dict[int, float] = {}
-    for n in ns:
-        for engine in sim:
-            r = training_throughput(n, iterations, backend=engine)
-            first.setdefault(n, r.train_steps_per_s)
-            figure = lambda v: "—" if v is None else f"{v:,.0f}"  # noqa: E731
-            table.add_row(engine, str(n), f"{r.train_steps_per_s:,.0f}", f"{r.train_steps_per_s / first[n]:.2f}",
-                          figure(r.env_steps_per_s), figure(r.physics_steps_per_s), f"{r.env_share:.0%}",
-                          f"{r.update_share:.0%}")
+    figure = lambda v: "—" if v is None else f"{v:,.0f}"  # noqa: E731
+    for env_id in env:
+        first: dict[int, float] = {}
+        for n in ns:
+            for engine in sim:
+                r = training_throughput(n, iterations, env_id=env_id, backend=engine,
+                                        levels=levels if engine == "mujoco" else 0)
+                first.setdefault(n, r.train_steps_per_s)
+                table.add_row(env_id.removeprefix("vbot_navigation_"), engine, str(n), f"{r.train_steps_per_s:,.0f}",
+                              f"{r.train_steps_per_s / first[n]:.2f}", figure(r.env_steps_per_s),
+                              figure(r.physics_steps_per_s), f"{r.env_share:.0%}", f"{r.update_share:.0%}")
     console.print(table)

@@ -22,14 +22,17 @@ class TrainThroughputRow:
 
 
 def training_throughput(num_envs: int, iterations: int = 5, env_id: str = "vbot_navigation_section001",
-                        seed: int = 0, backend: str = "mujoco") -> TrainThroughputRow:
-    """backend: the engine the training steps (its own default timing). The env-only and raw-physics
-    columns replay MuJoCo states, so they are measured for MuJoCo only."""
-    env_row = env_throughput(env_id, num_envs, steps=100) if backend == "mujoco" else None
+                        seed: int = 0, backend: str = "mujoco", levels: int = 0) -> TrainThroughputRow:
+    """backend: the engine the training steps (its own default timing); levels: terrain levels (a
+    course env, MuJoCo). The env-only and raw-physics columns replay MuJoCo states, so they are
+    measured for MuJoCo only."""
+    overrides = {"sim": {"backend": backend}}
+    if levels:
+        overrides["terrain"] = {"levels": {"count": levels, "start_max_level": levels - 1}}
+    env_row = env_throughput(env_id, num_envs, steps=100, overrides=overrides) if backend == "mujoco" else None
     with tempfile.TemporaryDirectory() as tmp:
         cfg = TrainConfig(env_id=env_id, num_envs=num_envs, seed=seed, run_dir=Path(tmp) / "bench",
-                          total_steps=num_envs * 24 * iterations, save_every=10**6,
-                          env_overrides={"sim": {"backend": backend}})
+                          total_steps=num_envs * 24 * iterations, save_every=10**6, env_overrides=overrides)
         result = train(cfg)
     wall = result.collect_s + result.update_s
     return TrainThroughputRow(num_envs, result.env_steps / wall, env_row and env_row.env_steps_per_s,
