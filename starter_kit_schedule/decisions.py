@@ -145,3 +145,51 @@ def continuation(stage, round_index: int):
     (a plain retrain, on as the champion trained)."""
     return stage.legs[round_index] if round_index < len(stage.legs) else None
 
+
+
+@dataclass(frozen=True)
+class Member:
+    """One population member at the end of a generation, as recorded."""
+
+    member: int
+    score: float | None  # its held-out score; None if it failed
+    params: dict  # its parameters, the learning rate being the one it ended at
+    checkpoint_id: int | None  # its final checkpoint; None if it has none
+
+
+@dataclass(frozen=True)
+class NextMember:
+    member: int
+    checkpoint_id: int  # what it goes on from
+    params: dict
+    exploited_from: int | None  # the member whose checkpoint that is, when not its own
+
+
+def population_next(members: Sequence[Member], exploit_fraction: float, perturb: Sequence[float],
+                    ranges: dict[str, tuple[float, float, bool]], rng) -> list[NextMember] | None:
+    """The next generation (population-based training's exploit and explore): ranked by score, the
+    bottom `exploit_fraction` (at least one; members without a checkpoint count as the lowest, and
+    all of them go) go on from a random member of the top as many with its parameters, each searched one in `ranges` (key → low,
+    high, integer) × a factor drawn from `perturb`, kept in its range; the rest go on from their own.
+    None when no member has a checkpoint to go on from."""
+    usable = [m for m in members if m.checkpoint_id is not None and m.score is not None]
+    if not usable:
+        return None
+    ranked = sorted(usable, key=lambda m: m.score, reverse=True)
+    n = max(1, int(len(members) * exploit_fraction))
+    fill = max(n - (len(members) - len(usable)), 0)  # the failed are the bottom first
+    top = ranked[:n]
+    bottom = {m.member for m in ranked[len(ranked) - fill:]} - {m.member for m in top} if fill else set()
+    out = []
+    for m in sorted(members, key=lambda m: m.member):
+        if m in usable and m.member not in bottom:
+            out.append(NextMember(m.member, m.checkpoint_id, dict(m.params), None))
+            continue
+        donor = top[int(rng.integers(len(top)))]
+        params = dict(donor.params)
+        for key, (low, high, integer) in ranges.items():
+            if key in params:
+                value = min(max(params[key] * float(rng.choice(perturb)), low), high)
+                params[key] = int(round(value)) if integer else value
+        out.append(NextMember(m.member, donor.checkpoint_id, params, donor.member))
+    return out

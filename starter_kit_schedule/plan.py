@@ -87,6 +87,30 @@ class Promotion(FrozenFinite):
 
 
 LEG_KEY = "leg"  # in a retrain's recorded params: which of the stage's legs it runs (not a PPO setting)
+# in a population member's recorded params: which member, which generation, whose checkpoint it went on from
+MEMBER_KEY, GENERATION_KEY, EXPLOITED_KEY = "member", "generation", "exploited_from"
+BOOKKEEPING_KEYS = frozenset({LEG_KEY, MEMBER_KEY, GENERATION_KEY, EXPLOITED_KEY})
+
+
+class Population(FrozenFinite):
+    """Population-based training (Jaderberg et al., 2017) instead of independent trials: `size`
+    members, their parameters asked of the stage's search, train `steps_per_generation` each; then the
+    members ranked by their held-out score, the bottom `exploit_fraction` go on from a random member of
+    the top as many's checkpoint (exploit) with each searched number × one of `perturb` (explore,
+    kept inside its range); the others go on from their own. Every member's every generation is a
+    trial row (kind member) whose warm start is the checkpoint it continued: the lineage."""
+
+    size: int = Field(4, ge=2, le=64)
+    generations: int = Field(3, ge=2, le=100)
+    steps_per_generation: int = Field(gt=0)
+    exploit_fraction: float = Field(0.25, gt=0, le=0.5)
+    perturb: tuple[float, float] = Field((0.8, 1.25), description="explore: factors, one drawn per number")
+
+    @model_validator(mode="after")
+    def _factors(self) -> "Population":
+        if min(self.perturb) <= 0:
+            raise ValueError(f"perturb factors must be > 0, got {list(self.perturb)}")
+        return self
 
 
 class Leg(FrozenFinite):
@@ -127,6 +151,8 @@ class Stage(FrozenFinite):
     seed_params: tuple[dict[str, Any], ...] = Field((), description="parameter sets tried first (seed configs)")
     legs: tuple[Leg, ...] = Field((), description="retrain round k continues the champion with legs[k] (rounds "
                                   "past the last leg: plain retrains); promotion.patience bounds the rounds")
+    population: Population | None = Field(None, description="population-based training in place of "
+                                          "`trials` independent trials of `steps_per_trial`")
 
     @model_validator(mode="after")
     def _searchable(self) -> "Stage":

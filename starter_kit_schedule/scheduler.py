@@ -24,6 +24,7 @@ from starter_kit_schedule.decisions import (continuation, decide_promotion, meet
                                             reeval_candidates, screen_failure, stage_budget, trial_deadline,
                                             unclocked_s)
 from starter_kit_schedule.plan import LEG_KEY, Plan, PlanError, plan_from_json
+from starter_kit_schedule.population import PopulationStage
 from starter_kit_schedule.plan import Stage as StagePlan  # a stage as planned; db.models.Stage: as run
 from starter_kit_schedule.states import TERMINAL, CampaignStatus, StageStatus, TrialKind, TrialStatus
 
@@ -202,7 +203,7 @@ class _Watch:
     stopped_by: int | None = None
 
 
-class Scheduler:
+class Scheduler(PopulationStage):
     def __init__(self, store: Store, campaign_id: str, reporter: Reporter | None = None,
                  stop: Callable[[], int | None] | None = None, ray_address: str | None = None):
         """stop: the signal number once a stop has been asked for (checked while trials run and
@@ -319,6 +320,11 @@ class Scheduler:
                            f"{st.spent_s:.0f} s of {st.budget_s:.0f} s")
         with self._clock_lock:
             self._tick, self._stage_id = time.monotonic(), stage_id
+        if cfg.population is not None:
+            self.report.line(f"stage {name}: {cfg.env_id}, a population of {cfg.population.size} over "
+                             f"{cfg.population.generations} generations, budget {st.budget_s / 60:.1f} min")
+            ended = self._run_population(stage_id, cfg, prev)
+            return ended if ended is not None else self._choose_and_decide(stage_id, cfg, prev)
         self.report.line(f"stage {name}: {cfg.env_id}, {cfg.trials} trials, budget {st.budget_s / 60:.1f} min")
         study = self._search_for(stage_id)
         failures, running = 0, {}

@@ -42,6 +42,7 @@ class TrialKind(StrEnum):
     RETRAIN = "retrain"  # the champion trained on with more steps
     EXTERNAL = "external"  # a checkpoint from outside the campaign (--warm-from, a plan's or a pinned file)
     LOST = "lost"  # its process was killed: it says nothing about its parameters and is not counted
+    MEMBER = "member"  # one generation of one member of a population (population-based training)
 
 
 TERMINAL = frozenset({TrialStatus.COMPLETED, TrialStatus.PRUNED, TrialStatus.FAILED})
@@ -72,6 +73,7 @@ MOVES: dict[type[StrEnum], dict[StrEnum, frozenset[StrEnum]]] = {
     TrialKind: {
         _K.SEARCH: frozenset({_K.LOST}),
         _K.RETRAIN: frozenset({_K.LOST}),
+        _K.MEMBER: frozenset({_K.LOST}),
         _K.EXTERNAL: frozenset(),
         _K.LOST: frozenset(),
     },

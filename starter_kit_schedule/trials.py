@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from starter_kit_schedule.plan import LEG_KEY, Plan, Stage, WarmStartRule
+from starter_kit_schedule.plan import BOOKKEEPING_KEYS, LEG_KEY, Plan, Stage, WarmStartRule
 from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig, WarmStart
 from starter_kit.registry import merge_overrides
 
@@ -19,7 +19,7 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
     start at (the trial's LR, else the champion's) × the stage's LR multiplier. A retrain continues
     its own champion at that champion's LR (multiplier 1), with neither critic warm-up nor a noise reset."""
     leg = stage.legs[params[LEG_KEY]] if LEG_KEY in params else None
-    ppo_params = {k: v for k, v in params.items() if not k.startswith("reward.") and k not in TRAIN_KEYS | {LEG_KEY}}
+    ppo_params = {k: v for k, v in params.items() if not k.startswith("reward.") and k not in TRAIN_KEYS | BOOKKEEPING_KEYS}
     ppo = PPOConfig.model_validate({**plan.ppo, **ppo_params})
     warm = None
     if warm_checkpoint is not None and (stage.warm_start is not None or retrain):

@@ -17,7 +17,7 @@ from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import utcnow
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.decisions import metric_value, trial_score
-from starter_kit_schedule.plan import plan_from_json
+from starter_kit_schedule.plan import GENERATION_KEY, plan_from_json
 from starter_kit_schedule.states import TERMINAL, TrialKind, TrialStatus
 
 INTERMEDIATE_EPISODE_SHARE = 0.5  # intermediate evaluations use half the final evaluation's episodes
@@ -26,6 +26,12 @@ INTERMEDIATE_EPISODE_SHARE = 0.5  # intermediate evaluations use half the final 
 def eval_seed(trial_seed: int) -> int:
     """Held-out evaluation seed of a trial (intermediate and final evaluations share it)."""
     return 10_000 + trial_seed
+
+
+def continues_its_run(kind: TrialKind, params: dict) -> bool:
+    """A retrain, or a population member past its first generation, goes on from a checkpoint of its
+    own line at the LR recorded in its params, with no fresh-stage warm-up."""
+    return kind == TrialKind.RETRAIN or (kind == TrialKind.MEMBER and params.get(GENERATION_KEY, 0) > 0)
 
 
 def run_trial(store: Store, trial_id: int) -> TrialStatus:
@@ -46,7 +52,7 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
         warm_path = Path(warm.path) if warm else None
         warm_base_lr = (warm.trial.params.get("learning_rate", plan.ppo.get("learning_rate"))) if warm else None
         cfg = train_config(plan, stage, dict(t.params), t.seed, t.steps, Path(t.run_dir), t.deadline_s, warm_path,
-                           warm_base_lr, retrain=t.kind == TrialKind.RETRAIN)
+                           warm_base_lr, retrain=continues_its_run(t.kind, t.params))
         # a worker on another node has a pid that means nothing where the orchestrator runs
         pid = None if os.environ.get("MOTRIX_REMOTE_WORKER") else os.getpid()
         t.status, t.pid, t.started_at, t.heartbeat_at = TrialStatus.RUNNING, pid, utcnow(), utcnow()
