@@ -75,14 +75,7 @@ class PopulationStage:
             for trial_id in queued[:self.executor.parallel - len(running)]:
                 running[trial_id] = self._start_trial(trial_id, None, None)
             _nap(running.values())
-            for trial_id, w in list(running.items()):
-                if not self._poll_trial(w):
-                    continue
-                if w.stopped_by is not None:
-                    del running[trial_id]
-                    self._stop_all([w, *running.values()], w.stopped_by)
-                del running[trial_id]
-                failures = failures + 1 if self._finish_trial(w) == TrialStatus.FAILED else 0
+            failures = self._reap(running, failures)
             if failures >= self.plan.max_consecutive_failures:
                 for w in running.values():
                     w.proc.signal(signal.SIGTERM)

@@ -346,15 +346,7 @@ class Scheduler(PopulationStage):
                                            trial_deadline(left, rounds_left))
                 running[trial_id] = self._start_trial(trial_id, study, number)
             _nap(running.values())
-            for trial_id, w in list(running.items()):
-                if not self._poll_trial(w):
-                    continue
-                if w.stopped_by is not None:
-                    del running[trial_id]
-                    self._stop_all([w, *running.values()], w.stopped_by)
-                del running[trial_id]
-                status = self._finish_trial(w)
-                failures = failures + 1 if status == TrialStatus.FAILED else 0
+            failures = self._reap(running, failures)
             if failures >= self.plan.max_consecutive_failures:
                 for w in running.values():  # the stage stops: what still runs is ended and recorded
                     w.proc.signal(signal.SIGTERM)
@@ -364,6 +356,19 @@ class Scheduler(PopulationStage):
                 self._event("stage_failed", msg, level="error")
                 return self._end_stage(stage_id, StageStatus.STOPPED, msg)
         return self._choose_and_decide(stage_id, cfg, prev)
+
+    def _reap(self, running: dict[int, _Watch], failures: int) -> int:
+        """Record the trials of `running` that ended (and drop them); returns the count of failures
+        in a row. A stop asked for while they ran ends them all."""
+        for trial_id, w in list(running.items()):
+            if not self._poll_trial(w):
+                continue
+            if w.stopped_by is not None:
+                del running[trial_id]
+                self._stop_all([w, *running.values()], w.stopped_by)
+            del running[trial_id]
+            failures = failures + 1 if self._finish_trial(w) == TrialStatus.FAILED else 0
+        return failures
 
     def _choose_and_decide(self, stage_id: int, cfg: StagePlan, prev: int | None) -> StageStatus:
         rounds = 0
