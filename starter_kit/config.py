@@ -200,9 +200,20 @@ class CentreTask(Frozen):
     centre_radius: float = Field(0.3, gt=0)  # *(ours)*
     spawn_height: float = Field(0.30, gt=0, description="base height at spawn, drops onto the feet")
     random_yaw: bool = True
+
+    @model_validator(mode="after")
+    def _ring_is_ordered(self) -> "CentreTask":
+        _require_ordered(self, "spawn_radius")
+        return self
+
+
+class CurriculumConfig(Frozen):
+    """Training curricula of stage 1 (`starter_kit/curricula.py`), kept out of the official task:
+    every one off by default, so an env config without them plays the official rules."""
+
     facing_away_share: float = Field(
         0.0, ge=0, le=1,
-        description="training curriculum: share of spawns facing away from the target (heading error"
+        description="share of spawns facing away from the target (heading error"
         " beyond facing_away_min_error) on top of the uniform draw; 0 = the official uniform yaw",
     )
     facing_away_min_error: float = Field(
@@ -211,12 +222,11 @@ class CentreTask(Frozen):
     facing_away_side: Literal["both", "left", "right"] = Field(
         "both", description="those spawns' target lies to the dog's left (heading error > 0), right, or either")
     target_moves: TargetMoves | None = Field(
-        None, description="training curriculum: move the target after each stop (None = the official fixed centre)")
+        None, description="move the target after each stop (None = the official fixed centre)")
 
-    @model_validator(mode="after")
-    def _ring_is_ordered(self) -> "CentreTask":
-        _require_ordered(self, "spawn_radius")
-        return self
+    @property
+    def active(self) -> bool:
+        return self.facing_away_share > 0 or self.target_moves is not None
 
 
 class Waypoint(Frozen):
@@ -311,6 +321,14 @@ class EnvConfig(Frozen):
     task: TaskConfig = CentreTask()
     termination: TerminationConfig = TerminationConfig()
     randomization: RandomizationConfig = RandomizationConfig()
+    curriculum: CurriculumConfig = CurriculumConfig()
+
+    @model_validator(mode="after")
+    def _curricula_fit_the_task(self) -> "EnvConfig":
+        if self.curriculum.active and self.task.kind != "centre":
+            raise ValueError(f"curriculum (facing-away spawns, moving targets) is for the stage-1 centre task, "
+                             f"not task.kind {self.task.kind!r}")
+        return self
 
     @model_validator(mode="after")
     def _levels_supported(self) -> "EnvConfig":

@@ -55,12 +55,27 @@ def _key_path(data: dict, loc: tuple) -> list[str]:
     return path
 
 
+# Keys that moved: (section, key) as older checkpoints, runs and plans wrote them → where they live now.
+MOVED_KEYS = {("task", k): ("curriculum", k) for k in
+              ("facing_away_share", "facing_away_min_error", "facing_away_side", "target_moves")}
+
+
+def _moved(overrides: dict) -> dict:
+    """Overrides with keys written where they used to live moved to where they are now."""
+    out = {k: dict(v) if isinstance(v, dict) else v for k, v in overrides.items()}
+    for (old, key), (new, new_key) in MOVED_KEYS.items():
+        if isinstance(out.get(old), dict) and key in out[old]:
+            value = out[old].pop(key)
+            out.setdefault(new, {}).setdefault(new_key, value)  # written in both places: the new one wins
+    return out
+
+
 def env_config(env_id: str, **overrides: Any) -> EnvConfig:
     """The registered config of env_id with nested overrides applied (e.g. task={"spawn_radius": ...})."""
     if env_id not in _REGISTRY:
         raise UnknownEnvError(f"unknown env id {env_id!r}; known: {', '.join(known_env_ids())}")
     base = _REGISTRY[env_id]().model_dump()
-    merged = merge_overrides(base, overrides)
+    merged = merge_overrides(base, _moved(overrides))
     try:
         return EnvConfig.model_validate(merged)
     except ValidationError as err:

@@ -11,9 +11,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from starter_kit.config import CentreTask as CentreTaskConfig
+from starter_kit.config import CurriculumConfig
 from starter_kit.config import EnvConfigError
 from starter_kit.config import RouteTask as RouteTaskConfig
-from starter_kit.rotations import wrap_angle
+from starter_kit.curricula import FacingAwaySpawns, MovingTargets
 
 
 @dataclass
@@ -48,7 +49,9 @@ class CentreTask:
 
     event_names = ("inner_fence", "centre")
 
-    def __init__(self, cfg: CentreTaskConfig, num_envs: int, arena=None, dt: float = 0.01):
+    def __init__(self, cfg: CentreTaskConfig, num_envs: int, arena=None, dt: float = 0.01,
+                 curriculum: CurriculumConfig | None = None):
+        """curriculum: the training curricula to play (facing-away spawns, moving targets); none by default."""
         self.cfg = cfg
         self.num_envs = num_envs
         self.dt = dt
@@ -56,12 +59,10 @@ class CentreTask:
         self._target = np.tile(self._home, (num_envs, 1))
         self._radii = {"inner_fence": cfg.inner_fence_radius, "centre": cfg.centre_radius}
         self.flags = _OnceFlags(self.event_names, num_envs)
-        moves = cfg.target_moves
-        if moves is not None:  # per world and move: steps on the target before it moves, distance, direction
-            self._plan = np.zeros((num_envs, moves.max_moves, 3))
-            self._moves_done = np.zeros(num_envs, np.int64)
-            self._steps_on = np.zeros(num_envs, np.int64)
-            self._worlds = np.arange(num_envs)  # indexes the plan every step: built once
+        cur = curriculum or CurriculumConfig()
+        self.facing_away = FacingAwaySpawns(cur) if cur.facing_away_share > 0 else None
+        self.moves = (MovingTargets(cur.target_moves, num_envs, dt, self._home, cfg.centre_radius)
+                      if cur.target_moves is not None else None)
 
     def spawn(self, rng: np.random.Generator) -> tuple[float, float, float]:
         """One spawn pose (x, y, yaw), uniform over the ring's area."""
@@ -69,61 +70,28 @@ class CentreTask:
         r = np.sqrt(rng.uniform(lo * lo, hi * hi))
         bearing = rng.uniform(-np.pi, np.pi)
         yaw = rng.uniform(-np.pi, np.pi) if self.cfg.random_yaw else bearing + np.pi
-        # drawn only when asked for, so the official spawn sequence of a seed stays as it was
-        if self.cfg.facing_away_share > 0 and rng.uniform() < self.cfg.facing_away_share:
-            yaw = float(wrap_angle(bearing + self._facing_away_offset(rng)))
+        if self.facing_away is not None:  # drawn only when on, so the official spawn sequence stays
+            yaw = self.facing_away.yaw(yaw, bearing, rng)
         tx, ty = self.cfg.target
         return tx + r * np.cos(bearing), ty + r * np.sin(bearing), yaw
-
-    def _facing_away_offset(self, rng: np.random.Generator) -> float:
-        """Yaw − bearing of a facing-away spawn: the target lies at bearing + π, so the heading error is
-        π − offset (> 0, target to the left, for offset > 0). One draw, as before the side was selectable."""
-        spread = np.pi - self.cfg.facing_away_min_error
-        lo, hi = {"both": (-spread, spread), "left": (0.0, spread), "right": (-spread, 0.0)}[self.cfg.facing_away_side]
-        return rng.uniform(lo, hi)
 
     def reset(self, ids: np.ndarray, rngs=None) -> None:
         """New episodes in worlds ids; rngs (one per id) draw the target moves, when there are any."""
         self.flags.reset(ids)
         self._target[ids] = self._home
-        moves = self.cfg.target_moves
-        if moves is None:
-            return
-        if rngs is None:
-            raise ValueError("target_moves needs each world's random generator at reset")
-        k = moves.max_moves
-        for world, rng in zip(ids, rngs):
-            self._plan[world] = np.stack([np.round(rng.uniform(*moves.after_s, k) / self.dt),
-                                          rng.uniform(*moves.distance, k), rng.uniform(-np.pi, np.pi, k)], axis=1)
-        self._moves_done[ids] = 0
-        self._steps_on[ids] = 0
+        if self.moves is not None:
+            self.moves.reset(ids, rngs)
 
     def target(self) -> np.ndarray:
         return self._target
 
     def update(self, inputs: TaskInputs) -> tuple[dict[str, np.ndarray], np.ndarray]:
-        """First-time events of this step, and which worlds' targets moved (only with target_moves)."""
+        """First-time events of this step, and which worlds' targets moved (only with moving targets)."""
         dist = np.hypot(*(inputs.base_pos[:, :2] - self._target).T)
         events = {name: self.flags.fire(name, dist < r) for name, r in self._radii.items()}
-        if self.cfg.target_moves is None:
+        if self.moves is None:
             return events, np.zeros(self.num_envs, bool)
-        return events, self._move_targets(inputs.base_pos[:, :2], dist)
-
-    def _move_targets(self, xy: np.ndarray, dist: np.ndarray) -> np.ndarray:
-        """Move the target of every world whose dog has stood on it long enough; returns those worlds."""
-        moves = self.cfg.target_moves
-        self._steps_on += dist < self.cfg.centre_radius
-        plan = self._plan[self._worlds, np.minimum(self._moves_done, moves.max_moves - 1)]
-        due = (self._moves_done < moves.max_moves) & (self._steps_on >= plan[:, 0])
-        if due.any():
-            step = plan[due, 1:2] * np.stack([np.cos(plan[due, 2]), np.sin(plan[due, 2])], axis=1)
-            offset = xy[due] + step - self._home
-            far = np.hypot(*offset.T)  # pulled back inside max_radius, so no target lies near the edge
-            offset *= np.minimum(1.0, moves.max_radius / np.maximum(far, 1e-9))[:, None]
-            self._target[due] = self._home + offset
-            self._moves_done[due] += 1
-            self._steps_on[due] = 0
-        return due
+        return events, self.moves.update(self._target, inputs.base_pos[:, :2], dist)
 
 
 class CelebrationTracker:
@@ -268,9 +236,9 @@ class RouteTask:
         return events, advanced
 
 
-def make_task(cfg, num_envs: int, arena, dt: float = 0.01):
+def make_task(cfg, num_envs: int, arena, dt: float = 0.01, curriculum: CurriculumConfig | None = None):
     if cfg.kind == "centre":
-        return CentreTask(cfg, num_envs, arena, dt)
+        return CentreTask(cfg, num_envs, arena, dt, curriculum)
     if cfg.kind == "route":
         if getattr(arena.cfg, "kind", None) != "course":
             raise ValueError("a route task needs the course terrain (terrain.kind = 'course')")

@@ -115,7 +115,7 @@ def _facing_away_share(env) -> float:
 
 def test_facing_away_share_over_samples_the_hard_start_only_when_asked():
     uniform = make_env(FLAT, num_envs=512, seed=5)
-    asked = make_env(FLAT, num_envs=512, seed=5, task={"facing_away_share": 0.5})
+    asked = make_env(FLAT, num_envs=512, seed=5, curriculum={"facing_away_share": 0.5})
     assert abs(_facing_away_share(uniform) - 1 / 3) < 0.07  # uniform yaw: a third face away
     assert abs(_facing_away_share(asked) - (0.5 + 0.5 / 3)) < 0.07
     assert np.abs(asked.spawn_pose[:, 2]).max() <= np.pi  # wrapped like the uniform draw
@@ -215,7 +215,7 @@ def test_bad_input_messages():
     with pytest.raises(EnvConfigError, match="termination.episode_seconds"):
         env_config(FLAT, termination={"episode_seconds": -1})
     with pytest.raises(EnvConfigError, match=r"target_moves.distance must satisfy 0 <= min <= max, got \(3.0, 1.0\)"):
-        env_config(FLAT, task={"target_moves": {"distance": (3.0, 1.0)}})
+        env_config(FLAT, curriculum={"target_moves": {"distance": (3.0, 1.0)}})
     env = make_env(FLAT, num_envs=2)
     with pytest.raises(ValueError, match=r"shape \(2, 12\), got \(12,\)"):
         env.step(np.zeros(12))
@@ -271,17 +271,17 @@ def test_terrain_friction_scale_changes_the_friction_the_feet_stand_on():
 
 
 def test_facing_away_spawns_can_be_narrowed_to_one_side_and_the_hardest_angles():
-    both = make_env(FLAT, num_envs=400, seed=6, task={"facing_away_share": 1.0})
-    left = make_env(FLAT, num_envs=400, seed=6, task={"facing_away_share": 1.0, "facing_away_side": "left",
+    both = make_env(FLAT, num_envs=400, seed=6, curriculum={"facing_away_share": 1.0})
+    left = make_env(FLAT, num_envs=400, seed=6, curriculum={"facing_away_share": 1.0, "facing_away_side": "left",
                                                       "facing_away_min_error": 2.8})
-    right = make_env(FLAT, num_envs=400, seed=6, task={"facing_away_share": 1.0, "facing_away_side": "right"})
+    right = make_env(FLAT, num_envs=400, seed=6, curriculum={"facing_away_share": 1.0, "facing_away_side": "right"})
     assert np.abs(both.spawn_heading_error).min() >= 2 * np.pi / 3 - 1e-9
     assert 0.4 < np.mean(both.spawn_heading_error > 0) < 0.6
     assert left.spawn_heading_error.min() >= 2.8 - 1e-9 and left.spawn_heading_error.max() <= np.pi
     assert right.spawn_heading_error.max() <= -2 * np.pi / 3 + 1e-9
     np.testing.assert_array_equal(both.spawn_pose[:, :2], left.spawn_pose[:, :2])  # same draws, only the yaw moved
     with pytest.raises(EnvConfigError, match="facing_away_side"):
-        make_env(FLAT, num_envs=1, seed=0, task={"facing_away_share": 1.0, "facing_away_side": "up"})
+        make_env(FLAT, num_envs=1, seed=0, curriculum={"facing_away_share": 1.0, "facing_away_side": "up"})
 
 
 def test_arrived_latches_on_reaching_and_clears_with_a_new_episode(flat_env):
@@ -298,7 +298,7 @@ def test_arrived_latches_on_reaching_and_clears_with_a_new_episode(flat_env):
 def test_target_moves_put_a_new_target_in_the_observation_after_a_stop():
     """A dog standing on its target for after_s sees a target `distance` away; a new episode starts at the centre."""
     moves = {"after_s": [0.2, 0.2], "distance": [2.0, 2.0], "max_moves": 1}
-    env = make_env(FLAT, num_envs=4, seed=3, task={"spawn_radius": [0.0, 0.0], "target_moves": moves})
+    env = make_env(FLAT, num_envs=4, seed=3, task={"spawn_radius": [0.0, 0.0]}, curriculum={"target_moves": moves})
     seen, arrived = [], []
     for _ in range(40):
         out = env.step(zeros(env))
@@ -351,3 +351,13 @@ def test_action_delay_steps_act_on_the_target_that_many_steps_late():
         env_config(FLAT, randomization={"action_delay_steps": {"low": 0, "high": 9}})
     with pytest.raises(EnvConfigError, match="motor_strength_scale"):
         env_config(FLAT, randomization={"motor_strength_scale": {"low": 0.0, "high": 1.0}})
+
+
+def test_training_curricula_live_outside_the_official_task_and_old_placements_still_load():
+    assert "facing_away_share" not in env_config(FLAT).task.model_dump()  # the official task: official rules
+    old = env_config(FLAT, task={"facing_away_share": 0.4, "target_moves": {"max_moves": 2}})  # as checkpoints wrote it
+    assert old.curriculum.facing_away_share == 0.4 and old.curriculum.target_moves.max_moves == 2
+    both = env_config(FLAT, task={"facing_away_share": 0.4}, curriculum={"facing_away_share": 0.9})
+    assert both.curriculum.facing_away_share == 0.9
+    with pytest.raises(EnvConfigError, match="curriculum .* stage-1 centre task"):
+        env_config("vbot_navigation_section01", curriculum={"facing_away_share": 0.5})

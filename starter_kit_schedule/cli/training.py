@@ -215,7 +215,7 @@ def train(
 
 SIM_HELP = "physics engine: mujoco, or motrixsim (the judges' engine, stepped with their timing)"
 ENV_SET_HELP = ("KEY=VALUE env override for these episodes, dotted (termination.episode_seconds=3 with "
-                "task.facing_away_share=1.0 probes the launch that fails)")
+                "curriculum.facing_away_share=1.0 probes the launch that fails)")
 
 
 def checked_checkpoint(path: Path, env: str | None, overrides: dict | None = None, reward: bool = True):

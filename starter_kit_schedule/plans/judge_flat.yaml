@@ -25,7 +25,8 @@ stages:
       control: {action_clip: null}
       observation: {height_scan: true}
     train_overrides:
-      task: {spawn_radius: [6.0, 11.5], facing_away_share: 0.3}
+      task: {spawn_radius: [6.0, 11.5]}
+      curriculum: {facing_away_share: 0.3}
       termination: {episode_seconds: 40.0}
       randomization: {push_interval_s: 4.0, push_velocity: 0.4}
     initial_checkpoint: starter_kit_schedule/pretrained/candidates/judge_flat_wip4.pt

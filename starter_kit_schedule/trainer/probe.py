@@ -22,7 +22,7 @@ def probe_overrides(side: Side, min_error: float = PROBE_MIN_ERROR,
                     episode_seconds: float = PROBE_EPISODE_SECONDS) -> dict:
     """Env overrides that make every spawn face away, with the target on `side`."""
     return {"termination": {"episode_seconds": episode_seconds},
-            "task": {"facing_away_share": 1.0, "facing_away_min_error": min_error, "facing_away_side": side}}
+            "curriculum": {"facing_away_share": 1.0, "facing_away_min_error": min_error, "facing_away_side": side}}
 
 
 class ProbeCell(BaseModel):
