@@ -83,8 +83,6 @@ def check_campaign_input(plan: Plan, mode: str, budget_hours: float, campaign_id
     import math
     import re
 
-    from starter_kit_schedule.trainer.checkpoint import CheckpointError, check_references, load_checkpoint
-
     if not math.isfinite(budget_hours) or budget_hours <= 0:
         raise CampaignError(f"--budget-hours must be a positive number of hours, got {budget_hours}")
     if mode not in ("stage", "full", "hp-search"):
@@ -107,6 +105,9 @@ def check_campaign_input(plan: Plan, mode: str, budget_hours: float, campaign_id
                                 "previous stage whose champion it could stand in for")
         if not Path(warm_from).is_file():
             raise CampaignError(f"--warm-from {warm_from}: no such checkpoint")
+        # torch only here: a campaign without --warm-from starts without it (its workers' forkserver has it)
+        from starter_kit_schedule.trainer.checkpoint import CheckpointError, check_references, load_checkpoint
+
         try:  # its metadata is what the campaign's warm starts will read
             check_references(load_checkpoint(Path(warm_from))[0], warm_from, plan.stages[first].env_id, reward=False)
         except CheckpointError as err:
@@ -169,6 +170,10 @@ def _register_external_champion(store: Store, campaign_id: str, stage_index: int
         prev = next(st for st in repo.campaign(s, campaign_id).stages if st.index == stage_index - 1)
         prev.champion_checkpoint_id = record_external(s, prev.id, path).id
         prev.decision = f"external champion {path}"
+
+
+def _import_evaluation() -> None:
+    import starter_kit_schedule.trainer.evaluate  # noqa: F401
 
 
 def make_executor(execution, ray_address: str | None = None):
@@ -235,6 +240,10 @@ class Scheduler(PopulationStage):
     # ------------------------------------------------------------ the campaign
 
     def run(self) -> CampaignStatus:
+        if self.plan.execution.executor == "local":
+            self.executor  # noqa: B018 (made now: its warm workers' imports overlap the stage's start)
+        # re-evaluations run here and need torch: imported while the first trials train, not after
+        threading.Thread(target=_import_evaluation, name="import-evaluation", daemon=True).start()
         with self.store.session() as s:
             camp = repo.campaign(s, self.campaign_id)
             names = [st.name for st in camp.stages if st.status != StageStatus.SKIPPED]

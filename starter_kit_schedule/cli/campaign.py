@@ -98,6 +98,10 @@ def start_campaign(mode: str, plan: str, budget_hours: float, hp_trials: Optiona
     p = p.model_copy(update=updates)
     if p.execution.executor == "ray":
         _check_ray()
+    else:  # the workers' forkserver imports torch & co. while the campaign is checked and created
+        from starter_kit_schedule.warm_workers import warm_up
+
+        warm_up()
     if env is not None and stage is None:
         matches = [s.name for s in p.stages if s.env_id == env]
         if not matches:
