@@ -3,13 +3,15 @@
 # (MotrixSim steps one model for all worlds, so levels train in MuJoCo), then a leg in MotrixSim at
 # the official difficulty with the judges' timing. Every held-out evaluation, promotion included, runs
 # in MotrixSim at difficulty 1.0 with the official scorer. The control law is the walker's (raw
-# outputs, no clip). Minimums to resolve the issue: section 1 ≥ 12 / 20, stairs ≥ 50 % finished,
+# outputs, no clip). course-1 (noise 0.3, LR 3e-4, entropy 0.002, levels moved at 80 % / 40 % route
+# progress) lost the walker within 3.6 M steps: its std grew, falls rose to 50 %, every world sank
+# to level 0; course-2 fine-tunes more gently and moves levels at 50 % / 20 %. Minimums to resolve the issue: section 1 ≥ 12 / 20, stairs ≥ 50 % finished,
 # section 2 ≥ 20 / 60, section 3 ≥ 10 / 25, long course ≥ 35 / 105; falls ≤ 10 %.
 name: course
 seed: 11
 trial_timeout_s: 900
 ppo: {actor_hidden_dims: [256, 128, 64], critic_hidden_dims: [256, 128, 64], num_learning_epochs: 5,
-      num_mini_batches: 4, entropy_coef: 0.002, desired_kl: 0.01, min_noise_std: 0.05}
+      num_mini_batches: 4, entropy_coef: 0.0, desired_kl: 0.01, min_noise_std: 0.05}
 stages:
   - name: section1
     env_id: vbot_navigation_section01
@@ -18,12 +20,12 @@ stages:
     env_overrides:
       control: {action_clip: null}
     train_overrides:
-      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 2}}
+      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     initial_checkpoint: starter_kit_schedule/pretrained/candidates/judge_flat_wip4.pt
     # a new task: the walker's std sits at its 0.05 floor and its critic knows only flat ground
-    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.3, critic_warmup_iterations: 30}
+    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
     search:
-      learning_rate: {kind: fixed, value: 3.0e-4}
+      learning_rate: {kind: fixed, value: 1.0e-4}
     steps_per_trial: 12000000
     num_envs: 256
     trials: 1
@@ -44,10 +46,10 @@ stages:
     env_overrides:
       control: {action_clip: null}
     train_overrides:
-      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 2}}
-    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.25, critic_warmup_iterations: 30}
+      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
+    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
     search:
-      learning_rate: {kind: fixed, value: 3.0e-4}
+      learning_rate: {kind: fixed, value: 1.0e-4}
     steps_per_trial: 12000000
     num_envs: 256
     trials: 1
@@ -68,10 +70,10 @@ stages:
     env_overrides:
       control: {action_clip: null}
     train_overrides:
-      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 2}}
-    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.2, critic_warmup_iterations: 30}
+      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
+    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
     search:
-      learning_rate: {kind: fixed, value: 3.0e-4}
+      learning_rate: {kind: fixed, value: 1.0e-4}
     steps_per_trial: 12000000
     num_envs: 256
     trials: 1
@@ -92,10 +94,10 @@ stages:
     env_overrides:
       control: {action_clip: null}
     train_overrides:
-      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 2}}
-    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.2, critic_warmup_iterations: 30}
+      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
+    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
     search:
-      learning_rate: {kind: fixed, value: 3.0e-4}
+      learning_rate: {kind: fixed, value: 1.0e-4}
     steps_per_trial: 12000000
     num_envs: 256
     trials: 1
@@ -116,10 +118,10 @@ stages:
     env_overrides:
       control: {action_clip: null}
     train_overrides:
-      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 2}}
-    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.2, critic_warmup_iterations: 30}
+      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
+    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
     search:
-      learning_rate: {kind: fixed, value: 3.0e-4}
+      learning_rate: {kind: fixed, value: 1.0e-4}
     steps_per_trial: 12000000
     num_envs: 256
     trials: 1
