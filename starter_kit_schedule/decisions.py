@@ -140,6 +140,13 @@ def reeval_candidates(final_id: int | None, intermediate: Sequence[tuple[int, fl
     return out
 
 
+def average_members(checkpoints: Sequence[tuple[int, int, bool]], n: int) -> list[int]:
+    """The checkpoints whose weights are averaged into a trial's average candidate: its last `n`
+    (by iteration) still on disk, of (id, iteration, deleted); none when fewer than two are left."""
+    kept = sorted((it, ck) for ck, it, deleted in checkpoints if not deleted)[-n:] if n >= 2 else []
+    return [ck for _, ck in kept] if len(kept) >= 2 else []
+
+
 def continuation(stage, round_index: int):
     """The leg retrain round `round_index` (0-based) runs: the stage's legs in order, then None
     (a plain retrain, on as the champion trained)."""

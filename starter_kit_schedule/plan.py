@@ -124,6 +124,8 @@ class Leg(FrozenFinite):
                                             "training overrides")
     lr_multiplier: float = Field(1.0, gt=0, le=1, description="× the LR the champion ran at")
     steps: int | None = Field(None, gt=0, description="env steps (None: twice the champion's trial)")
+    distill: bool = Field(False, description="train a fresh actor and critic (the plan's network sizes) to copy "
+                          "the champion (DAgger) instead of fine-tuning it; the LR is then ppo.learning_rate")
 
 
 class Stage(FrozenFinite):
@@ -148,6 +150,8 @@ class Stage(FrozenFinite):
     reeval_episodes: int = Field(100, ge=1)
     reeval_peak: bool = Field(False, description="also re-evaluate each top trial's checkpoint with the best "
                               "intermediate evaluation (its peak), not only its final one; the better one counts")
+    reeval_average: int = Field(0, ge=0, description="also re-evaluate the weight average of each top trial's last "
+                                "this many checkpoints (0: none; at least 2 to average)")
     seed_params: tuple[dict[str, Any], ...] = Field((), description="parameter sets tried first (seed configs)")
     legs: tuple[Leg, ...] = Field((), description="retrain round k continues the champion with legs[k] (rounds "
                                   "past the last leg: plain retrains); promotion.patience bounds the rounds")

@@ -20,9 +20,9 @@ from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
 from starter_kit_schedule.db.store import Session, Store
 from starter_kit_schedule.executors import Launch, LocalExecutor
 from starter_kit_schedule.warm_workers import kill_group
-from starter_kit_schedule.decisions import (continuation, decide_promotion, meets_threshold, metric_value,
-                                            reeval_candidates, screen_failure, stage_budget, trial_deadline,
-                                            unclocked_s)
+from starter_kit_schedule.decisions import (average_members, continuation, decide_promotion, meets_threshold,
+                                            metric_value, reeval_candidates, screen_failure, stage_budget,
+                                            trial_deadline, unclocked_s)
 from starter_kit_schedule.plan import LEG_KEY, Plan, PlanError, plan_from_json
 from starter_kit_schedule.population import PopulationStage
 from starter_kit_schedule.plan import Stage as StagePlan  # a stage as planned; db.models.Stage: as run
@@ -440,7 +440,10 @@ class Scheduler(PopulationStage):
                 final = repo.final_checkpoint(s, t.id)
                 seen = [(e.checkpoint_id, e.score) for e in repo.trial_evaluations(s, t.id, ("intermediate",))
                         if not e.checkpoint.deleted]
-                for ck_id in reeval_candidates(final and final.id, seen, cfg.reeval_peak):
+                ids = reeval_candidates(final and final.id, seen, cfg.reeval_peak)
+                if cfg.reeval_average and t.kind != TrialKind.EXTERNAL:
+                    ids += [a] if (a := self._average_of(s, t, cfg.reeval_average)) is not None else []
+                for ck_id in ids:
                     ck = repo.checkpoint(s, ck_id)
                     reeval = [e.score for e in ck.evaluations if e.kind == "reeval"]
                     candidates.append((t.id, ck.id, ck.path, reeval[-1] if reeval else None))
@@ -464,6 +467,24 @@ class Scheduler(PopulationStage):
                 s.get(Stage, stage_id).champion_checkpoint_id = best
         self._charge(stage_id)
         return best
+
+    def _average_of(self, s, trial: Trial, n: int) -> int | None:
+        """The checkpoint row of the weight average of the trial's last n checkpoints (written once;
+        a resumed campaign finds it), or None with fewer than two on disk."""
+        from starter_kit_schedule.trainer.checkpoint import average_weights
+
+        members = average_members([(c.id, c.iteration, c.deleted) for c in trial.checkpoints if c.kind != "average"], n)
+        if not members:
+            return None
+        paths = [repo.checkpoint(s, ck).path for ck in members]
+        for c in trial.checkpoints:
+            if c.kind == "average" and list((c.meta or {}).get("averaged_from", ())) == paths:
+                return c.id
+        last = repo.checkpoint(s, members[-1])
+        dst = Path(last.path).parent / f"average_{len(paths)}_to_{last.iteration:06d}.pt"
+        average_weights([Path(p) for p in paths], dst)
+        meta = {**(last.meta or {}), "averaged_from": paths}
+        return repo.add_checkpoint(s, trial.id, str(dst), last.iteration, last.env_steps, "average", meta).id
 
     def _screen(self, checkpoint_id: int, cfg: StagePlan) -> str | None:
         """Run the stage's screens on the champion (once: a resumed campaign reads the recorded

@@ -6,7 +6,7 @@ from pathlib import Path
 from typing import Any
 
 from starter_kit_schedule.plan import BOOKKEEPING_KEYS, LEG_KEY, Plan, Stage, WarmStartRule
-from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig, WarmStart
+from starter_kit_schedule.trainer.config import Distill, PPOConfig, TrainConfig, WarmStart
 from starter_kit.registry import merge_overrides
 
 TRAIN_KEYS = {"num_envs"}
@@ -33,12 +33,15 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
     env = merge_overrides(plan.stage_env_overrides(stage), stage.train_overrides)
     if leg is not None:
         env = merge_overrides(env, leg.train_overrides)
+    distill = None
+    if leg is not None and leg.distill and warm is not None:  # a fresh student copies the champion
+        distill, warm = Distill(teacher=warm.checkpoint), None
     weights = {k.removeprefix("reward."): float(v) for k, v in params.items() if k.startswith("reward.")}
     return TrainConfig(
         env_id=stage.env_id, env_overrides=env, reward=(leg and leg.reward) or stage.reward,
         reward_weights={} if leg and leg.reward else weights,  # another variant: its own weights
         num_envs=int(params.get("num_envs", stage.num_envs)), total_steps=steps, seed=seed, ppo=ppo,
-        callback_every=1, save_every=10**9, deadline_s=deadline_s, run_dir=run_dir, warm_start=warm,
+        callback_every=1, save_every=10**9, deadline_s=deadline_s, run_dir=run_dir, warm_start=warm, distill=distill,
     )
 
 

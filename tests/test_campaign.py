@@ -352,3 +352,32 @@ def test_legs_past_the_patience_and_bad_leg_overrides_are_refused(tmp_path):
     refused([{"reward": "course_nav_v1"}, {"lr_multiplier": 0.5}], 0, r"stages.1.*2 legs but promotion.patience 0")
     refused([{"reward": "nope_v2"}], 1, r"stages.1.legs.0.reward.*unknown reward variant 'nope_v2'")
     refused([{"train_overrides": {"termination": {"episode_secs": 3}}}], 1, r"stages.1.legs.0.train_overrides.*episode_secs")
+
+
+def test_average_and_distill_are_stage_features_a_campaign_runs(tmp_path):
+    """reeval_average adds each top trial's weight average of its last checkpoints to the candidates;
+    a distill leg trains a fresh student to copy the champion instead of fine-tuning it."""
+    from starter_kit_schedule.decisions import average_members
+
+    assert average_members([(1, 10, False), (2, 20, False), (3, 30, True), (4, 40, False)], 2) == [2, 4]
+    assert average_members([(1, 10, False), (2, 20, True)], 3) == [] and average_members([(1, 1, False)] * 3, 0) == []
+    plan = load_plan("smoke")
+    flat, bumps = plan.stages
+    never = bumps.promotion.model_copy(update={"threshold": 1e9, "patience": 1})
+    bumps = bumps.model_copy(update={"trials": 1, "promotion": never, "reeval_average": 2,
+                                     "legs": (Leg(distill=True, steps=512),)})
+    plan = plan.model_copy(update={"stages": (flat.model_copy(update={"trials": 1, "top_k": 1}), bumps)})
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "full", 0.2, "avg", tmp_path / "runs")
+    assert Scheduler(store, "avg").run() == "stopped"
+    with store.session() as s:
+        st = repo.campaign(s, "avg").stages[1]
+        (search,) = [t for t in st.trials if t.kind == "search"]
+        (average,) = [c for c in search.checkpoints if c.kind == "average"]
+        assert Path(average.path).is_file() and len(average.meta["averaged_from"]) == 2
+        assert any(e.kind == "reeval" for e in average.evaluations)
+        (student,) = [t for t in st.trials if t.kind == "retrain"]
+        resolved = json.loads((Path(student.run_dir) / "resolved_config.json").read_text())
+        teacher = repo.checkpoint(s, student.warm_start_checkpoint_id).path
+        assert resolved["train"]["distill"]["teacher"] == teacher and resolved["train"]["warm_start"] is None
+        assert student.status == TrialStatus.COMPLETED
