@@ -157,6 +157,7 @@ class VBotEnv:
         self.spawn_pose = z(3)
         self.spawn_heading_error = z()
         self.diverged_total = 0
+        self._diverged_now = np.zeros(n, bool)
         self.obs = {name: np.zeros((n, dim), np.float32) for name, dim in self.observation_dims().items()}
 
     def seed(self, seed: int, env_ids: np.ndarray | None = None) -> None:
@@ -189,7 +190,9 @@ class VBotEnv:
     # ---------------------------------------------------------------- reset
 
     def reset(self) -> dict[str, np.ndarray]:
-        """Reset every world; return the observation groups."""
+        """Reset every world; return the observation groups. Not an end of episodes: no world moves
+        between terrain levels for it."""
+        self.episode_step[:] = 0
         self.reset_worlds(np.arange(self.num_envs))
         return self.obs
 
@@ -199,8 +202,8 @@ class VBotEnv:
         if ids.size == 0:
             return
         if self.levels is not None:  # before the physics resets: the world's next level's model
-            self.levels.episodes_end(ids, self.task.progress(ids, self.qpos[ids, :2], self.spawn_pose[ids, :2]),
-                                     self.episode_step[ids] > 0)
+            ran = (self.episode_step[ids] > 0) & ~self._diverged_now[ids]  # a blown-up world's position means nothing
+            self.levels.episodes_end(ids, self.task.progress(ids, self.qpos[ids, :2], self.spawn_pose[ids, :2]), ran)
         self.physics.reset(ids)
         spawn = np.array([self.task.spawn(self.rngs[i]) for i in ids])
         self.events.reset(self._worlds(), ids)  # randomisation, dynamic obstacles
@@ -249,7 +252,7 @@ class VBotEnv:
         self.events.interval(self._worlds())  # pushes, ball launches
         torques = self._physics(target_q)
         self.episode_step += 1
-        diverged = self._diverged()
+        diverged = self._diverged_now = self._diverged()
         state = self._state(raw, prev_filtered, torques, diverged)
         reward, terms = self.reward_fn(state)
         if diverged.any():  # a blown-up world's numbers must not reach the learner

@@ -87,9 +87,10 @@ class Promotion(FrozenFinite):
 
 
 LEG_KEY = "leg"  # in a retrain's recorded params: which of the stage's legs it runs (not a PPO setting)
+ON_LEG_KEY = "on_leg"  # a plain retrain of a leg's champion: that leg's reward and overrides, nothing it did once
 # in a population member's recorded params: which member, which generation, whose checkpoint it went on from
 MEMBER_KEY, GENERATION_KEY, EXPLOITED_KEY = "member", "generation", "exploited_from"
-BOOKKEEPING_KEYS = frozenset({LEG_KEY, MEMBER_KEY, GENERATION_KEY, EXPLOITED_KEY})
+BOOKKEEPING_KEYS = frozenset({LEG_KEY, ON_LEG_KEY, MEMBER_KEY, GENERATION_KEY, EXPLOITED_KEY})
 
 
 class Population(FrozenFinite):

@@ -46,8 +46,13 @@ class PopulationStage:
                 ended = [Member(m, t.score, {**t.params, "learning_rate": t.effective_lr or t.params.get("learning_rate")},
                                 getattr(repo.final_checkpoint(s, t.id), "id", None))
                          for m, t in current.items()] if done and not running else []
-            runs_left = pop.size * (pop.generations - max(gen, 0)) - sum(t.status in TERMINAL for t in current.values())
-            deadline = trial_deadline(left, -(-runs_left // self.executor.parallel))
+            if not running:  # a stop while members run is seen (and they are ended) by _poll_trial
+                self._check_stop()
+            # rounds of `parallel` members still to run: this generation's rest, then whole generations
+            k = self.executor.parallel
+            in_gen = pop.size - sum(t.status in TERMINAL for t in current.values()) if gen >= 0 else pop.size
+            later = pop.generations - max(gen, 0) - 1
+            deadline = trial_deadline(left, -(-in_gen // k) + later * -(-pop.size // k))
             if gen < 0:
                 self._first_generation(stage_id, cfg, prev, deadline)
                 continue
@@ -72,7 +77,10 @@ class PopulationStage:
             if not running and left < MIN_TRIAL_S:
                 self._event("budget", f"stage {cfg.name}: budget used up in generation {gen}", level="warning")
                 return None
-            for trial_id in queued[:self.executor.parallel - len(running)]:
+            for trial_id in queued[:k - len(running)] if left >= MIN_TRIAL_S else []:
+                with self.store.session() as s:  # no longer than what is left now allows
+                    row = repo.trial(s, trial_id)
+                    row.deadline_s = min(row.deadline_s or deadline, deadline)
                 running[trial_id] = self._start_trial(trial_id, None, None)
             _nap(running.values())
             failures = self._reap(running, failures)
@@ -85,18 +93,21 @@ class PopulationStage:
                 return self._end_stage(stage_id, StageStatus.STOPPED, msg)
 
     def _first_generation(self, stage_id: int, cfg, prev: int | None, deadline: float) -> None:
+        """Generation 0, written in one transaction (a crash leaves all of it or none)."""
         study = self._search_for(stage_id)  # its seeds first (e.g. the previous stage's best), then its sampler
-        for m in range(cfg.population.size):
-            _, params = study.ask()
-            self._new_trial(stage_id, cfg, {**params, MEMBER_KEY: m, GENERATION_KEY: 0}, None, TrialKind.MEMBER,
-                            cfg.population.steps_per_generation, prev, deadline)
+        asked = [study.ask()[1] for _ in range(cfg.population.size)]
+        with self.store.session() as s:
+            for m, params in enumerate(asked):
+                self._new_trial(stage_id, cfg, {**params, MEMBER_KEY: m, GENERATION_KEY: 0}, None, TrialKind.MEMBER,
+                                cfg.population.steps_per_generation, prev, deadline, session=s)
         self._event("population", f"stage {cfg.name}: generation 0 of {cfg.population.size} members")
 
     def _next_generation(self, stage_id: int, cfg, gen: int, nxt, deadline: float) -> None:
-        for n in nxt:
-            params = {**n.params, MEMBER_KEY: n.member, GENERATION_KEY: gen, EXPLOITED_KEY: n.exploited_from}
-            self._new_trial(stage_id, cfg, params, None, TrialKind.MEMBER, cfg.population.steps_per_generation,
-                            n.checkpoint_id, deadline)
+        with self.store.session() as s:  # all of it or none
+            for n in nxt:
+                params = {**n.params, MEMBER_KEY: n.member, GENERATION_KEY: gen, EXPLOITED_KEY: n.exploited_from}
+                self._new_trial(stage_id, cfg, params, None, TrialKind.MEMBER, cfg.population.steps_per_generation,
+                                n.checkpoint_id, deadline, session=s)
         moved = [f"{n.member} ← {n.exploited_from}" for n in nxt if n.exploited_from is not None]
         self._event("population", f"stage {cfg.name}: generation {gen}; exploited (member ← donor): "
                     + (", ".join(moved) or "none"))
@@ -105,5 +116,5 @@ class PopulationStage:
         """Members lost to a killed process run again: the same parameters from the same checkpoint."""
         with self.store.session() as s:
             again = [(dict(t.params), t.steps, t.warm_start_checkpoint_id) for t in lost_rows]
-        for params, steps, warm in again:
-            self._new_trial(stage_id, cfg, params, None, TrialKind.MEMBER, steps, warm, deadline)
+            for params, steps, warm in again:
+                self._new_trial(stage_id, cfg, params, None, TrialKind.MEMBER, steps, warm, deadline, session=s)

@@ -9,7 +9,7 @@ from __future__ import annotations
 import signal
 import threading
 import time
-from contextlib import contextmanager
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Callable
@@ -23,7 +23,7 @@ from starter_kit_schedule.warm_workers import kill_group
 from starter_kit_schedule.decisions import (average_members, continuation, decide_promotion, meets_threshold,
                                             metric_value, reeval_candidates, screen_failure, stage_budget,
                                             trial_deadline, unclocked_s)
-from starter_kit_schedule.plan import LEG_KEY, Plan, PlanError, plan_from_json
+from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Plan, PlanError, plan_from_json
 from starter_kit_schedule.population import PopulationStage
 from starter_kit_schedule.plan import Stage as StagePlan  # a stage as planned; db.models.Stage: as run
 from starter_kit_schedule.states import TERMINAL, CampaignStatus, StageStatus, TrialKind, TrialStatus
@@ -385,7 +385,8 @@ class Scheduler(PopulationStage):
             champion = self._name_champion(stage_id, cfg)
             with self.store.session() as s:
                 st = s.get(Stage, stage_id)
-                rounds = st.rounds
+                # rounds that ran: a retrain lost to a stop or a crash is run again, its leg not skipped
+                rounds = st.rounds = sum(t.kind == TrialKind.RETRAIN for t in repo.stage_trials(s, stage_id))
                 score = fall = steps = None
                 if champion is not None:
                     ck = repo.checkpoint(s, champion)
@@ -406,16 +407,19 @@ class Scheduler(PopulationStage):
                 return self._end_stage(stage_id, StageStatus.STOPPED, decision.reason)
             with self.store.session() as s:
                 st = s.get(Stage, stage_id)
-                leg = continuation(cfg, st.rounds)
-                st.rounds += 1
+                leg = continuation(cfg, rounds)
+                st.rounds = rounds + 1
                 best = repo.checkpoint(s, champion).trial
                 # twice the best's steps; an external champion's steps are its whole history, not a trial's
                 steps_more = 2 * (cfg.steps_per_trial if best.kind == TrialKind.EXTERNAL else best.steps)
-                params = dict(best.params)  # past the last leg: on as the champion trained
+                params = {k: v for k, v in best.params.items() if k not in (LEG_KEY, ON_LEG_KEY)}
                 if leg is not None:
-                    params[LEG_KEY] = st.rounds - 1
-                    steps_more = cfg.legs[st.rounds - 1].steps or steps_more
-                reward = cfg.legs[params[LEG_KEY]].reward if LEG_KEY in params else None
+                    params[LEG_KEY] = rounds
+                    steps_more = leg.steps or steps_more
+                elif (on := best.params.get(LEG_KEY, best.params.get(ON_LEG_KEY))) is not None:
+                    params[ON_LEG_KEY] = on  # past the last leg: on as the champion trained, its leg's setting kept
+                on_leg = params.get(LEG_KEY, params.get(ON_LEG_KEY))
+                reward = cfg.legs[on_leg].reward if on_leg is not None else None
             if leg is not None:
                 self._event("continuation", f"stage {cfg.name}: round {params[LEG_KEY] + 1} continues checkpoint "
                             f"{champion} with leg {params[LEG_KEY]} ({leg.model_dump(exclude_defaults=True)})")
@@ -473,7 +477,8 @@ class Scheduler(PopulationStage):
         a resumed campaign finds it), or None with fewer than two on disk."""
         from starter_kit_schedule.trainer.checkpoint import average_weights
 
-        members = average_members([(c.id, c.iteration, c.deleted) for c in trial.checkpoints if c.kind != "average"], n)
+        by_path = {c.path: c for c in trial.checkpoints if c.kind != "average"}  # a final saved at a periodic's
+        members = average_members([(c.id, c.iteration, c.deleted) for c in by_path.values()], n)  # iteration: once
         if not members:
             return None
         paths = [repo.checkpoint(s, ck).path for ck in members]
@@ -528,8 +533,9 @@ class Scheduler(PopulationStage):
 
     def _new_trial(self, stage_id: int, cfg: StagePlan, params: dict, number: int | None, kind: TrialKind, steps: int,
                    warm_checkpoint_id: int | None, deadline: float, same_lr: bool = False,
-                   reward: str | None = None) -> int:
-        with self.store.session() as s:
+                   reward: str | None = None, session: Session | None = None) -> int:
+        """A queued trial row (in `session`, so several are written together, else in its own)."""
+        with nullcontext(session) if session is not None else self.store.session() as s:
             st = s.get(Stage, stage_id)
             n = len(repo.stage_trials(s, stage_id))
             seed = (self.plan.seed * 1_000 + st.index * 100 + n) % (2**31 - 1)

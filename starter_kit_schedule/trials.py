@@ -5,7 +5,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
-from starter_kit_schedule.plan import BOOKKEEPING_KEYS, LEG_KEY, Plan, Stage, WarmStartRule
+from starter_kit_schedule.plan import BOOKKEEPING_KEYS, LEG_KEY, ON_LEG_KEY, Plan, Stage, WarmStartRule
 from starter_kit_schedule.trainer.config import Distill, PPOConfig, TrainConfig, WarmStart
 from starter_kit.registry import merge_overrides
 
@@ -18,14 +18,18 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
     """The trial's training: plan PPO defaults ← searched PPO params; reward.<term> → weights; warm
     start at (the trial's LR, else the champion's) × the stage's LR multiplier. A retrain continues
     its own champion at that champion's LR (multiplier 1), with neither critic warm-up nor a noise reset."""
-    leg = stage.legs[params[LEG_KEY]] if LEG_KEY in params else None
+    # a leg's own round applies all of it; a plain retrain on from its champion keeps its reward and
+    # overrides only (its LR multiplier and distillation were applied once)
+    first_round = LEG_KEY in params
+    on = params.get(LEG_KEY, params.get(ON_LEG_KEY))
+    leg = stage.legs[on] if on is not None else None
     ppo_params = {k: v for k, v in params.items() if not k.startswith("reward.") and k not in TRAIN_KEYS | BOOKKEEPING_KEYS}
     ppo = PPOConfig.model_validate({**plan.ppo, **ppo_params})
     warm = None
     if warm_checkpoint is not None and (stage.warm_start is not None or retrain):
         base = params.get("learning_rate", warm_base_lr if warm_base_lr is not None else ppo.learning_rate)
         rule = stage.warm_start or WarmStartRule()
-        multiplier = (leg.lr_multiplier if leg else 1.0) if retrain else rule.lr_multiplier
+        multiplier = (leg.lr_multiplier if leg and first_round else 1.0) if retrain else rule.lr_multiplier
         fresh_reward = {} if retrain else {"critic_warmup_iterations": rule.critic_warmup_iterations,
                                            "noise_std": rule.noise_std}  # a retrain continues its own run
         warm = WarmStart(checkpoint=warm_checkpoint, learning_rate=base * multiplier, schedule=rule.schedule,
@@ -34,7 +38,7 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
     if leg is not None:
         env = merge_overrides(env, leg.train_overrides)
     distill = None
-    if leg is not None and leg.distill and warm is not None:  # a fresh student copies the champion
+    if leg is not None and leg.distill and first_round and warm is not None:  # a fresh student copies the champion
         distill, warm = Distill(teacher=warm.checkpoint), None
     weights = {k.removeprefix("reward."): float(v) for k, v in params.items() if k.startswith("reward.")}
     return TrainConfig(

@@ -328,9 +328,12 @@ def test_legs_continue_the_champion_with_their_own_reward_episodes_and_lr(tmp_pa
         resolved = json.loads((Path(first.run_dir) / "resolved_config.json").read_text())
         assert resolved["env"]["termination"]["episode_seconds"] == 2.0 and resolved["reward"]["name"] == "course_nav_v1"
         assert resolved["env"]["terrain"]["levels"]["count"] == 3  # the stage's own training overrides stay
-        # past the last leg: on as its champion trained (the leg, if the leg's trial is the champion)
+        # past the last leg: on as its champion trained (the leg's reward and overrides, if the leg's trial
+        # is the champion), at the LR the champion ran at: the leg's multiplier is not applied again
         champ = repo.checkpoint(s, second.warm_start_checkpoint_id).trial
-        assert second.params.get("leg") == champ.params.get("leg") and second.reward_variant == champ.reward_variant
+        assert "leg" not in second.params and second.params.get("on_leg") == champ.params.get("leg")
+        assert second.reward_variant == champ.reward_variant
+        assert second.effective_lr == pytest.approx(champ.effective_lr)
         evals = {e.env_id for t in st.trials for c in t.checkpoints for e in c.evaluations}
         assert evals == {"vbot_navigation_section01"}
         assert any("with leg 0" in e.message for e in repo.events(s, "legs") if e.kind == "continuation")
@@ -381,3 +384,35 @@ def test_average_and_distill_are_stage_features_a_campaign_runs(tmp_path):
         teacher = repo.checkpoint(s, student.warm_start_checkpoint_id).path
         assert resolved["train"]["distill"]["teacher"] == teacher and resolved["train"]["warm_start"] is None
         assert student.status == TrialStatus.COMPLETED
+
+
+def test_a_leg_stopped_midway_runs_again_on_resume(tmp_path):
+    import signal as sig
+
+    from starter_kit_schedule.scheduler import CampaignInterrupted
+
+    plan = load_plan("smoke")
+    flat, bumps = plan.stages
+    never = bumps.promotion.model_copy(update={"threshold": 1e9, "patience": 1})
+    legs = (Leg(lr_multiplier=0.5, steps=2048),)
+    plan = plan.model_copy(update={"stages": (flat.model_copy(update={"trials": 1, "top_k": 1}),
+                                              bumps.model_copy(update={"trials": 1, "promotion": never, "legs": legs}))})
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "full", 0.2, "legstop", tmp_path / "runs")
+
+    def stop_in_the_leg():
+        with store.session() as s:
+            busy = [t for st in repo.campaign(s, "legstop").stages for t in st.trials
+                    if t.kind == "retrain" and t.status == TrialStatus.RUNNING and (t.iteration or 0) > 0]
+            return sig.SIGTERM if busy else None
+
+    with pytest.raises(CampaignInterrupted):
+        Scheduler(store, "legstop", stop=stop_in_the_leg).run()
+    assert Scheduler(store, "legstop").run() == "stopped"
+    with store.session() as s:
+        st = repo.campaign(s, "legstop").stages[1]
+        lost = [t for t in st.trials if t.kind == "lost"]
+        retrains = [t for t in st.trials if t.kind == "retrain"]
+        assert [t.params.get("leg") for t in lost] == [0]
+        assert [t.params.get("leg") for t in retrains] == [0] and retrains[0].status == TrialStatus.COMPLETED
+        assert st.rounds == 1 and "patience (1)" in st.decision

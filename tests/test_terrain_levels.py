@@ -111,3 +111,22 @@ def test_bad_levels_are_refused_naming_the_key(overrides, culprit):
     merged = {**base, **overrides}
     with pytest.raises(ValueError, match=culprit.replace("(", r"\(").replace(")", r"\)")):
         env_config("vbot_navigation_stairs", **merged)
+
+
+def test_a_full_reset_moves_no_world_and_a_saved_curriculum_restores(stairs):
+    import json
+
+    env = stairs
+    env.arena.world_level[:] = [2, 2, 1, 1, 0, 0]
+    env.physics.use_models(np.arange(6), [env.levels.models[k] for k in env.arena.world_level])
+    for _ in range(5):
+        env.step(np.zeros((6, 12)))
+    env.reset()  # a run's (re)start, not six ended episodes
+    assert env.arena.world_level.tolist() == [2, 2, 1, 1, 0, 0]
+    saved = json.loads(json.dumps(env.levels.state()))  # as a checkpoint keeps it
+    draws = env.levels.rng.integers(0, 10**9, 3)
+    env.arena.world_level[:] = 0
+    env.levels.restore(saved)
+    assert env.arena.world_level.tolist() == [2, 2, 1, 1, 0, 0]
+    assert env.physics.batch.models[0] is env.levels.models[2] and env.physics.batch.models[5] is env.levels.models[0]
+    assert env.levels.rng.integers(0, 10**9, 3).tolist() == draws.tolist()  # the generator goes on where it was

@@ -115,7 +115,7 @@ class LevelCurriculum:
         self.arena, self.models, self.physics, self.cfg = arena, models, physics, arena.levels
         self.rng = np.random.default_rng([int(seed), 0x1E7E1])
         arena.world_level = self.rng.integers(0, self.cfg.start_max_level + 1, num_envs)
-        self.moves = np.zeros(3, np.int64)  # down, stayed, up since the last `take_moves`
+        self.moves = np.zeros(3, np.int64)  # level changes so far: down, none, up (past the top: by where it lands)
         physics.use_models(np.arange(num_envs), [models[k] for k in arena.world_level])
 
     def episodes_end(self, ids: np.ndarray, progress: np.ndarray, ran: np.ndarray) -> None:
@@ -129,6 +129,15 @@ class LevelCurriculum:
         self.moves += np.bincount(np.sign(new - old) + 1, minlength=3)
         self.arena.world_level[done] = new
         self.physics.use_models(done, [self.models[k] for k in new])
+
+    def state(self) -> dict:
+        """What a resumed run needs to go on where this one was: each world's level and the generator."""
+        return {"world_level": self.arena.world_level.tolist(), "rng": self.rng.bit_generator.state}
+
+    def restore(self, state: dict) -> None:
+        self.arena.world_level[:] = state["world_level"]
+        self.rng.bit_generator.state = state["rng"]
+        self.physics.use_models(np.arange(len(self.arena.world_level)), [self.models[k] for k in self.arena.world_level])
 
     def distribution(self) -> np.ndarray:
         """(count,) worlds on each level now."""

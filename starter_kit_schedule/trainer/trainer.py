@@ -290,6 +290,8 @@ class Trainer:
         self.env.batch_rng.bit_generator.state = rng["env_batch"]
         for gen, st in zip(self.env.rngs, rng["env_worlds"]):
             gen.bit_generator.state = st
+        if self.env.levels is not None and "terrain_levels" in rng:
+            self.env.levels.restore(rng["terrain_levels"])
         self.env.reset()  # episodes restart; the generators continue where they were
         self.checkpoints = sorted((self.run_dir / "checkpoints").glob("model_*.pt"))
 
@@ -340,6 +342,8 @@ class Trainer:
             "env_batch": self.env.batch_rng.bit_generator.state,
             "env_worlds": [g.bit_generator.state for g in self.env.rngs],
         }
+        if self.env.levels is not None:  # where each world stands on the terrain curriculum
+            rng["terrain_levels"] = self.env.levels.state()
         rng["numpy_global"][1] = rng["numpy_global"][1].tolist()
         state = {**self.alg.save(), "torch_rng": torch.get_rng_state(), "rng_json": json.dumps(rng)}
         meta = self.meta()  # once: it asks git for the revision and carries the lineage
