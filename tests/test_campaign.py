@@ -306,19 +306,28 @@ def test_reeval_peak_lets_a_trials_best_intermediate_checkpoint_be_champion(tmp_
     assert reevals == {cks[100]: [], cks[200]: [0.95], cks[300]: [0.7]}
 
 
+def _retraining_plan(patience: int, legs=(), **bumps_updates):
+    """The smoke plan, one trial a stage, whose second stage never promotes: it retrains `patience` times."""
+    plan = load_plan("smoke")
+    flat, bumps = plan.stages
+    never = bumps.promotion.model_copy(update={"threshold": 1e9, "patience": patience})
+    return plan.model_copy(update={"stages": (flat.model_copy(update={"trials": 1, "top_k": 1}), bumps.model_copy(
+        update={"trials": 1, "promotion": never, "legs": legs, **bumps_updates}))})
+
+
+def _run_to_a_stop(tmp_path, plan, name):
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "full", 0.2, name, tmp_path / "runs")
+    assert Scheduler(store, name).run() == "stopped"
+    return store
+
+
 def test_legs_continue_the_champion_with_their_own_reward_episodes_and_lr(tmp_path):
     """Retrain rounds run the stage's legs in order (what hand-run legs did), then plain retrains on
     as the champion trained; each leg's settings are in its trial's row and resolved config."""
-    plan = load_plan("smoke")
-    flat, bumps = plan.stages
-    never = bumps.promotion.model_copy(update={"threshold": 1e9, "patience": 2})
-    legs = (Leg(reward="course_nav_v1", train_overrides={"termination": {"episode_seconds": 2.0}}, lr_multiplier=0.5,
-                steps=512),)
-    plan = plan.model_copy(update={"stages": (flat.model_copy(update={"trials": 1, "top_k": 1}),
-                                              bumps.model_copy(update={"trials": 1, "promotion": never, "legs": legs}))})
-    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
-    create_campaign(store, plan, "full", 0.2, "legs", tmp_path / "runs")
-    assert Scheduler(store, "legs").run() == "stopped"
+    plan = _retraining_plan(2, (Leg(reward="course_nav_v1", train_overrides={"termination": {"episode_seconds": 2.0}},
+                                    lr_multiplier=0.5, steps=512),))
+    store = _run_to_a_stop(tmp_path, plan, "legs")
     with store.session() as s:
         st = repo.campaign(s, "legs").stages[1]
         (search,) = [t for t in st.trials if t.kind == "search"]
@@ -364,15 +373,8 @@ def test_average_and_distill_are_stage_features_a_campaign_runs(tmp_path):
 
     assert average_members([(1, 10, False), (2, 20, False), (3, 30, True), (4, 40, False)], 2) == [2, 4]
     assert average_members([(1, 10, False), (2, 20, True)], 3) == [] and average_members([(1, 1, False)] * 3, 0) == []
-    plan = load_plan("smoke")
-    flat, bumps = plan.stages
-    never = bumps.promotion.model_copy(update={"threshold": 1e9, "patience": 1})
-    bumps = bumps.model_copy(update={"trials": 1, "promotion": never, "reeval_average": 2,
-                                     "legs": (Leg(distill=True, steps=512),)})
-    plan = plan.model_copy(update={"stages": (flat.model_copy(update={"trials": 1, "top_k": 1}), bumps)})
-    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
-    create_campaign(store, plan, "full", 0.2, "avg", tmp_path / "runs")
-    assert Scheduler(store, "avg").run() == "stopped"
+    plan = _retraining_plan(1, (Leg(distill=True, steps=512),), reeval_average=2)
+    store = _run_to_a_stop(tmp_path, plan, "avg")
     with store.session() as s:
         st = repo.campaign(s, "avg").stages[1]
         (search,) = [t for t in st.trials if t.kind == "search"]
@@ -391,12 +393,7 @@ def test_a_leg_stopped_midway_runs_again_on_resume(tmp_path):
 
     from starter_kit_schedule.scheduler import CampaignInterrupted
 
-    plan = load_plan("smoke")
-    flat, bumps = plan.stages
-    never = bumps.promotion.model_copy(update={"threshold": 1e9, "patience": 1})
-    legs = (Leg(lr_multiplier=0.5, steps=2048),)
-    plan = plan.model_copy(update={"stages": (flat.model_copy(update={"trials": 1, "top_k": 1}),
-                                              bumps.model_copy(update={"trials": 1, "promotion": never, "legs": legs}))})
+    plan = _retraining_plan(1, (Leg(lr_multiplier=0.5, steps=2048),))
     store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
     create_campaign(store, plan, "full", 0.2, "legstop", tmp_path / "runs")
 
