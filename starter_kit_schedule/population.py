@@ -19,6 +19,16 @@ from starter_kit_schedule.plan import EXPLOITED_KEY, GENERATION_KEY, MEMBER_KEY
 from starter_kit_schedule.states import TERMINAL, StageStatus, TrialKind, TrialStatus
 
 
+def _member(s, m: int, t) -> Member:
+    """A member at its generation's end: its score, its parameters at the LR its final checkpoint
+    was saved with (an adaptive schedule moves it), that checkpoint."""
+    from starter_kit_schedule.scheduler import lr_at
+
+    final = repo.final_checkpoint(s, t.id)
+    lr = lr_at(final) if final is not None else t.effective_lr or t.params.get("learning_rate")
+    return Member(m, t.score, {**t.params, "learning_rate": lr}, final.id if final is not None else None)
+
+
 def _of(t, key: str) -> int:
     return int(t.params.get(key, -1))
 
@@ -43,9 +53,7 @@ class PopulationStage:
                 left = self._stage_left(s, stage_id)
                 queued = [t.id for t in current.values() if t.status == TrialStatus.QUEUED and t.id not in running]
                 done = len(current) == pop.size and all(t.status in TERMINAL for t in current.values())
-                ended = [Member(m, t.score, {**t.params, "learning_rate": t.effective_lr or t.params.get("learning_rate")},
-                                getattr(repo.final_checkpoint(s, t.id), "id", None))
-                         for m, t in current.items()] if done and not running else []
+                ended = [_member(s, m, t) for m, t in current.items()] if done and not running else []
             if not running:  # a stop while members run is seen (and they are ended) by _poll_trial
                 self._check_stop()
             # rounds of `parallel` members still to run: this generation's rest, then whole generations

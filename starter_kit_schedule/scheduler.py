@@ -172,6 +172,15 @@ def _register_external_champion(store: Store, campaign_id: str, stage_index: int
         prev.decision = f"external champion {path}"
 
 
+def lr_at(checkpoint) -> float:
+    """The LR a run continuing from `checkpoint` goes on at: the optimizer's when it was saved (an
+    adaptive schedule moves it), else its trial's; an external checkpoint's: its configured one."""
+    trial = checkpoint.trial
+    if trial.kind != TrialKind.EXTERNAL and (checkpoint.meta or {}).get("learning_rate"):
+        return float(checkpoint.meta["learning_rate"])
+    return trial.effective_lr or trial.params["learning_rate"]
+
+
 def _import_evaluation() -> None:
     import starter_kit_schedule.trainer.evaluate  # noqa: F401
 
@@ -540,8 +549,7 @@ class Scheduler(PopulationStage):
             n = len(repo.stage_trials(s, stage_id))
             seed = (self.plan.seed * 1_000 + st.index * 100 + n) % (2**31 - 1)
             if same_lr and warm_checkpoint_id is not None:  # a retrain continues at the LR its champion ran at
-                champ = repo.checkpoint(s, warm_checkpoint_id).trial  # an external one: its configured LR
-                params = {**params, "learning_rate": champ.effective_lr or champ.params["learning_rate"]}
+                params = {**params, "learning_rate": lr_at(repo.checkpoint(s, warm_checkpoint_id))}
             t = Trial(stage_id=stage_id, optuna_number=number, kind=kind, params=params, reward_variant=reward or cfg.reward,
                       seed=seed, steps=steps, status=TrialStatus.QUEUED, deadline_s=deadline,
                       warm_start_checkpoint_id=warm_checkpoint_id)

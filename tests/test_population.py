@@ -65,8 +65,9 @@ def test_a_population_stage_records_every_members_lineage_and_promotes_from_it(t
             donor = t.params["exploited_from"]
             assert parent.params["member"] == (t.params["member"] if donor is None else donor)
             assert parent.params["generation"] == 0 and parent.kind == "member"
-            if donor is None:
-                assert t.params["learning_rate"] == pytest.approx(parent.effective_lr)
+            if donor is None:  # at the LR its own last checkpoint was saved with (the schedule moves it)
+                saved = repo.checkpoint(s, t.warm_start_checkpoint_id).meta["learning_rate"]
+                assert t.params["learning_rate"] == pytest.approx(saved) == pytest.approx(t.effective_lr)
         (exploited,) = [t for t in second if t.params["exploited_from"] is not None]  # 0.34 of 3: one
         score = {t.params["member"]: t.score for t in first}
         assert score[exploited.params["member"]] == worst.score  # the worst (ties: one of them)
