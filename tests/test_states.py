@@ -43,11 +43,13 @@ MADE = [
 
 
 def test_the_values_are_what_the_database_stores():
-    """Changing one needs a migration (0003 renamed 'complete')."""
+    """Changing one needs a migration (0003 renamed 'complete'); a new one fits the VARCHAR(16) columns,
+    which have no CHECK constraint, without one (`member`, population-based training)."""
     assert [s.value for s in C] == ["running", "completed", "stopped", "interrupted"]
     assert [s.value for s in S] == ["pending", "running", "promoted", "stopped", "skipped"]
     assert [s.value for s in T] == ["queued", "running", "completed", "pruned", "failed"]
-    assert [s.value for s in K] == ["search", "retrain", "external", "lost"]
+    assert [s.value for s in K] == ["search", "retrain", "external", "lost", "member"]
+    assert max(len(s.value) for machine in (C, S, T, K) for s in machine) <= 16
 
 
 def test_every_state_has_its_moves_listed():
