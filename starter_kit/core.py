@@ -158,6 +158,8 @@ class VBotEnv:
         self.spawn_heading_error = z()
         self.diverged_total = 0
         self._diverged_now = np.zeros(n, bool)
+        self._all_worlds = np.arange(n)  # built once: the per-world queries name them every step
+        self._foot_worlds = np.repeat(self._all_worlds, 4)
         self.obs = {name: np.zeros((n, dim), np.float32) for name, dim in self.observation_dims().items()}
 
     def seed(self, seed: int, env_ids: np.ndarray | None = None) -> None:
@@ -328,7 +330,7 @@ class VBotEnv:
         kin = dict(
             rot=rot, qpos=qpos, qvel=qvel, lin_vel_body=world_to_body(rot, lin_w), ang_vel_body=ang_b,
             gravity=-rot[:, 2, :], yaw_rate=(rot @ ang_b[:, :, None])[:, 2, 0], **nav,
-            worlds=np.arange(self.num_envs)[ids],  # whose terrain a point is on (terrain levels)
+            worlds=self._all_worlds[ids],  # whose terrain a point is on (terrain levels)
         )
         return kin
 
@@ -350,10 +352,10 @@ class VBotEnv:
         self.feet_air_time[contact_filt] = 0.0
         foot_vel = (foot_pos - self.prev_foot_pos) / self.dt
         self.prev_foot_pos = foot_pos
-        worlds = np.arange(self.num_envs)
+        worlds, foot_worlds = self._all_worlds, self._foot_worlds
         ground = self.arena.surface_height(qpos[:, :2], qpos[:, 2], worlds=worlds)
         foot_ground = self.arena.surface_height(foot_pos[:, :, :2].reshape(-1, 2), foot_pos[:, :, 2].ravel(),
-                                                worlds=np.repeat(worlds, 4)).reshape(-1, 4)
+                                                worlds=foot_worlds).reshape(-1, 4)
         # over a void (off the course's edge) there is no surface: report 1 m, never ±inf into a reward
         ground = np.where(np.isfinite(ground), ground, qpos[:, 2] - 1.0)
         foot_ground = np.where(np.isfinite(foot_ground), foot_ground, foot_pos[:, :, 2] - 1.0)

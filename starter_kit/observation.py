@@ -89,7 +89,9 @@ def height_scan(kin: dict, arena, cfg: ObservationConfig) -> np.ndarray:
     wy = base[:, 1:2] + s[:, None] * local[:, 0] + c[:, None] * local[:, 1]
     pts = np.stack([wx, wy], axis=2).reshape(-1, 2)
     z = np.repeat(base[:, 2], local.shape[0])
-    h = arena.surface_height(pts, z, worlds=np.repeat(kin["worlds"], local.shape[0])).reshape(base.shape[0], -1)
+    # the world of each scan point only where worlds differ (terrain levels): no array per step otherwise
+    worlds = np.repeat(kin["worlds"], local.shape[0]) if getattr(arena, "world_level", None) is not None else None
+    h = arena.surface_height(pts, z, worlds=worlds).reshape(base.shape[0], -1)
     return np.clip(np.nan_to_num(h - base[:, 2:3], neginf=-1.0), -1.0, 1.0)
 
 
