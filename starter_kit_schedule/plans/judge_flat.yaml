@@ -10,7 +10,9 @@
 # falls: candidates/judge_flat_wip3.pt); judge-flat-6 from wip3, where the reset std hurt again and the
 # retrains helped (promoted: 19.48 / 20 on 1000 MotrixSim episodes, 0.9 % falls: candidates/judge_flat_wip4.pt);
 # judge-flat-7 goes on from wip4 with its own std and no critic-only warm-up, its candidates re-evaluated
-# on 500 shared episodes (200 let a lucky pick through). docs/experiments/judge_flat.md.
+# on 500 shared episodes (200 let a lucky pick through), where LR x 1 made it worse; judge-flat-8 goes on
+# from wip4 at a fixed 0.3 x its LR (3e-6), and also re-evaluates the average of each top trial's last five
+# checkpoints. docs/experiments/judge_flat.md.
 name: judge_flat
 seed: 3
 trial_timeout_s: 900
@@ -30,7 +32,7 @@ stages:
       termination: {episode_seconds: 40.0}
       randomization: {push_interval_s: 4.0, push_velocity: 0.4}
     initial_checkpoint: starter_kit_schedule/pretrained/candidates/judge_flat_wip4.pt
-    warm_start: {lr_multiplier: 1.0, schedule: adaptive}
+    warm_start: {lr_multiplier: 0.3, schedule: fixed}
     steps_per_trial: 5000000
     num_envs: 256
     trials: 1
@@ -41,3 +43,4 @@ stages:
     top_k: 1
     reeval_episodes: 500
     reeval_peak: true
+    reeval_average: 5
