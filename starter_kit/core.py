@@ -261,6 +261,7 @@ class VBotEnv:
             reward = np.where(diverged, 0.0, reward)
             terms = {k: np.where(diverged, 0.0, v) for k, v in terms.items()}
         self._accumulate(state, reward, terms)
+        state.seal()  # resets below rewrite the physics its providers read
         done = state.terminated | state.timed_out
         episodes = self._capture_episodes(np.flatnonzero(done), state) if done.any() else None
         self._write_obs(slice(None), self._last_kin, state.stop_ready)
@@ -350,15 +351,11 @@ class VBotEnv:
         self.feet_air_time += self.dt
         air_time = self.feet_air_time.copy()  # at a touchdown: the swing that just ended
         self.feet_air_time[contact_filt] = 0.0
-        foot_vel = (foot_pos - self.prev_foot_pos) / self.dt
-        self.prev_foot_pos = foot_pos
-        worlds, foot_worlds = self._all_worlds, self._foot_worlds
+        prev_foot_pos, self.prev_foot_pos = self.prev_foot_pos, foot_pos  # rebound, never written in place
+        worlds = self._all_worlds
         ground = self.arena.surface_height(qpos[:, :2], qpos[:, 2], worlds=worlds)
-        foot_ground = self.arena.surface_height(foot_pos[:, :, :2].reshape(-1, 2), foot_pos[:, :, 2].ravel(),
-                                                worlds=foot_worlds).reshape(-1, 4)
         # over a void (off the course's edge) there is no surface: report 1 m, never ±inf into a reward
         ground = np.where(np.isfinite(ground), ground, qpos[:, 2] - 1.0)
-        foot_ground = np.where(np.isfinite(foot_ground), foot_ground, foot_pos[:, :, 2] - 1.0)
         body_contact = touch.body
         base_height = qpos[:, 2] - ground
         term = cfg.termination
@@ -381,17 +378,22 @@ class VBotEnv:
                                                        upright >= self.cos_tilt_limit, ball_touch))
         for name, first in events.items():
             self.event_steps[name][first] = self.episode_step[first]
-        joint_acc = (joint_vel - self.prev_joint_vel) / self.dt
-        self.prev_joint_vel = joint_vel.copy()
+        prev_joint_vel, self.prev_joint_vel = self.prev_joint_vel, joint_vel.copy()
+        # computed only if a reward term reads them (their inputs are this step's, kept by reference)
+        lazy = {
+            "foot_vel": lambda: (foot_pos - prev_foot_pos) / self.dt,
+            "joint_acc": lambda: (joint_vel - prev_joint_vel) / self.dt,
+            "foot_height": lambda: self._foot_height(foot_pos),
+        }
         state = StepState(
-            dt=self.dt, episode_step=self.episode_step.copy(), progress=self.progress,
+            lazy, dt=self.dt, episode_step=self.episode_step.copy(), progress=self.progress,
             base_pos=qpos[:, :3], base_quat=qpos[:, 3:7], base_height=base_height, yaw=kin["yaw"],
             lin_vel_world=qvel[:, :3], lin_vel_body=kin["lin_vel_body"], ang_vel_body=kin["ang_vel_body"],
             yaw_rate=kin["yaw_rate"], projected_gravity=kin["gravity"],
-            joint_pos=qpos[:, Q], joint_vel=joint_vel, joint_acc=joint_acc, default_joint_pos=self.default_q,
+            joint_pos=qpos[:, Q], joint_vel=joint_vel, default_joint_pos=self.default_q,
             joint_limits=self.joint_limits, torques=torques, torque_limits=self.torque_limit,
             action=actions, filtered_action=self.filtered.copy(), prev_filtered_action=prev_filtered,
-            foot_pos=foot_pos, foot_vel=foot_vel, foot_height=foot_pos[:, :, 2] - foot_ground,
+            foot_pos=foot_pos,
             foot_force=foot_force, foot_contact=contact, feet_air_time=air_time, feet_first_contact=first_contact,
             body_contact=body_contact, leg_contact=touch.legs,
             command=kin["command"], target=self.task.target().copy(), target_error=kin["target_error"],
@@ -405,6 +407,12 @@ class VBotEnv:
         if advanced.any():  # the route moved on: observe the new waypoint; distances restart from it
             self._retarget(np.flatnonzero(advanced))
         return state
+
+    def _foot_height(self, foot_pos: np.ndarray) -> np.ndarray:
+        """(N, 4) foot centres above the terrain under them (1 m over a void)."""
+        ground = self.arena.surface_height(foot_pos[:, :, :2].reshape(-1, 2), foot_pos[:, :, 2].ravel(),
+                                           worlds=self._foot_worlds).reshape(-1, 4)
+        return foot_pos[:, :, 2] - np.where(np.isfinite(ground), ground, foot_pos[:, :, 2] - 1.0)
 
     def _retarget(self, ids: np.ndarray) -> None:
         kin = self._last_kin = dict(self._last_kin)

@@ -7,15 +7,18 @@ All arrays are numpy, first axis = world.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-from typing import NamedTuple, Protocol
+from typing import Any, Callable, Mapping, NamedTuple, Protocol
 
 import numpy as np
 
 
-@dataclass
 class StepState:
-    """Everything known about the N worlds right after a control step, before any reset."""
+    """Everything known about the N worlds right after a control step, before any reset.
+
+    A field is either given when the state is made or computed on its first read by a provider the
+    env hands over (`lazy`), so what no reward term reads is never computed. Providers read the
+    step's physics: the env calls `seal()` when its step is over, after which a field nobody read
+    raises instead of reading the next step's state."""
 
     dt: float  # control period, s
     episode_step: np.ndarray  # (N,) steps taken in the current episode, this one included
@@ -75,6 +78,28 @@ class StepState:
     diverged: np.ndarray  # (N,) bool, physics blew up (reset, not scored)
     timed_out: np.ndarray  # (N,) bool, time limit (not a terminal state)
 
+    def __init__(self, lazy: Mapping[str, Callable[[], Any]] | None = None, **values: Any):
+        lazy = dict(lazy or {})
+        given = set(values) | set(lazy)
+        unknown, missing, twice = sorted(given - FIELDS), sorted(FIELDS - given), sorted(set(values) & set(lazy))
+        if unknown or missing or twice:
+            raise TypeError(f"StepState: unknown fields {unknown}, missing {missing}, given and lazy {twice}")
+        self.__dict__.update(values)
+        self.__dict__["_lazy"] = lazy
+
+    def __getattr__(self, name: str) -> Any:  # called only for a field not yet in __dict__
+        provider = self.__dict__.get("_lazy", {}).pop(name, None)
+        if provider is not None:
+            value = self.__dict__[name] = provider()
+            return value
+        if name in FIELDS:
+            raise AttributeError(f"StepState.{name} was not read during its step (a sealed state computes nothing)")
+        raise AttributeError(f"StepState has no field {name!r}")
+
+    def seal(self) -> None:
+        """The step is over: drop the providers of fields nobody read."""
+        self._lazy.clear()
+
     @property
     def num_envs(self) -> int:
         return self.base_pos.shape[0]
@@ -83,6 +108,9 @@ class StepState:
     def terminated(self) -> np.ndarray:
         """Terminal states (PPO does not bootstrap through these)."""
         return self.fell | self.out_of_bounds | self.diverged
+
+
+FIELDS = frozenset(StepState.__annotations__)
 
 
 class RewardOutput(NamedTuple):
