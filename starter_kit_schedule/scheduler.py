@@ -142,20 +142,17 @@ def create_campaign(store: Store, plan: Plan, mode: str, budget_hours: float, ca
     return campaign_id
 
 
-def configured_lr(meta) -> float:
-    """The learning rate a checkpoint's run was configured with (its optimizer's last LR may be any
-    point of the adaptive schedule's sawtooth)."""
-    return float(meta.train_config()["ppo"]["learning_rate"])
-
-
 def record_external(s, stage_id: int, path: Path):
     """A checkpoint from outside the campaign (the shipped walker, a --warm-from or pinned file) as a
-    completed "external" trial of the stage with its final checkpoint; its params carry the LR its run
-    was configured with, which a warm start or retrain from it goes on from."""
+    completed "external" trial of the stage with its final checkpoint; its params carry the LR its
+    optimizer was at when the checkpoint was saved, which a warm start or retrain from it goes on from,
+    as from the campaign's own checkpoints (`lr_at`). Not the LR its run was configured with: a
+    fine-tuned walker that lived at the adaptive schedule's 1e-5 floor, continued at its configured
+    3e-4 (× a warm start's multiplier), lost its gait within a few hundred iterations (judge-flat-7, -8)."""
     from starter_kit_schedule.trainer.checkpoint import load_checkpoint
 
     meta, _ = load_checkpoint(path)
-    t = Trial(stage_id=stage_id, kind=TrialKind.EXTERNAL, params={"learning_rate": configured_lr(meta)},
+    t = Trial(stage_id=stage_id, kind=TrialKind.EXTERNAL, params={"learning_rate": float(meta.learning_rate)},
               reward_variant=meta.reward_id.split("@")[0], reward_id=meta.reward_id, seed=meta.seed,
               steps=meta.env_steps, status=TrialStatus.COMPLETED, run_dir=str(path.parent), env_steps=meta.env_steps)
     s.add(t)
@@ -174,7 +171,7 @@ def _register_external_champion(store: Store, campaign_id: str, stage_index: int
 
 def lr_at(checkpoint) -> float:
     """The LR a run continuing from `checkpoint` goes on at: the optimizer's when it was saved (an
-    adaptive schedule moves it), else its trial's; an external checkpoint's: its configured one."""
+    adaptive schedule moves it), else its trial's (an external checkpoint's: its saved one too)."""
     trial = checkpoint.trial
     if trial.kind != TrialKind.EXTERNAL and (checkpoint.meta or {}).get("learning_rate"):
         return float(checkpoint.meta["learning_rate"])

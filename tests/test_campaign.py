@@ -217,9 +217,10 @@ def test_a_champion_that_meets_the_bar_is_screened_before_promotion(tmp_path):
         assert failed == 0 or "screen face_away" in st.decision
 
 
-def test_retraining_an_external_champion_uses_its_configured_lr_and_a_trials_steps(tmp_path):
+def test_retraining_an_external_champion_uses_its_saved_lr_and_a_trials_steps(tmp_path):
     """When the walker itself is the best and misses the bar, the retrain goes on from it at the LR
-    its run was configured with, for twice a trial's steps (not twice the walker's whole history)."""
+    its optimizer was at when saved (1e-5, not the 3e-4 its run was configured with), for twice a
+    trial's steps (not twice the walker's whole history)."""
     plan = walker_stage_plan(promotion=load_plan("smoke").stages[0].promotion.model_copy(
         update={"threshold": 2.0, "patience": 1}))  # reach rate 2.0: never met
     store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
@@ -229,7 +230,7 @@ def test_retraining_an_external_champion_uses_its_configured_lr_and_a_trials_ste
         st = repo.campaign(s, "again").stages[0]
         (external,), (retrain,) = ([t for t in st.trials if t.kind == k] for k in ("external", "retrain"))
         assert repo.checkpoint(s, retrain.warm_start_checkpoint_id).trial_id == external.id
-        assert retrain.effective_lr == pytest.approx(3e-4) == external.params["learning_rate"]
+        assert retrain.effective_lr == pytest.approx(1e-5) == external.params["learning_rate"]
         assert retrain.steps == 2 * plan.stages[0].steps_per_trial
 
 
@@ -244,7 +245,7 @@ def test_promote_pins_a_checkpoint_file_after_evaluating_it(tmp_path):
         st = repo.campaign(s, "pin").stages[0]
         champion = repo.checkpoint(s, st.champion_checkpoint_id)
         assert st.status == "promoted" and champion.trial.kind == "external"
-        assert champion.trial.params == {"learning_rate": pytest.approx(3e-4)}  # what a warm start goes on from
+        assert champion.trial.params == {"learning_rate": pytest.approx(1e-5)}  # what a warm start goes on from
         manual = [e for e in champion.evaluations if e.kind == "manual"]
         assert len(manual) == 1 and manual[0].score > 0.5  # the walker reaches a centre 2 m away
 

@@ -10,9 +10,10 @@
 # falls: candidates/judge_flat_wip3.pt); judge-flat-6 from wip3, where the reset std hurt again and the
 # retrains helped (promoted: 19.48 / 20 on 1000 MotrixSim episodes, 0.9 % falls: candidates/judge_flat_wip4.pt);
 # judge-flat-7 goes on from wip4 with its own std and no critic-only warm-up, its candidates re-evaluated
-# on 500 shared episodes (200 let a lucky pick through), where LR x 1 made it worse; judge-flat-8 goes on
-# from wip4 at a fixed 0.3 x its LR (3e-6), and also re-evaluates the average of each top trial's last five
-# checkpoints. docs/experiments/judge_flat.md.
+# on 500 shared episodes (200 let a lucky pick through). judge-flat-7 and -8 ran at 3e-4 and 9e-5: an
+# external checkpoint's warm start went on from its configured LR, not the 1e-5 it was saved at (fixed);
+# judge-flat-9 goes on from wip4 at a fixed 0.3 x its saved LR (3e-6), and also re-evaluates the average
+# of each top trial's last five checkpoints. docs/experiments/judge_flat.md.
 name: judge_flat
 seed: 3
 trial_timeout_s: 900

@@ -15,6 +15,9 @@ stages:
       task: {spawn_radius: [6.0, 11.5]}
       termination: {episode_seconds: 40.0}
     initial_checkpoint: starter_kit_schedule/pretrained/flat_walker.pt
+    # 0.5 x 3e-4: the walker's saved LR is the adaptive schedule's 1e-5 floor
+    search:
+      learning_rate: {kind: fixed, value: 3.0e-4}
     warm_start: {lr_multiplier: 0.5}
     steps_per_trial: 1500000
     num_envs: 256
