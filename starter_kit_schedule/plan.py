@@ -127,6 +127,17 @@ class Leg(FrozenFinite):
     steps: int | None = Field(None, gt=0, description="env steps (None: twice the champion's trial)")
     distill: bool = Field(False, description="train a fresh actor and critic (the plan's network sizes) to copy "
                           "the champion (DAgger) instead of fine-tuning it; the LR is then ppo.learning_rate")
+    symmetrize: bool = Field(False, description="fine-tune the champion's exact left-right symmetric copy "
+                             "(`automl symmetrize`: networks twice as wide, which this leg and the retrains on from "
+                             "it use unless its ppo says otherwise)")
+    ppo: dict[str, Any] = Field(default_factory=dict, description="PPO settings of this leg and the retrains on "
+                                "from it, over the plan's (e.g. symmetry_augmentation, or a distillation's LR)")
+
+    @model_validator(mode="after")
+    def _one_start(self) -> "Leg":
+        if self.distill and self.symmetrize:
+            raise ValueError("a leg distils the champion or symmetrises it, not both")
+        return self
 
 
 class Stage(FrozenFinite):
@@ -333,6 +344,10 @@ def check_train_configs(plan: Plan, source: str) -> None:
                 env_config(s.env_id, **merge_overrides(merge_overrides(env, s.train_overrides), leg.train_overrides))
             except EnvConfigError as err:
                 raise PlanError(f"{at}.legs.{j}.train_overrides': {err}") from None
+            try:
+                PPOConfig.model_validate({**plan.ppo, **leg.ppo})
+            except ValidationError as err:
+                raise _first_error(err, source, f"stages.{i}.legs.{j}.ppo", tuple(PPOConfig.model_fields)) from None
         points = _search_points(s)
         for params in [*points, *({**points[0], **p} for p in s.seed_params)]:
             try:  # a stand-in warm-start path: only the warm start's LR is checked here

@@ -24,7 +24,7 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
     on = params.get(LEG_KEY, params.get(ON_LEG_KEY))
     leg = stage.legs[on] if on is not None else None
     ppo_params = {k: v for k, v in params.items() if not k.startswith("reward.") and k not in TRAIN_KEYS | BOOKKEEPING_KEYS}
-    ppo = PPOConfig.model_validate({**plan.ppo, **ppo_params})
+    ppo = PPOConfig.model_validate({**plan.ppo, **ppo_params, **_leg_ppo(plan, leg)})
     warm = None
     if warm_checkpoint is not None and (stage.warm_start is not None or retrain):
         base = params.get("learning_rate", warm_base_lr if warm_base_lr is not None else ppo.learning_rate)
@@ -33,7 +33,8 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
         fresh_reward = {} if retrain else {"critic_warmup_iterations": rule.critic_warmup_iterations,
                                            "noise_std": rule.noise_std}  # a retrain continues its own run
         warm = WarmStart(checkpoint=warm_checkpoint, learning_rate=base * multiplier, schedule=rule.schedule,
-                         freeze_normalizer=rule.freeze_normalizer, **fresh_reward)
+                         freeze_normalizer=rule.freeze_normalizer, symmetrize=bool(leg and leg.symmetrize and first_round),
+                         **fresh_reward)
     env = merge_overrides(plan.stage_env_overrides(stage), stage.train_overrides)
     if leg is not None:
         env = merge_overrides(env, leg.train_overrides)
@@ -47,6 +48,17 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
         num_envs=int(params.get("num_envs", stage.num_envs)), total_steps=steps, seed=seed, ppo=ppo,
         callback_every=1, save_every=10**9, deadline_s=deadline_s, run_dir=run_dir, warm_start=warm, distill=distill,
     )
+
+
+def _leg_ppo(plan: Plan, leg) -> dict[str, Any]:
+    """A leg's PPO settings; a symmetrising leg's line runs networks twice the plan's width."""
+    if leg is None:
+        return {}
+    if not leg.symmetrize:
+        return dict(leg.ppo)
+    base = PPOConfig.model_validate(plan.ppo)
+    wide = {k: [2 * d for d in getattr(base, k)] for k in ("actor_hidden_dims", "critic_hidden_dims")}
+    return {**wide, **leg.ppo}
 
 
 def eval_every(stage: Stage, cfg: TrainConfig) -> int:

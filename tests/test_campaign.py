@@ -16,6 +16,8 @@ from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.plan import Leg, Param, PlanError, Screen, load_plan
 from starter_kit_schedule.scheduler import Scheduler, create_campaign
 from starter_kit_schedule.states import TrialStatus
+from starter_kit_schedule.trainer.config import PPOConfig
+from starter_kit_schedule.trainer.lineage import lineage
 
 from helpers import campaign_cmd, check_finished_campaign
 
@@ -365,6 +367,8 @@ def test_legs_past_the_patience_and_bad_leg_overrides_are_refused(tmp_path):
     refused([{"reward": "course_nav_v1"}, {"lr_multiplier": 0.5}], 0, r"stages.1.*2 legs but promotion.patience 0")
     refused([{"reward": "nope_v2"}], 1, r"stages.1.legs.0.reward.*unknown reward variant 'nope_v2'")
     refused([{"train_overrides": {"termination": {"episode_secs": 3}}}], 1, r"stages.1.legs.0.train_overrides.*episode_secs")
+    refused([{"ppo": {"symmetry": True}}], 1, r"key 'stages.1.legs.0.ppo.symmetry'.*known: .*symmetry_augmentation")
+    refused([{"distill": True, "symmetrize": True}], 1, r"distils the champion or symmetrises it, not both")
 
 
 def test_average_and_distill_are_stage_features_a_campaign_runs(tmp_path):
@@ -387,6 +391,29 @@ def test_average_and_distill_are_stage_features_a_campaign_runs(tmp_path):
         teacher = repo.checkpoint(s, student.warm_start_checkpoint_id).path
         assert resolved["train"]["distill"]["teacher"] == teacher and resolved["train"]["warm_start"] is None
         assert student.status == TrialStatus.COMPLETED
+
+
+def test_a_symmetrize_leg_fine_tunes_the_champions_symmetric_copy_and_its_line_stays_wide(tmp_path):
+    """A leg with symmetrize starts from the champion's exact left-right symmetric copy (twice as wide)
+    with its own PPO settings; the retrain on from it keeps the wide networks and those settings."""
+    plan = _retraining_plan(2, (Leg(symmetrize=True, ppo={"symmetry_augmentation": True}, steps=512),))
+    store = _run_to_a_stop(tmp_path, plan, "sym")
+    narrow = PPOConfig.model_validate(plan.ppo).actor_hidden_dims
+    with store.session() as s:
+        st = repo.campaign(s, "sym").stages[1]
+        first, second = [t for t in st.trials if t.kind == "retrain"]
+        assert first.status == second.status == TrialStatus.COMPLETED
+        # the retrain after the leg goes on from the better of the two lines: the leg's stays wide
+        on_leg = repo.checkpoint(s, second.warm_start_checkpoint_id).trial_id == first.id
+        assert second.params.get("on_leg") == (0 if on_leg else None)
+        for t, symmetrized, wide in ((first, True, True), (second, False, on_leg)):
+            train = json.loads((Path(t.run_dir) / "resolved_config.json").read_text())["train"]
+            assert train["warm_start"]["symmetrize"] is symmetrized and train["ppo"]["symmetry_augmentation"] is wide
+            assert train["ppo"]["actor_hidden_dims"] == [(2 if wide else 1) * d for d in narrow]
+        final = [c for c in first.checkpoints if c.kind == "final"][0]
+        assert list(final.meta["actor_hidden_dims"]) == [2 * d for d in narrow]
+        warm = repo.checkpoint(s, first.warm_start_checkpoint_id).path
+        assert lineage(Path(final.path)).legs[-2].symmetrized_from == warm
 
 
 def test_a_leg_stopped_midway_runs_again_on_resume(tmp_path):

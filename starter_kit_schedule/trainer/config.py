@@ -82,6 +82,8 @@ class WarmStart(FrozenFinite):
                                           "the actor follows its advantages")
     noise_std: float | None = Field(None, gt=0, description="reset the actor's action std (exploration) to this; "
                                     "None: keep the checkpoint's")
+    symmetrize: bool = Field(False, description="start from the checkpoint's exact left-right symmetric copy "
+                             "(networks twice as wide: the run's hidden dims must be)")
 
 
 class Distill(FrozenFinite):

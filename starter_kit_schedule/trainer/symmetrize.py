@@ -18,7 +18,7 @@ import torch
 
 from starter_kit.symmetry import Map, action_map, observation_maps
 from starter_kit_schedule.trainer.checkpoint import (
-    CheckpointError, fold_normalizer, load_checkpoint, save_checkpoint)
+    CheckpointError, CheckpointMeta, fold_normalizer, load_checkpoint, save_checkpoint)
 from starter_kit_schedule.trainer.evaluate import eval_env_config
 
 
@@ -64,9 +64,8 @@ def _group_matrix(groups: list[str], maps: dict[str, Map]) -> torch.Tensor:
     return torch.block_diag(*(mirror_matrix(maps[g]) for g in groups))
 
 
-def symmetrize_weights(src: Path, dst: Path) -> Path:
-    """Write the symmetrised copy of a checkpoint's actor and critic (no optimizer) to dst."""
-    meta, state = load_checkpoint(Path(src))
+def symmetrized(meta: CheckpointMeta, state: dict, src: Path | str) -> tuple[CheckpointMeta, dict]:
+    """A checkpoint's symmetrised actor and critic (no optimizer) and the metadata that describes them."""
     maps = observation_maps(meta.obs_dims, eval_env_config(meta).observation)
     act = mirror_matrix(action_map())
     nets = {"actor_state_dict": ("actor", act), "critic_state_dict": ("critic", None)}
@@ -76,4 +75,10 @@ def symmetrize_weights(src: Path, dst: Path) -> Path:
         "actor_hidden_dims": tuple(2 * d for d in meta.actor_hidden_dims),
         "critic_hidden_dims": tuple(2 * d for d in meta.critic_hidden_dims),
         "symmetrized_from": str(src)})
-    return save_checkpoint(Path(dst), sym, out)
+    return sym, out
+
+
+def symmetrize_weights(src: Path, dst: Path) -> Path:
+    """Write the symmetrised copy of a checkpoint's actor and critic (no optimizer) to dst."""
+    meta, state = load_checkpoint(Path(src))
+    return save_checkpoint(Path(dst), *symmetrized(meta, state, src))

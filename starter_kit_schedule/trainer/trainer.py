@@ -190,6 +190,10 @@ class Trainer:
     def _warm_start(self) -> None:
         ws = self.cfg.warm_start
         meta, state = self._load_checked(ws.checkpoint)
+        if ws.symmetrize:  # imported here: symmetrize reaches this module through the evaluation
+            from starter_kit_schedule.trainer.symmetrize import symmetrized
+
+            meta, state = symmetrized(meta, state, ws.checkpoint)
         dims = self.env.observation_dims()
         for name, model in (("actor", self.alg.actor), ("critic", self.alg.critic)):
             saved = state[f"{name}_state_dict"]
