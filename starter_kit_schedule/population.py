@@ -17,13 +17,12 @@ from starter_kit_schedule.db import repo
 from starter_kit_schedule.decisions import Member, population_next, trial_deadline
 from starter_kit_schedule.plan import EXPLOITED_KEY, GENERATION_KEY, MEMBER_KEY
 from starter_kit_schedule.states import TERMINAL, StageStatus, TrialKind, TrialStatus
+from starter_kit_schedule.trials import lr_at
 
 
 def _member(s, m: int, t) -> Member:
     """A member at its generation's end: its score, its parameters at the LR its final checkpoint
     was saved with (an adaptive schedule moves it), that checkpoint."""
-    from starter_kit_schedule.scheduler import lr_at
-
     final = repo.final_checkpoint(s, t.id)
     lr = lr_at(final) if final is not None else t.effective_lr or t.params.get("learning_rate")
     return Member(m, t.score, {**t.params, "learning_rate": lr}, final.id if final is not None else None)

@@ -25,6 +25,7 @@ from starter_kit_schedule.decisions import (average_members, continuation, decid
                                             trial_deadline, unclocked_s)
 from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Plan, PlanError, plan_from_json
 from starter_kit_schedule.population import PopulationStage
+from starter_kit_schedule.trials import lr_at
 from starter_kit_schedule.plan import Stage as StagePlan  # a stage as planned; db.models.Stage: as run
 from starter_kit_schedule.states import TERMINAL, CampaignStatus, StageStatus, TrialKind, TrialStatus
 
@@ -146,7 +147,7 @@ def record_external(s, stage_id: int, path: Path):
     """A checkpoint from outside the campaign (the shipped walker, a --warm-from or pinned file) as a
     completed "external" trial of the stage with its final checkpoint; its params carry the LR its
     optimizer was at when the checkpoint was saved, which a warm start or retrain from it goes on from,
-    as from the campaign's own checkpoints (`lr_at`). Not the LR its run was configured with: a
+    as from the campaign's own checkpoints (`trials.lr_at`). Not the LR its run was configured with: a
     fine-tuned walker that lived at the adaptive schedule's 1e-5 floor, continued at its configured
     3e-4 (× a warm start's multiplier), lost its gait within a few hundred iterations (judge-flat-7, -8)."""
     from starter_kit_schedule.trainer.checkpoint import load_checkpoint
@@ -167,15 +168,6 @@ def _register_external_champion(store: Store, campaign_id: str, stage_index: int
         prev = next(st for st in repo.campaign(s, campaign_id).stages if st.index == stage_index - 1)
         prev.champion_checkpoint_id = record_external(s, prev.id, path).id
         prev.decision = f"external champion {path}"
-
-
-def lr_at(checkpoint) -> float:
-    """The LR a run continuing from `checkpoint` goes on at: the optimizer's when it was saved (an
-    adaptive schedule moves it), else its trial's (an external checkpoint's: its saved one too)."""
-    trial = checkpoint.trial
-    if trial.kind != TrialKind.EXTERNAL and (checkpoint.meta or {}).get("learning_rate"):
-        return float(checkpoint.meta["learning_rate"])
-    return trial.effective_lr or trial.params["learning_rate"]
 
 
 def _import_evaluation() -> None:

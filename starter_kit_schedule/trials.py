@@ -50,6 +50,16 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
     )
 
 
+def lr_at(checkpoint) -> float:
+    """The LR a run warm-started or continued from a checkpoint row goes on at (before a stage's
+    or leg's multiplier): its optimizer's when it was saved (an adaptive schedule moves it; an
+    external file's too), else its trial's."""
+    if (checkpoint.meta or {}).get("learning_rate"):
+        return float(checkpoint.meta["learning_rate"])
+    trial = checkpoint.trial
+    return trial.effective_lr or trial.params["learning_rate"]
+
+
 def _leg_ppo(plan: Plan, leg) -> dict[str, Any]:
     """A leg's PPO settings; a symmetrising leg's line runs networks twice the plan's width."""
     if leg is None:

@@ -39,7 +39,7 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
     from starter_kit_schedule.trainer.checkpoint import load_checkpoint
     from starter_kit_schedule.trainer.evaluate import evaluate
     from starter_kit_schedule.trainer.trainer import Trainer
-    from starter_kit_schedule.trials import eval_every, train_config
+    from starter_kit_schedule.trials import eval_every, lr_at, train_config
 
     with store.session() as s:
         t = repo.trial(s, trial_id)
@@ -50,7 +50,7 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
         stage = plan.stage(st.name)
         warm = repo.checkpoint(s, t.warm_start_checkpoint_id) if t.warm_start_checkpoint_id else None
         warm_path = Path(warm.path) if warm else None
-        warm_base_lr = (warm.trial.params.get("learning_rate", plan.ppo.get("learning_rate"))) if warm else None
+        warm_base_lr = lr_at(warm) if warm else None  # where the warm start's run was when it saved it
         cfg = train_config(plan, stage, dict(t.params), t.seed, t.steps, Path(t.run_dir), t.deadline_s, warm_path,
                            warm_base_lr, retrain=continues_its_run(t.kind, t.params))
         # a worker on another node has a pid that means nothing where the orchestrator runs

@@ -179,6 +179,25 @@ def test_the_initial_checkpoint_stays_champion_when_fine_tuning_ruins_it(tmp_pat
         assert champion.trial.kind == "external" and st.status == "promoted"
 
 
+def test_a_stage_without_a_searched_lr_warm_starts_at_the_lr_its_champion_was_saved_at(tmp_path):
+    """One rule for every warm start: the champion checkpoint's saved LR (where its run was, not what it
+    was configured with) × the stage's multiplier."""
+    plan = load_plan("smoke")
+    flat, bumps = plan.stages
+    search = {k: v for k, v in bumps.search.items() if k != "learning_rate"}
+    plan = plan.model_copy(update={"stages": (flat.model_copy(update={"trials": 1, "top_k": 1}),
+                                              bumps.model_copy(update={"trials": 1, "search": search}))})
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "full", 0.2, "saved", tmp_path / "runs")
+    Scheduler(store, "saved").run()
+    with store.session() as s:
+        first, second = repo.campaign(s, "saved").stages
+        (trial,) = [t for t in second.trials if t.kind == "search"]
+        champion = repo.checkpoint(s, first.champion_checkpoint_id)
+        assert trial.warm_start_checkpoint_id == champion.id and "learning_rate" not in trial.params
+        assert trial.effective_lr == pytest.approx(champion.meta["learning_rate"] * bumps.warm_start.lr_multiplier)
+
+
 def test_a_retrain_continues_at_the_learning_rate_its_champion_ran_at(tmp_path):
     """A warm-started stage's champion trained at (its LR × the stage's multiplier); retraining it
     with more steps must go on at that effective LR, not at the searched value before the multiplier."""
