@@ -59,6 +59,9 @@ class WarmStartRule(FrozenFinite):
                                           "(a new stage's reward gives the old critic wrong values)")
     noise_std: float | None = Field(None, gt=0, description="reset the warm-started actor's action std: a "
                                     "champion whose std sits at its floor cannot explore a new reward")
+    refit_normalizer_steps: int = Field(0, ge=0, description="control steps of the champion in the new stage's "
+                                        "env whose observation statistics re-base its normalisers, its function "
+                                        "kept (flat ground → terrain: the height scan's spread grows ~3×); 0: keep")
 
 
 class Screen(FrozenFinite):

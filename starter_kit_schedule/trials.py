@@ -31,7 +31,8 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
         rule = stage.warm_start or WarmStartRule()
         multiplier = (leg.lr_multiplier if leg and first_round else 1.0) if retrain else rule.lr_multiplier
         fresh_reward = {} if retrain else {"critic_warmup_iterations": rule.critic_warmup_iterations,
-                                           "noise_std": rule.noise_std}  # a retrain continues its own run
+                                           "noise_std": rule.noise_std,  # a retrain continues its own run
+                                           "refit_normalizer_steps": rule.refit_normalizer_steps}
         warm = WarmStart(checkpoint=warm_checkpoint, learning_rate=base * multiplier, schedule=rule.schedule,
                          freeze_normalizer=rule.freeze_normalizer, symmetrize=bool(leg and leg.symmetrize and first_round),
                          **fresh_reward)

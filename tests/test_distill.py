@@ -139,8 +139,8 @@ def test_the_config_hash_covers_the_keys_of_its_schema():
     warm = TrainConfig(warm_start={"checkpoint": "w.pt", "learning_rate": 1e-4}).hashed()["warm_start"]
     assert set(warm) == {"checkpoint", "learning_rate", "schedule", "freeze_normalizer"}
     warmed = TrainConfig(warm_start={"checkpoint": "w.pt", "learning_rate": 1e-4, "critic_warmup_iterations": 5,
-                                     "noise_std": 0.2}).hashed()["warm_start"]
-    assert {"critic_warmup_iterations", "noise_std"} <= set(warmed)  # once set, they count
+                                     "noise_std": 0.2, "symmetrize": True, "refit_normalizer_steps": 3}).hashed()["warm_start"]
+    assert {"critic_warmup_iterations", "noise_std", "symmetrize", "refit_normalizer_steps"} <= set(warmed)  # once set, they count
     distilled = TrainConfig(distill=Distill(teacher="t.pt"))
     assert set(distilled.hashed()["distill"]) == {"teacher", "teacher_iterations", "epochs"}
     assert distilled.config_hash() != SCHEMA_1_HASH  # once set, it counts

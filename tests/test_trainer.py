@@ -11,7 +11,7 @@ from starter_kit_schedule.trainer import metrics
 from starter_kit import make_env
 from starter_kit_schedule.trainer.checkpoint import CheckpointError, load_checkpoint, policy_overrides, save_checkpoint
 from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig, WarmStart
-from starter_kit_schedule.trainer.trainer import Trainer, load_policy, train
+from starter_kit_schedule.trainer.trainer import Trainer, load_policy, rebuild, train
 from tiny_runs import TINY_PPO, tiny
 
 
@@ -70,6 +70,33 @@ def test_warm_start_loads_weights_and_sets_the_asked_lr(tmp_path):
     assert torch.equal(trainer.alg.actor.obs_normalizer._mean, norm_before)  # frozen
     assert json.loads((cfg.run_dir / "resolved_config.json").read_text())["warm_start_effective_lr"] == \
         pytest.approx(1.23e-4)
+
+
+def test_a_warm_start_can_rebase_its_normalisers_on_the_new_env_keeping_the_policy(tmp_path):
+    """A flat-ground policy moved to section 1 with refit_normalizer_steps: its normalisers take the
+    spread its inputs have there (the height scan's grows on the bumps), and actor and critic still
+    compute what the checkpoint computes."""
+    source = train(tiny(tmp_path, "flat", env_overrides={"observation": {"height_scan": True}}))
+    steps = 30
+    cfg = tiny(tmp_path, "bumps", env_id="vbot_navigation_section01",
+               warm_start=WarmStart(checkpoint=source.checkpoint, learning_rate=1e-4, refit_normalizer_steps=steps))
+    trainer = Trainer(cfg)
+    meta, state = load_checkpoint(source.checkpoint)
+    before = {name: rebuild(meta, state, name, source.checkpoint) for name in ("actor", "critic")}
+    obs = trainer.venv.get_observations()
+    for name, model in (("actor", trainer.alg.actor), ("critic", trainer.alg.critic)):
+        norm = model.obs_normalizer
+        assert int(norm.count) == steps * cfg.num_envs
+        old_std = state[f"{name}_state_dict"]["obs_normalizer._std"]
+        assert not torch.allclose(norm._std, old_std)
+        with torch.inference_mode():
+            torch.testing.assert_close(model(obs), before[name](obs), rtol=1e-4, atol=1e-4)
+    scan = slice(meta.obs_dims["policy"], None)  # the actor reads policy, then height_scan
+    old_scan = state["actor_state_dict"]["obs_normalizer._std"][0, scan]
+    assert trainer.alg.actor.obs_normalizer._std[0, scan].max() > 2 * old_scan.max()  # rays over the bump field
+    with pytest.raises(ValueError, match="ppo.obs_normalization is off"):
+        tiny(tmp_path, "x", ppo=TINY_PPO.model_copy(update={"obs_normalization": False}),
+             warm_start=WarmStart(checkpoint=source.checkpoint, learning_rate=1e-4, refit_normalizer_steps=2))
 
 
 def test_resume_continues_iteration_optimizer_and_rng(tmp_path):

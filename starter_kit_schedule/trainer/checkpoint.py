@@ -260,6 +260,23 @@ def fold_normalizer(net: dict) -> dict:
     return out
 
 
+def rebase_normalizer(net: dict, mean: torch.Tensor, std: torch.Tensor, count: int) -> dict:
+    """The same function with the normaliser set to (mean, std, count): the old one is folded into the
+    first layer, then the new one unfolded from it (W' = W_raw (std' + eps), b' = b_raw + W_raw mean')."""
+    raw = fold_normalizer(net)
+    eps = 1e-2
+    out = dict(net)
+    out["mlp.0.weight"] = raw["mlp.0.weight"] * (std.reshape(-1) + eps)
+    out["mlp.0.bias"] = raw["mlp.0.bias"] + raw["mlp.0.weight"] @ mean.reshape(-1)
+    out[NORMALIZER_PREFIX + "_mean"] = mean.reshape(net[NORMALIZER_PREFIX + "_mean"].shape).clone()
+    out[NORMALIZER_PREFIX + "_std"] = std.reshape(net[NORMALIZER_PREFIX + "_std"].shape).clone()
+    if NORMALIZER_PREFIX + "_var" in net:
+        out[NORMALIZER_PREFIX + "_var"] = out[NORMALIZER_PREFIX + "_std"] ** 2
+    if NORMALIZER_PREFIX + "count" in net:
+        out[NORMALIZER_PREFIX + "count"] = torch.tensor(count, dtype=net[NORMALIZER_PREFIX + "count"].dtype)
+    return out
+
+
 def _deployment_difference(a: CheckpointMeta, b: CheckpointMeta) -> str | None:
     """The first setting that makes b's policy run differently from a's, or None."""
     for field in ("env_id", "obs_layout", "obs_dims", "num_actions", "obs_groups", "actor_hidden_dims",

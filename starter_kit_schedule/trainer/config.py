@@ -24,7 +24,8 @@ MAX_TRAIN_SEED = 2**31 - 1  # evaluation seeds live above this, so they are neve
 CONFIG_SCHEMA = 1
 UNHASHED = frozenset({"run_dir", "deadline_s", "stop_at_steps"})  # where and how long, not what is trained
 LATER_UNSET = {"distill": None}  # added after schema 1: hashed once set
-WARM_START_LATER_UNSET = {"critic_warmup_iterations": 0, "noise_std": None}  # warm_start's, likewise
+WARM_START_LATER_UNSET = {"critic_warmup_iterations": 0, "noise_std": None,  # warm_start's, likewise
+                          "symmetrize": False, "refit_normalizer_steps": 0}
 # rsl-rl's resolve_nn_activation names (checked against it in tests): a misspelt one used to pass
 # validation and fail in the worker, or in eval, long after the config was accepted
 ACTIVATIONS = ("elu", "selu", "relu", "crelu", "lrelu", "tanh", "sigmoid", "softplus", "gelu", "swish", "mish",
@@ -84,6 +85,11 @@ class WarmStart(FrozenFinite):
                                     "None: keep the checkpoint's")
     symmetrize: bool = Field(False, description="start from the checkpoint's exact left-right symmetric copy "
                              "(networks twice as wide: the run's hidden dims must be)")
+    refit_normalizer_steps: int = Field(0, ge=0, description="re-base the observation normalisers on this run's "
+                                        "env: the statistics of this many control steps of the warm-started "
+                                        "policy here, folded into the first layers so the networks compute the "
+                                        "same function (a flat-ground walker's height-scan spread, 0.03 m, made "
+                                        "0.1-0.28 m bumps reach its network as 3-9 standard deviations); 0: keep")
 
 
 class Distill(FrozenFinite):
@@ -126,6 +132,9 @@ class TrainConfig(FrozenFinite):
         if self.warm_start is not None and self.distill is not None:
             raise ValueError("a distillation starts a fresh student: it cannot also warm-start "
                              f"(warm_start.checkpoint {self.warm_start.checkpoint}, distill.teacher {self.distill.teacher})")
+        if self.warm_start is not None and self.warm_start.refit_normalizer_steps and not self.ppo.obs_normalization:
+            raise ValueError("warm_start.refit_normalizer_steps re-bases the observation normalisers: "
+                             "ppo.obs_normalization is off")
         if self.distill is not None and self.ppo.symmetry_augmentation:
             raise ValueError("ppo.symmetry_augmentation is a PPO extension: a distillation does not mirror its "
                              "batches (distil from a symmetric teacher instead)")

@@ -32,7 +32,7 @@ from starter_kit.vecenv import RslVecEnv
 from starter_kit_schedule.trainer import metrics
 from starter_kit_schedule.trainer.checkpoint import (
     OBS_LAYOUT, CheckpointError, CheckpointMeta, Leg, check_compatible, control_law_changes, expand_inputs,
-    git_revision, load_checkpoint, save_checkpoint,
+    git_revision, load_checkpoint, rebase_normalizer, save_checkpoint,
 )
 from starter_kit_schedule.trainer.lineage import file_sha256, lineage
 from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig
@@ -207,6 +207,8 @@ class Trainer:
         # a fresh optimizer (construct_algorithm made one) at the asked LR and schedule
         self.alg.schedule = ws.schedule
         self._set_learning_rate(ws.learning_rate)
+        if ws.refit_normalizer_steps:
+            self._refit_normalizers(ws.refit_normalizer_steps)
         if ws.freeze_normalizer:
             self._freeze_normalizers()
         if ws.noise_std is not None:
@@ -261,6 +263,27 @@ class Trainer:
         for p, learns in zip(params, self._actor_learns):
             p.requires_grad_(learns and not frozen)
         self.alg.schedule = "fixed" if frozen else self.cfg.warm_start.schedule
+
+    def _refit_normalizers(self, steps: int) -> None:
+        """Both normalisers re-based on the statistics of `steps` control steps of the warm-started
+        policy (its mean actions) in this run's env, the networks' function kept (rebase_normalizer)."""
+        models = (self.alg.actor, self.alg.critic)
+        sums = [None, None]
+        obs = self.venv.get_observations()
+        with torch.inference_mode():
+            for _ in range(steps):
+                for i, model in enumerate(models):
+                    x = torch.cat([obs[g] for g in model.obs_groups], dim=-1).double()
+                    part = torch.stack([x.sum(0), (x * x).sum(0)])
+                    sums[i] = part if sums[i] is None else sums[i] + part
+                obs, *_ = self.venv.step(self.alg.actor(obs))
+        count = steps * self.cfg.num_envs
+        for model, (total, squares) in zip(models, sums):
+            mean = total / count
+            std = (squares / count - mean**2).clamp(min=0).sqrt()
+            state = model.state_dict()
+            dtype = state["obs_normalizer._mean"].dtype
+            model.load_state_dict(rebase_normalizer(state, mean.to(dtype), std.to(dtype), count))
 
     def _freeze_normalizers(self) -> None:
         # not part of the state dict: a resumed run must freeze again, or its normaliser drifts on
