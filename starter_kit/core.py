@@ -351,7 +351,7 @@ class VBotEnv:
         self.feet_air_time += self.dt
         air_time = self.feet_air_time.copy()  # at a touchdown: the swing that just ended
         self.feet_air_time[contact_filt] = 0.0
-        prev_foot_pos, self.prev_foot_pos = self.prev_foot_pos, foot_pos  # rebound, never written in place
+        prev_foot_pos, self.prev_foot_pos = self.prev_foot_pos, foot_pos  # rebound; resets write it after the seal
         worlds = self._all_worlds
         ground = self.arena.surface_height(qpos[:, :2], qpos[:, 2], worlds=worlds)
         # over a void (off the course's edge) there is no surface: report 1 m, never ±inf into a reward

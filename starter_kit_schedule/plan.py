@@ -352,6 +352,14 @@ def check_train_configs(plan: Plan, source: str) -> None:
             except ValidationError as err:
                 raise _first_error(err, source, f"stages.{i}.legs.{j}.ppo", tuple(PPOConfig.model_fields)) from None
         points = _search_points(s)
+        for j, leg in enumerate(s.legs):  # a leg's round: the champion continued (a stand-in path and LR)
+            try:
+                train_config(plan, s, {**points[0], LEG_KEY: j}, seed=0, steps=leg.steps or s.steps_per_trial,
+                             run_dir=Path("."), deadline_s=None, warm_checkpoint=Path("warm_start.pt"),
+                             warm_base_lr=1e-4, retrain=True)
+            except (ValueError, TypeError) as err:
+                why = first_error(err).line() if isinstance(err, ValidationError) else str(err)
+                raise PlanError(f"{at}.legs.{j}' ({s.name}): its train config is invalid: {why}") from None
         for params in [*points, *({**points[0], **p} for p in s.seed_params)]:
             try:  # a stand-in warm-start path: only the warm start's LR is checked here
                 train_config(plan, s, params, seed=0, steps=s.steps_per_trial, run_dir=Path("."),

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 from pathlib import Path
 from typing import Any
 
@@ -14,17 +15,24 @@ TRAIN_KEYS = {"num_envs"}
 
 def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, steps: int, run_dir: Path,
                  deadline_s: float | None, warm_checkpoint: Path | None, warm_base_lr: float | None,
-                 retrain: bool = False) -> TrainConfig:
+                 retrain: bool = False, warm_dims: dict[str, list[int]] | None = None) -> TrainConfig:
     """The trial's training: plan PPO defaults ← searched PPO params; reward.<term> → weights; warm
     start at (the trial's LR, else the champion's) × the stage's LR multiplier. A retrain continues
-    its own champion at that champion's LR (multiplier 1), with neither critic warm-up nor a noise reset."""
+    its own champion at that champion's LR (multiplier 1), with neither critic warm-up nor a noise reset,
+    and with its networks' sizes (`warm_dims`: the checkpoint's hidden dims), as does a symmetrising
+    leg (twice them) unless its ppo names sizes."""
     # a leg's own round applies all of it; a plain retrain on from its champion keeps its reward and
     # overrides only (its LR multiplier and distillation were applied once)
     first_round = LEG_KEY in params
     on = params.get(LEG_KEY, params.get(ON_LEG_KEY))
     leg = stage.legs[on] if on is not None else None
     ppo_params = {k: v for k, v in params.items() if not k.startswith("reward.") and k not in TRAIN_KEYS | BOOKKEEPING_KEYS}
-    ppo = PPOConfig.model_validate({**plan.ppo, **ppo_params, **_leg_ppo(plan, leg)})
+    symmetrize = bool(leg and leg.symmetrize and first_round)
+    distill_now = bool(leg and leg.distill and first_round)
+    sizes = {}
+    if warm_dims and warm_checkpoint is not None and (retrain or symmetrize) and not distill_now:
+        sizes = {k: [(2 if symmetrize else 1) * d for d in v] for k, v in warm_dims.items()}
+    ppo = PPOConfig.model_validate({**plan.ppo, **ppo_params, **sizes, **(leg.ppo if leg else {})})
     warm = None
     if warm_checkpoint is not None and (stage.warm_start is not None or retrain):
         base = params.get("learning_rate", warm_base_lr if warm_base_lr is not None else ppo.learning_rate)
@@ -34,7 +42,7 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
                                            "noise_std": rule.noise_std,  # a retrain continues its own run
                                            "refit_normalizer_steps": rule.refit_normalizer_steps}
         warm = WarmStart(checkpoint=warm_checkpoint, learning_rate=base * multiplier, schedule=rule.schedule,
-                         freeze_normalizer=rule.freeze_normalizer, symmetrize=bool(leg and leg.symmetrize and first_round),
+                         freeze_normalizer=rule.freeze_normalizer, symmetrize=symmetrize,
                          **fresh_reward)
     env = merge_overrides(plan.stage_env_overrides(stage), stage.train_overrides)
     if leg is not None:
@@ -55,21 +63,16 @@ def lr_at(checkpoint) -> float:
     """The LR a run warm-started or continued from a checkpoint row goes on at (before a stage's
     or leg's multiplier): its optimizer's when it was saved (an adaptive schedule moves it; an
     external file's too), else its trial's."""
-    if (checkpoint.meta or {}).get("learning_rate"):
-        return float(checkpoint.meta["learning_rate"])
-    trial = checkpoint.trial
+    meta, trial = checkpoint.meta or {}, checkpoint.trial
+    if _distilled(meta) and trial.warm_start_checkpoint is not None:
+        return lr_at(trial.warm_start_checkpoint)  # a student's optimizer LR is its copying's: PPO goes on at its teacher's
+    if meta.get("learning_rate"):
+        return float(meta["learning_rate"])
     return trial.effective_lr or trial.params["learning_rate"]
 
 
-def _leg_ppo(plan: Plan, leg) -> dict[str, Any]:
-    """A leg's PPO settings; a symmetrising leg's line runs networks twice the plan's width."""
-    if leg is None:
-        return {}
-    if not leg.symmetrize:
-        return dict(leg.ppo)
-    base = PPOConfig.model_validate(plan.ppo)
-    wide = {k: [2 * d for d in getattr(base, k)] for k in ("actor_hidden_dims", "critic_hidden_dims")}
-    return {**wide, **leg.ppo}
+def _distilled(meta: dict) -> bool:
+    return bool(meta.get("train_config_json")) and json.loads(meta["train_config_json"]).get("distill") is not None
 
 
 def eval_every(stage: Stage, cfg: TrainConfig) -> int:

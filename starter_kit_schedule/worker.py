@@ -51,8 +51,9 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
         warm = repo.checkpoint(s, t.warm_start_checkpoint_id) if t.warm_start_checkpoint_id else None
         warm_path = Path(warm.path) if warm else None
         warm_base_lr = lr_at(warm) if warm else None  # where the warm start's run was when it saved it
+        warm_dims = {k: list(warm.meta[k]) for k in ("actor_hidden_dims", "critic_hidden_dims")} if warm else None
         cfg = train_config(plan, stage, dict(t.params), t.seed, t.steps, Path(t.run_dir), t.deadline_s, warm_path,
-                           warm_base_lr, retrain=continues_its_run(t.kind, t.params))
+                           warm_base_lr, retrain=continues_its_run(t.kind, t.params), warm_dims=warm_dims)
         # a worker on another node has a pid that means nothing where the orchestrator runs
         pid = None if os.environ.get("MOTRIX_REMOTE_WORKER") else os.getpid()
         t.status, t.pid, t.started_at, t.heartbeat_at = TrialStatus.RUNNING, pid, utcnow(), utcnow()

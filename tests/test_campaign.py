@@ -388,6 +388,8 @@ def test_legs_past_the_patience_and_bad_leg_overrides_are_refused(tmp_path):
     refused([{"train_overrides": {"termination": {"episode_secs": 3}}}], 1, r"stages.1.legs.0.train_overrides.*episode_secs")
     refused([{"ppo": {"symmetry": True}}], 1, r"key 'stages.1.legs.0.ppo.symmetry'.*known: .*symmetry_augmentation")
     refused([{"distill": True, "symmetrize": True}], 1, r"distils the champion or symmetrises it, not both")
+    refused([{"distill": True, "ppo": {"symmetry_augmentation": True}}], 1,
+            r"stages.1.legs.0' \(bumps\): its train config is invalid: .*distillation does not mirror")
 
 
 def test_average_and_distill_are_stage_features_a_campaign_runs(tmp_path):
@@ -432,7 +434,9 @@ def test_a_symmetrize_leg_fine_tunes_the_champions_symmetric_copy_and_its_line_s
         final = [c for c in first.checkpoints if c.kind == "final"][0]
         assert list(final.meta["actor_hidden_dims"]) == [2 * d for d in narrow]
         warm = repo.checkpoint(s, first.warm_start_checkpoint_id).path
-        assert lineage(Path(final.path)).legs[-2].symmetrized_from == warm
+        chain = lineage(Path(final.path))  # the champion's file as it is, then this leg (which symmetrised it)
+        assert chain.legs[-2].checkpoint == warm and chain.legs[-2].symmetrized_from is None
+        assert json.loads(chain.legs[-1].train_config_json)["warm_start"]["symmetrize"] is True
 
 
 def test_a_leg_stopped_midway_runs_again_on_resume(tmp_path):

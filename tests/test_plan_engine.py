@@ -42,3 +42,20 @@ def test_a_warm_start_rule_warms_the_critic_and_resets_noise_but_a_retrain_does_
 def test_every_shipped_plan_passes_the_checks_a_campaign_runs(name):
     from starter_kit_schedule.plan import check_plan, load_plan
     check_plan(load_plan(name), name)  # references (initial checkpoints, rewards, envs) and every train config
+
+
+def test_lr_at_is_the_saved_lr_and_a_distilled_students_is_its_teachers():
+    """What a continuation goes on at: the checkpoint's saved optimizer LR; a distilled student's LR
+    is its copying's, so PPO on from it goes on at its teacher's."""
+    import json
+    from types import SimpleNamespace as Row
+
+    from starter_kit_schedule.trials import lr_at
+
+    def ck(lr, trial, distill=None):
+        return Row(meta={"learning_rate": lr, "train_config_json": json.dumps({"distill": distill})}, trial=trial)
+
+    teacher = ck(2e-5, Row(warm_start_checkpoint=None, effective_lr=3e-4, params={}))
+    student = ck(1e-3, Row(warm_start_checkpoint=teacher, effective_lr=1e-3, params={}), distill={"teacher": "t.pt"})
+    assert lr_at(teacher) == 2e-5 and lr_at(student) == 2e-5
+    assert lr_at(Row(meta={}, trial=Row(warm_start_checkpoint=None, effective_lr=None, params={"learning_rate": 4e-4}))) == 4e-4

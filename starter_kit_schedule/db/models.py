@@ -118,6 +118,8 @@ class Trial(Base):
     stage: Mapped[Stage] = relationship(back_populates="trials")
     checkpoints: Mapped[list["Checkpoint"]] = relationship(back_populates="trial", foreign_keys="Checkpoint.trial_id",
                                                             order_by="Checkpoint.id")
+    warm_start_checkpoint: Mapped["Checkpoint | None"] = relationship(foreign_keys=[warm_start_checkpoint_id],
+                                                                      viewonly=True)
 
     @validates("status", "kind")
     def _move(self, key: str, value: str) -> TrialStatus | TrialKind:

@@ -23,9 +23,9 @@ stages:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     initial_checkpoint: starter_kit_schedule/pretrained/candidates/judge_flat_wip4.pt
     # a new task: the walker's std sits at its 0.05 floor and its critic knows only flat ground; its
-    # normalisers learnt the height scan's flat-ground spread (0.03 m): re-based on section 1 (course-3)
+    # normalisers learnt the height scan's flat-ground spread (0.03 m): re-based on 10 s of section 1 (course-3)
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30,
-                 refit_normalizer_steps: 200}
+                 refit_normalizer_steps: 1000}
     search:
       learning_rate: {kind: fixed, value: 1.0e-4}
     steps_per_trial: 12000000

@@ -190,6 +190,7 @@ class Trainer:
     def _warm_start(self) -> None:
         ws = self.cfg.warm_start
         meta, state = self._load_checked(ws.checkpoint)
+        source = meta  # the lineage names the file as it is; this run's config records the symmetrising
         if ws.symmetrize:  # imported here: symmetrize reaches this module through the evaluation
             from starter_kit_schedule.trainer.symmetrize import symmetrized
 
@@ -214,8 +215,8 @@ class Trainer:
         if ws.noise_std is not None:
             self._set_action_std(ws.noise_std)
         self.warm_start_lr = self.learning_rate
-        self.warm_start_from = meta
-        chain = lineage(ws.checkpoint, meta)
+        self.warm_start_from = source
+        chain = lineage(ws.checkpoint, source)
         self.lineage, self.lineage_gap = chain.legs, chain.gap
         self.warm_start_control_changes = control_law_changes(meta, self.env.cfg.control)
 
@@ -277,6 +278,7 @@ class Trainer:
                     part = torch.stack([x.sum(0), (x * x).sum(0)])
                     sums[i] = part if sums[i] is None else sums[i] + part
                 obs, *_ = self.venv.step(self.alg.actor(obs))
+        self.env.reset()  # training starts from fresh episodes (a full reset moves no terrain level)
         count = steps * self.cfg.num_envs
         for model, (total, squares) in zip(models, sums):
             mean = total / count
