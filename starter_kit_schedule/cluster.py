@@ -25,7 +25,7 @@ import ray
 from starter_kit.threads import CPUS_ENV
 from starter_kit_schedule.db.store import absolute_sqlite
 from starter_kit_schedule.executors import ClusterError, Launch, worker_args
-from starter_kit_schedule.warm_workers import WarmWorker, warm_up
+from starter_kit_schedule.warm_workers import WarmWorker
 
 REMOTE_ENV = "MOTRIX_REMOTE_WORKER"  # set in a task: the worker's pid means nothing to the head
 KILLED = -signal.SIGKILL
@@ -128,13 +128,6 @@ class _RayTrial:
         return self._code
 
 
-@ray.remote(max_retries=0)
-def _warm_node() -> None:
-    """Start this task process's forkserver (its imports take seconds) and return at once: Ray keeps the
-    process for the node's next task, whose trial then forks warm instead of waiting for the imports."""
-    warm_up()
-
-
 class RayExecutor:
     """Trials as Ray tasks, `parallel` at a time, each asking for `cpus` CPUs and `gpus` GPUs."""
 
@@ -152,9 +145,6 @@ class RayExecutor:
         total = ray.cluster_resources().get("CPU", 0)
         if cpus > total:
             raise ClusterError(f"a trial asks for {cpus} CPUs, the cluster has {total:g}")
-        # one per slot, shaped like a trial so Ray spreads them as it will the trials: their imports
-        # overlap the orchestrator's own start
-        self._warming = [_warm_node.options(num_cpus=cpus, num_gpus=gpus).remote() for _ in range(parallel)]
 
     def launch(self, launch: Launch) -> _RayTrial:
         inputs = {str(p): Path(p).read_bytes() for p in launch.inputs if Path(p).is_file()}
