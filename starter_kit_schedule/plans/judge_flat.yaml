@@ -13,7 +13,11 @@
 # on 500 shared episodes (200 let a lucky pick through). judge-flat-7 and -8 ran at 3e-4 and 9e-5: an
 # external checkpoint's warm start went on from its configured LR, not the 1e-5 it was saved at (fixed);
 # judge-flat-9 goes on from wip4 at a fixed 0.3 x its saved LR (3e-6), and also re-evaluates the average
-# of each top trial's last five checkpoints. docs/experiments/judge_flat.md.
+# of each top trial's last five checkpoints (18.5-19.0 against wip4's 19.6 on the same 500 episodes).
+# wip4's MotrixSim losses are launches with the target behind it that sink to the ground while turning
+# round (14 of 1000 dogs never leave their spawn): judge-flat-10 drills that launch (every spawn facing
+# away, 1.5-pi rad) at wip4's saved 1e-5, and its champion must pass the face-away screen in MotrixSim.
+# docs/experiments/judge_flat.md.
 name: judge_flat
 seed: 3
 trial_timeout_s: 900
@@ -29,15 +33,16 @@ stages:
       observation: {height_scan: true}
     train_overrides:
       task: {spawn_radius: [6.0, 11.5]}
-      curriculum: {facing_away_share: 0.3}
+      curriculum: {facing_away_share: 1.0, facing_away_min_error: 1.5}
       termination: {episode_seconds: 40.0}
       randomization: {push_interval_s: 4.0, push_velocity: 0.4}
     initial_checkpoint: starter_kit_schedule/pretrained/candidates/judge_flat_wip4.pt
-    warm_start: {lr_multiplier: 0.3, schedule: fixed}
+    warm_start: {lr_multiplier: 1.0, schedule: fixed}
     steps_per_trial: 5000000
     num_envs: 256
     trials: 1
-    promotion: {metric: official_mean, threshold: 19.9, max_fall_rate: 0.0, patience: 3, sim: motrixsim}
+    promotion: {metric: official_mean, threshold: 19.9, max_fall_rate: 0.0, patience: 3, sim: motrixsim,
+                screens: [{kind: face_away, episodes: 100, max_failure_rate: 0.0}]}
     budget_share: 1.0
     eval_episodes: 50
     eval_every: 100
