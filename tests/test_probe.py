@@ -67,6 +67,25 @@ def test_cli_probe_refuses_a_bad_checkpoint_or_a_course_env_before_running_any(c
     assert res.exit_code == 2 and "vbot_navigation_section01" in res.stderr and "stage-1" in res.stderr
 
 
+def test_cli_probe_runs_in_the_engine_asked_for(checkpoint, monkeypatch):
+    from starter_kit_schedule.trainer import probe as probe_mod
+
+    engines = []
+    real = probe_mod.evaluate
+
+    def spy(*args, env_overrides=None, **kwargs):
+        engines.append(env_overrides.get("sim", {}).get("backend", "mujoco"))
+        return real(*args, env_overrides=env_overrides, **kwargs)
+
+    monkeypatch.setattr(probe_mod, "evaluate", spy)
+    args = ["probe", "--checkpoint", str(checkpoint), "--seed", "0", "--episodes", "2", "--seconds", "1", "--json"]
+    res = CliRunner().invoke(app, args + ["--sim", "motrixsim"])
+    assert res.exit_code == 0, res.output
+    assert engines == ["motrixsim", "motrixsim"] and len(json.loads(res.stdout)["cells"]) == 2
+    res = CliRunner().invoke(app, args + ["--sim", "bullet"])
+    assert res.exit_code == 2 and "--sim 'bullet'" in res.stderr and "motrixsim" in res.stderr
+
+
 def test_the_probe_table_totals_each_column_apart_even_for_one_walker_twice():
     from rich.console import Console
 

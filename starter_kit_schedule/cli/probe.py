@@ -54,12 +54,15 @@ def probe(
                                               "lies between this and π (default 2.5)"),
     seconds: Optional[float] = typer.Option(None, min=1.0, help="episode length (default 12 s: long enough to "
                                             "arrive from behind and stand a while)"),
+    sim: str = typer.Option("mujoco", help="engine the launches run in (motrixsim: the judges', at their timing)"),
     as_json: bool = typer.Option(False, "--json", help="print the cells as one JSON object"),
 ) -> None:
     """Screen walkers on the launch their failures come from: every spawn facing away from the target,
     left and right apart. About four times as dense in failures as an official seed, and quicker."""
+    from starter_kit_schedule.cli.training import sim_overrides
     from starter_kit_schedule.trainer.probe import PROBE_EPISODE_SECONDS, PROBE_MIN_ERROR, run_probe
 
+    engine = sim_overrides(sim, {})  # an unknown engine: one line, before any episode
     seeds = seed or [7, 8]
     min_error = PROBE_MIN_ERROR if min_error is None else min_error
     seconds = PROBE_EPISODE_SECONDS if seconds is None else seconds
@@ -73,7 +76,7 @@ def probe(
         for k, c in enumerate(checkpoint):
             show = None if bar is None else (lambda n, b=k * per_checkpoint: bar.update(task, completed=b + n))
             columns.append(run_probe(c, env, seeds, episodes, min_error=min_error, episode_seconds=seconds,
-                                     progress=show))
+                                     progress=show, base_overrides=engine))
     if as_json:
         typer.echo(json.dumps({"cells": [c.model_dump(mode="json") for col in columns for c in col]}))
     else:
