@@ -151,6 +151,11 @@ def no_work(monkeypatch):
     def work(*args, **kwargs):
         raise AssertionError("the command got past its checks and started its work")
 
+    # modules that bind a patched function at import: imported first, or one first imported under the
+    # patch keeps the stand-in after it (the probe's evaluate failed a later campaign test so)
+    import starter_kit_schedule.submission.video  # noqa: F401
+    import starter_kit_schedule.trainer.probe  # noqa: F401
+
     for module, name in (("starter_kit_schedule.scheduler.Scheduler", "run"),
                          ("starter_kit_schedule.trainer.trainer.Trainer", "__init__"),
                          ("starter_kit_schedule.trainer.evaluate", "evaluate"),
