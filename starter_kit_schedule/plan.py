@@ -342,7 +342,8 @@ def check_train_configs(plan: Plan, source: str) -> None:
                 env_config(s.env_id, **overrides)
             except EnvConfigError as err:
                 raise PlanError(f"{at}.{key}': {err}") from None
-        for j, leg in enumerate(s.legs):
+        points = _search_points(s)
+        for j, leg in enumerate(s.legs):  # its env, its PPO keys, then its round: the champion continued
             try:
                 env_config(s.env_id, **merge_overrides(merge_overrides(env, s.train_overrides), leg.train_overrides))
             except EnvConfigError as err:
@@ -351,9 +352,7 @@ def check_train_configs(plan: Plan, source: str) -> None:
                 PPOConfig.model_validate({**plan.ppo, **leg.ppo})
             except ValidationError as err:
                 raise _first_error(err, source, f"stages.{i}.legs.{j}.ppo", tuple(PPOConfig.model_fields)) from None
-        points = _search_points(s)
-        for j, leg in enumerate(s.legs):  # a leg's round: the champion continued (a stand-in path and LR)
-            try:
+            try:  # a stand-in path and LR
                 train_config(plan, s, {**points[0], LEG_KEY: j}, seed=0, steps=leg.steps or s.steps_per_trial,
                              run_dir=Path("."), deadline_s=None, warm_checkpoint=Path("warm_start.pt"),
                              warm_base_lr=1e-4, retrain=True)

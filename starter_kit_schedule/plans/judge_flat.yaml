@@ -13,9 +13,9 @@
 # on 500 shared episodes (200 let a lucky pick through). judge-flat-7 and -8 ran at 3e-4 and 9e-5: an
 # external checkpoint's warm start went on from its configured LR, not the 1e-5 it was saved at (fixed);
 # judge-flat-9 goes on from wip4 at a fixed 0.3 x its saved LR (3e-6), and also re-evaluates the average
-# of each top trial's last five checkpoints (18.5-19.0 against wip4's 19.6 on the same 500 episodes).
+# of each top trial's last five checkpoints (MotrixSim: 18.5-19.0 against wip4's 19.6 on the same 500 episodes).
 # wip4's MotrixSim losses are launches with the target behind it that sink to the ground while turning
-# round (14 of 1000 dogs never leave their spawn): judge-flat-10 drills that launch (every spawn facing
+# round (MotrixSim: 14 of 1000 dogs never leave their spawn): judge-flat-10 drills that launch (every spawn facing
 # away, 1.5-pi rad) at wip4's saved 1e-5, and its champion must pass the face-away screen in MotrixSim.
 # docs/experiments/judge_flat.md.
 name: judge_flat

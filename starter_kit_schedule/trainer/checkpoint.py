@@ -242,13 +242,14 @@ def export_weights(src: Path, dst: Path) -> Path:
 
 
 NORMALIZER_PREFIX = "obs_normalizer."
+NORMALIZER_EPS = 1e-2  # rsl-rl's EmpiricalNormalization default, which this project's networks use: (x - mean) / (std + eps)
 
 
 def fold_normalizer(net: dict) -> dict:
     """The same function with the observation normaliser y = (x - mean) / (std + eps) folded into the
     first layer (W' = W / (std + eps), b' = b - W' mean) and the normaliser made the identity."""
     mean, std = net[NORMALIZER_PREFIX + "_mean"], net[NORMALIZER_PREFIX + "_std"]
-    eps = 1e-2  # rsl-rl's EmpiricalNormalization default, which this project's networks use
+    eps = NORMALIZER_EPS
     scale = (std + eps).reshape(-1)
     out = dict(net)
     out["mlp.0.weight"] = net["mlp.0.weight"] / scale
@@ -264,9 +265,8 @@ def rebase_normalizer(net: dict, mean: torch.Tensor, std: torch.Tensor, count: i
     """The same function with the normaliser set to (mean, std, count): the old one is folded into the
     first layer, then the new one unfolded from it (W' = W_raw (std' + eps), b' = b_raw + W_raw mean')."""
     raw = fold_normalizer(net)
-    eps = 1e-2
     out = dict(net)
-    out["mlp.0.weight"] = raw["mlp.0.weight"] * (std.reshape(-1) + eps)
+    out["mlp.0.weight"] = raw["mlp.0.weight"] * (std.reshape(-1) + NORMALIZER_EPS)
     out["mlp.0.bias"] = raw["mlp.0.bias"] + raw["mlp.0.weight"] @ mean.reshape(-1)
     out[NORMALIZER_PREFIX + "_mean"] = mean.reshape(net[NORMALIZER_PREFIX + "_mean"].shape).clone()
     out[NORMALIZER_PREFIX + "_std"] = std.reshape(net[NORMALIZER_PREFIX + "_std"].shape).clone()

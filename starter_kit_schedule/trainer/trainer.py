@@ -215,7 +215,6 @@ class Trainer:
         if ws.noise_std is not None:
             self._set_action_std(ws.noise_std)
         self.warm_start_lr = self.learning_rate
-        self.warm_start_from = source
         chain = lineage(ws.checkpoint, source)
         self.lineage, self.lineage_gap = chain.legs, chain.gap
         self.warm_start_control_changes = control_law_changes(meta, self.env.cfg.control)
