@@ -38,6 +38,8 @@ class BenchRow:
     trial_s: float  # Σ trials' time from the worker's start to its end (training and every evaluation)
     reeval_s: float  # Σ re-evaluations' wall time
     trials: int
+    start_s: float = 0.0  # the command's launch to its first trial's start: every slot idle
+    finish_s: float = 0.0  # its last trial's end to the command's exit, re-evaluations included
 
     @property
     def ideal_s(self) -> float:
@@ -49,18 +51,32 @@ class BenchRow:
         return (self.wall_s - self.ideal_s) / self.wall_s
 
     @property
+    def unexplained_s(self) -> float:
+        return self.wall_s - self.ideal_s
+
+    @property
+    def between_s(self) -> float:
+        """The unexplained time that is neither the start nor the finish: launches and bookkeeping
+        between trials, and a slot idle at the end while the other finishes its last trial."""
+        return self.unexplained_s - self.start_s - max(0.0, self.finish_s - self.reeval_s)
+
+    @property
     def per_trial_s(self) -> float:
         """The unexplained wall time per trial, as one of the K slots sees it."""
         return (self.wall_s - self.ideal_s) * self.parallel / max(1, self.trials)
 
 
-def cases(ray_address: str | None) -> list[BenchCase]:
-    out = [BenchCase("one node, serial (local)", 1, ("--executor", "local", "--cpus-per-trial", "1"))]
+CASE_KEYS = ("serial", "ray-one", "ray-two")
+
+
+def cases(ray_address: str | None, only: tuple[str, ...] = CASE_KEYS) -> list[BenchCase]:
+    """The cases by key (serial: local; ray-one, ray-two: on the cluster, one and two at a time)."""
+    every = {"serial": BenchCase("one node, serial (local)", 1, ("--executor", "local", "--cpus-per-trial", "1"))}
     if ray_address:
-        out += [BenchCase("one trial at a time (ray)", 1, ("--executor", "ray", "--ray-address", ray_address)),
-                BenchCase("two nodes, two at a time (ray)", 2, ("--executor", "ray", "--ray-address", ray_address,
-                                                                 "--parallel", "2"))]
-    return out
+        every["ray-one"] = BenchCase("one trial at a time (ray)", 1, ("--executor", "ray", "--ray-address", ray_address))
+        every["ray-two"] = BenchCase("two nodes, two at a time (ray)", 2,
+                                     ("--executor", "ray", "--ray-address", ray_address, "--parallel", "2"))
+    return [every[key] for key in only if key in every]
 
 
 def run_case(case: BenchCase, db_url: str | None, steps: int | None = None, budget_hours: float = 2.0) -> BenchRow:
@@ -74,7 +90,7 @@ def run_case(case: BenchCase, db_url: str | None, steps: int | None = None, budg
         plan.write_text(text)
     cmd = [sys.executable, "-m", "starter_kit_schedule.automl", "--mode", "hp-search", "--plan", str(plan),
            "--budget-hours", str(budget_hours), "--db", db, "--campaign", name, *case.executor_args]
-    started = time.monotonic()
+    launched, started = time.time(), time.monotonic()
     proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
     wall = time.monotonic() - started
     if proc.returncode != 0:
@@ -82,16 +98,19 @@ def run_case(case: BenchCase, db_url: str | None, steps: int | None = None, budg
                            f"{(proc.stderr or proc.stdout).strip().splitlines()[-1:]}")
     store = Store(db, readonly=True)
     try:
-        return _row(store, name, case, wall)
+        return _row(store, name, case, launched, wall)
     finally:
         store.dispose()
         shutil.rmtree(work, ignore_errors=True)  # the bench's own scratch campaign
 
 
-def _row(store: Store, name: str, case: BenchCase, wall: float) -> BenchRow:
+def _row(store: Store, name: str, case: BenchCase, launched: float, wall: float) -> BenchRow:
     with store.session() as s:
         trials = [t for st in repo.campaign(s, name).stages for t in st.trials if t.kind == TrialKind.SEARCH]
         reeval = [e.metrics.get("wall_s", 0.0) for t in trials for c in t.checkpoints for e in c.evaluations
                   if e.kind == "reeval"]
-        worked = sum((repo.as_utc(t.finished_at) - repo.as_utc(t.started_at)).total_seconds() for t in trials)
-        return BenchRow(case.name, case.parallel, wall, worked, sum(reeval), len(trials))
+        starts = [repo.as_utc(t.started_at).timestamp() for t in trials]
+        ends = [repo.as_utc(t.finished_at).timestamp() for t in trials]
+        worked = sum(e - b for b, e in zip(starts, ends))
+        return BenchRow(case.name, case.parallel, wall, worked, sum(reeval), len(trials),
+                        start_s=min(starts) - launched, finish_s=launched + wall - max(ends))

@@ -161,6 +161,8 @@ class Stage(FrozenFinite):
     budget_share: float = Field(gt=0)
     eval_episodes: int = Field(50, ge=1, description="held-out episodes of a trial's final evaluation")
     eval_every: int = Field(0, ge=0, description="iterations between intermediate evaluations (0: 4 per trial)")
+    prune: bool = Field(True, description="stop a trial whose intermediate evaluations fall below the median of "
+                        "earlier trials' (patiently, never in its first third); false: every trial runs to its end")
     top_k: int = Field(2, ge=1, description="trials re-evaluated on fresh seeds before naming a champion")
     reeval_episodes: int = Field(100, ge=1)
     reeval_peak: bool = Field(False, description="also re-evaluate each top trial's checkpoint with the best "

@@ -733,4 +733,4 @@ class Scheduler(PopulationStage):
             iterations = cfg.steps_per_trial / (cfg.num_envs * self.plan.ppo.get("num_steps_per_env", 24))
             return search.StageSearch(cfg.search, self.plan.seed * 100 + st.index, cfg.trials,
                                       max(1, int(iterations / 3)), history.finished_trials(s, st),
-                                      history.queued_params(s, st, cfg))
+                                      history.queued_params(s, st, cfg), prune=cfg.prune)

@@ -28,7 +28,9 @@ def _sampler(seed: int, trials: int) -> optuna.samplers.TPESampler:
                                       constant_liar=True)
 
 
-def _pruner(warmup_steps: int) -> optuna.pruners.BasePruner:
+def _pruner(warmup_steps: int, prune: bool = True) -> optuna.pruners.BasePruner:
+    if not prune:
+        return optuna.pruners.NopPruner()
     with warnings.catch_warnings():  # PatientPruner is marked experimental
         warnings.simplefilter("ignore", optuna.exceptions.ExperimentalWarning)
         return optuna.pruners.PatientPruner(
@@ -53,9 +55,9 @@ _OPTUNA_STATES = {TrialStatus.COMPLETED: optuna.trial.TrialState.COMPLETE,
 
 
 def study_of(space: dict[str, Param], history: list[Past], seed: int = 0, trials: int = 1,
-             warmup_steps: int = 1) -> optuna.Study:
+             warmup_steps: int = 1, prune: bool = True) -> optuna.Study:
     """An in-memory study holding the history (through Optuna's public add_trial)."""
-    study = optuna.create_study(sampler=_sampler(seed + len(history), trials), pruner=_pruner(warmup_steps),
+    study = optuna.create_study(sampler=_sampler(seed + len(history), trials), pruner=_pruner(warmup_steps, prune),
                                 direction="maximize")
     dists = distributions(space)
     for past in history:
@@ -76,9 +78,9 @@ class StageSearch:
     and fed only through Optuna's public ask / report / tell while it runs."""
 
     def __init__(self, space: dict[str, Param], seed: int, trials: int, warmup_steps: int,
-                 history: list[Past], queued: list[dict[str, Any]]):
+                 history: list[Past], queued: list[dict[str, Any]], prune: bool = True):
         self.space = space
-        self.study = study_of(space, history, seed, trials, warmup_steps)
+        self.study = study_of(space, history, seed, trials, warmup_steps, prune)
         for params in queued:
             self.study.enqueue_trial(params)
         self._live: dict[int, optuna.Trial] = {}

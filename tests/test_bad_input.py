@@ -471,6 +471,8 @@ def _rows():
     row("start-unknown-executor", [*start, "--executor", "slurm"], "--executor 'slurm'", "'local' or 'ray'")
     row("start-cpus-per-trial-0", [*start, "--cpus-per-trial", "0"], "--cpus-per-trial 0")
     row("bench-share-unknown-case", ["bench", "share", "--case", "crowded"], "--case", "crowded")
+    row("bench-cluster-unknown-case", ["bench", "cluster", "--case", "three"], "--case", "three", "ray-two")
+    row("bench-cluster-case-needs-ray", ["bench", "cluster", "--case", "ray-two"], "ray-two", "--ray-address")
     row("bench-sim-missing-checkpoint", ["bench", "sim", "--checkpoint", "{tmp}/gone.pt"], "gone.pt")
     row("bench-sim-unknown-candidate", ["bench", "sim", "--only", "ode"], "--only", "ode")
     return rows

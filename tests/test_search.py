@@ -60,6 +60,15 @@ def test_a_rebuilt_search_prunes_against_the_recorded_curves_and_asks_the_queue_
     assert s.study.trials[other].state.name == "FAIL"
 
 
+def test_a_stage_without_pruning_lets_the_same_declining_curve_run_to_its_end():
+    history = [Past({"learning_rate": 10 ** (-4 + k / 3), "num_mini_batches": 4}, TrialStatus.COMPLETED, 1.0,
+                    {10: 1.0, 20: 1.0, 30: 1.0}) for k in range(3)]
+    s = search.StageSearch(SPACE, seed=0, trials=8, warmup_steps=5, history=history, queued=[], prune=False)
+    number, _ = s.ask()
+    assert [s.report(number, step, value) for step, value in ((10, 0.3), (20, 0.2), (30, 0.1))] == [False] * 3
+    assert s.report(number, 40, float("nan"))  # a NaN still stops a trial
+
+
 def test_importances_and_figures_need_two_complete_trials_of_a_searched_parameter():
     one = [Past({"learning_rate": 2e-4}, TrialStatus.COMPLETED, 0.5)]
     assert search.param_importances(SPACE, one) is None and search.study_figures(SPACE, one) == {}

@@ -41,17 +41,28 @@ def bench_cluster(
     db: str = typer.Option(None, help="campaign database URL for every case (default: a fresh SQLite file each; "
                                       "give PostgreSQL for a multi-machine cluster)"),
     steps: int = typer.Option(None, min=1024, help="env steps per trial (default: the plan's 40,960)"),
+    case: list[str] = typer.Option(None, help="only these cases: serial, ray-one, ray-two (default: all)"),
 ) -> None:
     """Orchestration overhead (campaign wall time against its trials' and re-evaluations' time, run K
     at a time) serially on one node and two at a time on two, the same hp-search in one run."""
-    from starter_kit_schedule.cluster_bench import cases, run_case
+    from starter_kit_schedule.cluster_bench import CASE_KEYS, cases, run_case
 
-    rows = [run_case(c, db, steps) for c in cases(ray_address)]
-    table = Table(title="orchestration overhead, plan bench_cluster (4 trials, 1 CPU each)")
-    for col in ("case", "K", "campaign wall s", "Σ trials s", "Σ re-evals s", "ideal s", "overhead", "s / trial", "speed-up"):
+    only = tuple(case or CASE_KEYS)
+    unknown = [c for c in only if c not in CASE_KEYS]
+    if unknown:
+        raise UserError(f"--case {unknown[0]!r}: known: {', '.join(CASE_KEYS)}")
+    if not ray_address and set(only) - {"serial"}:
+        raise UserError(f"--case {next(c for c in only if c != 'serial')!r} needs --ray-address (a two-node cluster)")
+    rows = [run_case(c, db, steps) for c in cases(ray_address, only)]
+    serial = rows[0] if only[0] == "serial" else None  # the speed-up's reference, when it ran
+    table = Table(title="orchestration overhead, plan bench_cluster (4 whole trials, 1 CPU each); unexplained = "
+                        "start + between + finish")
+    for col in ("case", "K", "campaign wall s", "Σ trials s", "Σ re-evals s", "ideal s", "start s", "between s",
+                "finish s", "overhead", "s / trial", "speed-up"):
         table.add_column(col, justify="left" if col == "case" else "right")
     for r in rows:
         table.add_row(r.case, str(r.parallel), f"{r.wall_s:.0f}", f"{r.trial_s:.0f}", f"{r.reeval_s:.0f}",
-                      f"{r.ideal_s:.0f}", f"{r.overhead:.1%}", f"{r.per_trial_s:.1f}",
-                      f"{rows[0].wall_s / r.wall_s:.2f}×")
+                      f"{r.ideal_s:.0f}", f"{r.start_s:.1f}", f"{r.between_s:.1f}",
+                      f"{max(0.0, r.finish_s - r.reeval_s):.1f}", f"{r.overhead:.1%}", f"{r.per_trial_s:.1f}",
+                      f"{serial.wall_s / r.wall_s:.2f}×" if serial else "—")
     console.print(table)

@@ -1,5 +1,6 @@
 # `automl bench cluster`: one flat hp-search stage of four short trials, one CPU each, run serially
-# on one node and two at a time on two: how much of a campaign's wall time is orchestration.
+# on one node and two at a time on two: how much of a campaign's wall time is orchestration. Nothing
+# is pruned, so every case trains the same four whole trials and the speed-up compares the same work.
 name: bench_cluster
 seed: 11
 trial_timeout_s: 300
@@ -21,5 +22,6 @@ stages:
     budget_share: 1.0
     eval_episodes: 16
     eval_every: 20
+    prune: false  # every case does the same work: four whole trials
     top_k: 2
     reeval_episodes: 16

@@ -1,0 +1,26 @@
+"""`automl bench cluster`'s arithmetic (issue 36): a campaign's wall time split into its work run K at
+a time, the start, the time between trials and the finish."""
+
+import pytest
+
+from starter_kit_schedule.cluster_bench import BenchRow, cases
+
+
+def test_the_unexplained_time_is_the_start_the_time_between_trials_and_the_finish():
+    # two slots, four trials of 100 s: slot A runs 5-105 and 107-207, slot B 6-106 and 108-200 (a
+    # shorter last trial); the last ends at 207, re-evaluations take 4 s, the command exits at 213
+    trials = 100 + 100 + 100 + 92
+    row = BenchRow("two at a time", 2, wall_s=213.0, trial_s=trials, reeval_s=4.0, trials=4, start_s=5.0,
+                   finish_s=6.0)
+    assert row.ideal_s == pytest.approx(trials / 2 + 4.0)
+    assert row.unexplained_s == pytest.approx(213.0 - 200.0)
+    assert row.start_s + row.between_s + (row.finish_s - row.reeval_s) == pytest.approx(row.unexplained_s)
+    # between: slot A's 2 s gap, slot B's 2 s and its 7 s idle at the end, and slot B's 1 s later start, per slot
+    assert row.between_s == pytest.approx((2 + 2 + 7 + 1) / 2)
+    assert row.overhead == pytest.approx(13.0 / 213.0)
+
+
+def test_cases_are_chosen_by_key_and_the_ray_ones_need_a_cluster():
+    assert [c.parallel for c in cases("127.0.0.1:6390", ("ray-two", "serial"))] == [2, 1]
+    assert [c.name for c in cases(None)] == ["one node, serial (local)"]
+    assert "--parallel" in cases("h:1", ("ray-two",))[0].executor_args
