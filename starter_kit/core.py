@@ -60,6 +60,7 @@ class EpisodeRecords:
     # (K,) horizontal speed on first coming within the target's reach radius, NaN if never: how hard
     # the stop has to brake (the fast walker ran in at 1.44 m/s and braked entirely inside 0.3 m)
     arrival_speed: np.ndarray
+    final_pos: np.ndarray  # (K, 3) base position at the end: where on the course a fall happened
 
     def __len__(self) -> int:
         return len(self.env_ids)
@@ -442,6 +443,7 @@ class VBotEnv:
             final_distance=state.distance[ids], min_distance=self.min_distance[ids].copy(),
             spawn=self.spawn_pose[ids].copy(), spawn_heading_error=self.spawn_heading_error[ids].copy(),
             final_base_height=state.base_height[ids].copy(), arrival_speed=self.arrival_speed[ids].copy(),
+            final_pos=state.base_pos[ids].copy(),
         )
 
     def _write_obs(self, ids, kin: dict[str, np.ndarray], stop_ready: np.ndarray) -> None:

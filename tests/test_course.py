@@ -7,6 +7,8 @@ from starter_kit import make_env
 from starter_kit.registry import EnvConfigError
 from starter_kit.rotations import yaw_quat
 from starter_kit.scoring import episode_events, score_course
+from starter_kit.terrain.course_geometry import ELEMENTS, CourseGeometry, element_at
+from starter_kit_schedule.trainer.evaluate import course_summary
 
 CARRY = 0.27  # base height above the surface while teleporting
 
@@ -131,6 +133,12 @@ def test_section1_teleported_run_scores_by_hand():
     assert score.items["smiley_1"] == 4 and score.items["smiley_2"] == 4 and score.items["smiley_3"] == 0
     assert score.items["packet_2"] == 2 and score.items["celebrate_2026"] == 2
     assert score.points == 12 and score.finished
+    # the evaluation's summary of the same episode: which items were earned, no fall anywhere
+    summary = course_summary(env._capture_episodes(np.array([0]), r.state), env.dt, (1,))
+    assert list(summary.item_rates.items()) == [
+        ("smiley_1", 1.0), ("smiley_2", 1.0), ("smiley_3", 0.0), ("packet_1", 0.0), ("packet_2", 1.0), ("packet_3", 0.0),
+        ("celebrate_2026", 1.0)]
+    assert summary.falls_by_element == {} and summary.mean == 12
 
 
 def test_section1_no_celebration_without_a_full_turn():
@@ -190,6 +198,21 @@ def test_falling_off_the_side_is_out_of_bounds_and_voids():
     assert r.state.out_of_bounds[0]
     s = score_course(events_of(r, env), (1,)).sections[0]
     assert s.items["smiley_1"] == 4 and s.points == 0 and s.void_reason == "out_of_bounds"
+    summary = course_summary(env._capture_episodes(np.array([0]), r.state), env.dt, (1,))
+    assert summary.falls_by_element == {"off_side": 1} and summary.item_rates["smiley_1"] == 1.0
+    assert summary.mean == 0 and summary.voided_rate == 1.0
+
+
+@pytest.mark.parametrize("x,y,z,name", [
+    (0.0, -2.5, 0.27, "start"), (0.0, -1.4, 0.3, "bump_field"), (0.0, 4.0, 1.3, "ramp_1"),
+    (0.0, 7.8, 1.56, "platform_2026"), (-3.0, 13.0, 2.0, "left_stairs"), (2.0, 13.0, 1.9, "right_stairs"),
+    (-3.0, 17.8, 2.86, "bridge"), (-3.0, 17.8, 1.56, "riverbed"),  # on the deck, and below it
+    (-3.0, 15.4, 3.07, "bridge"), (2.0, 18.0, 1.56, "riverbed"), (-3.0, 20.9, 3.06, "far_left_landing"),
+    (0.0, 26.3, 1.56, "ball_zone"), (0.0, 29.3, 1.7, "random_terrain"), (1.5, 32.3, 1.76, "platform_zhongguojie"),
+    (-5.3, 0.0, 0.3, "off_side"),
+])
+def test_a_base_position_names_the_course_part_under_it(x, y, z, name):
+    assert element_at(CourseGeometry(), x, y, z) == name and name in ELEMENTS
 
 
 def test_balls_roll_across_the_zone():

@@ -42,7 +42,7 @@ def test_falls_are_told_apart_by_phase():
         out_of_bounds=b(0, 0, 0, 0, 0), timed_out=b(0, 0, 0, 1, 0), diverged=b(0, 0, 0, 0, 1),
         final_distance=np.zeros(n), min_distance=np.zeros(n), spawn=np.zeros((n, 3)),
         spawn_heading_error=np.array([2.9, -3.0, 3.1, 1.0, 2.0]), final_base_height=np.full(n, 0.27),
-        arrival_speed=np.full(n, np.nan))
+        arrival_speed=np.full(n, np.nan), final_pos=np.zeros((n, 3)))
     assert fall_phases(ep, dt=0.01) == {"start_up": 1, "en_route": 1, "after_centre": 1}
     # the diverged world 4 is not scored; the timed-out world 3 did not fall
     assert fall_turn_sides(ep) == {"left": 2, "right": 1}
@@ -58,7 +58,7 @@ def test_failures_list_each_scored_fall_and_exit_with_its_spawn():
         final_distance=np.array([9.0, 12.5, 0.1, 5.0]), min_distance=np.array([8.5, 4.0, 0.05, 5.0]),
         spawn=np.array([[10.0, 1.0, 3.0], [-2.0, 11.0, -1.5], [0.0, 0.0, 0.0], [1.0, 1.0, 1.0]]),
         spawn_heading_error=np.array([-2.5, 0.5, 0.0, 1.0]), final_base_height=np.array([0.05, 0.27, 0.27, 0.1]),
-        arrival_speed=np.full(n, np.nan))
+        arrival_speed=np.full(n, np.nan), final_pos=np.zeros((n, 3)))
     got = failures(ep, dt=0.01)
     assert [(f.episode, f.world, f.kind, f.phase) for f in got] == [(0, 3, "fell", "start_up"),
                                                                      (1, 3, "out_of_bounds", "en_route")]
@@ -77,7 +77,7 @@ def test_missed_centre_lists_the_dogs_that_timed_out_short_of_it():
         final_distance=np.array([0.1, 3.2, 9.0, 5.0]), min_distance=np.array([0.05, 3.0, 8.0, 5.0]),
         spawn=np.array([[10.0, 0.0, 0.0], [0.0, 10.5, 1.0], [-10.0, 0.0, 2.0], [1.0, 1.0, 1.0]]),
         spawn_heading_error=np.array([0.1, -2.9, 3.0, 1.0]), final_base_height=np.array([0.27, 0.15, 0.05, 0.27]),
-        arrival_speed=np.array([1.2, np.nan, np.nan, np.nan]))
+        arrival_speed=np.array([1.2, np.nan, np.nan, np.nan]), final_pos=np.zeros((n, 3)))
     got = missed_centre(ep, dt=0.01)
     # world 0 arrived, world 2 fell (a failure, not a miss), world 3 diverged (not scored)
     assert [(f.episode, f.kind, f.phase, f.at_s, f.final_distance) for f in got] == [(1, "timed_out", "en_route", 40.0, 3.2)]
@@ -377,3 +377,14 @@ def test_average_weights_is_the_mean_folds_differing_normalisers_and_refuses_mix
     res = runner.invoke(app, ["average", "--run-dir", str(tmp_path / "run"), "--checkpoint", str(tmp_path / "leg.pt"),
                               "--out", str(tmp_path / "b.pt")])
     assert res.exit_code == 2 and "not both" in res.stderr and not (tmp_path / "b.pt").exists()
+
+
+def test_a_course_evaluation_shows_the_course_score_not_the_centre():
+    from helpers import ROOT
+
+    ck = ROOT / "starter_kit_schedule" / "pretrained" / "candidates" / "course_section1_wip1.pt"
+    res = CliRunner().invoke(app, ["eval", "--checkpoint", str(ck), "--env", "vbot_navigation_section01",
+                                   "--episodes", "2", "--set", "termination.episode_seconds=2"])
+    assert res.exit_code == 0, res.output
+    assert "points: mean / worst / best" in res.output and "earned smiley 1" in res.output
+    assert "reached centre" not in res.output and "time to centre" not in res.output

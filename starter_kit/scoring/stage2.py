@@ -56,6 +56,7 @@ def section_items(section: int, first: dict[str, float]) -> dict[str, int]:
     if section == 1:
         for k in range(1, 4):
             items[f"smiley_{k}"] = 4 * has(f"smiley_{k}")
+        for k in range(1, 4):
             items[f"packet_{k}"] = 2 * has(f"packet_{k}")
         items["celebrate_2026"] = 2 * has("celebrate_platform_2026")
     elif section == 2:

@@ -95,3 +95,55 @@ class CourseGeometry(Frozen):
     section_y: dict[int, tuple[float, float]] = {1: (-3.5, 8.83), 2: (6.83, 25.33), 3: (23.33, 33.83)}
     friction_box: float = 1.0
     friction_hfield: float = 0.8
+
+
+# the course's parts in the order a dog meets them (element_at's names), for tables of where dogs fell
+ELEMENTS = ("behind_start", "start", "bump_field", "strip_1", "ramp_1", "platform_2026", "waves",
+            "strip_before_stairs", "left_stairs", "right_stairs", "left_landing", "right_landing", "bridge",
+            "riverbed", "far_left_landing", "far_right_landing", "left_down_stairs", "right_down_stairs",
+            "platform_bingwu", "ball_zone", "ramp_3", "random_terrain", "platform_zhongguojie", "end", "off_side")
+
+
+def element_at(g: CourseGeometry, x: float, y: float, z: float) -> str:
+    """The course part under a base position (one of ELEMENTS): by y along the course, by x where the left
+    and right routes part, and on the bridge's footprint by height at the official difficulty (on the
+    deck, or below it in the riverbed)."""
+    if abs(x) > g.half_width:
+        return "off_side"
+    left = x < g.left_x[1]
+    bands = ((g.start[0], "behind_start"), (g.start[1], "start"), (g.bumps.y1, "bump_field"),
+             (g.strip1[1], "strip_1"), (g.ramp1[1], "ramp_1"), (g.platform_2026[1], "platform_2026"),
+             (g.waves.y1, "waves"), (g.strip2[1], "strip_before_stairs"))
+    for y1, name in bands:
+        if y < y1:
+            return name
+    if y < g.stairs_y[1]:
+        return "left_stairs" if left else "right_stairs"
+    if y < g.down_stairs_y[0]:
+        return _between_the_stairs(g, x, y, z, left)
+    if y < g.down_stairs_y[1]:
+        return "left_down_stairs" if left else "right_down_stairs"
+    for y1, name in ((g.platform_bingwu[1], "platform_bingwu"), (g.ball_zone_y[1], "ball_zone"),
+                     (g.ramp3[1], "ramp_3"), (g.rough.y1, "random_terrain"),
+                     (g.platform_zhongguojie[1], "platform_zhongguojie")):
+        if y < y1:
+            return name
+    return "end"
+
+
+def _between_the_stairs(g: CourseGeometry, x: float, y: float, z: float, left: bool) -> str:
+    if g.bridge_x[0] <= x <= g.bridge_x[1] and g.bridge_y[0] <= y <= g.bridge_y[1]:
+        # the deck sags from its ends to mid-span; the riverbed under it lies ≥ 0.7 m lower everywhere
+        mid = (g.bridge_y[0] + g.bridge_y[1]) / 2
+        sag = 1.0 - ((y - mid) / ((g.bridge_y[1] - g.bridge_y[0]) / 2)) ** 2
+        if z > g.bridge_end_z - sag * (g.bridge_end_z - g.bridge_mid_z) - 0.3:
+            return "bridge"
+    if left and y < g.left_landing_y[1]:
+        return "left_landing"
+    if left and y >= g.far_left_landing_y[0]:
+        return "far_left_landing"
+    if not left and y < g.right_landing_y[1]:
+        return "right_landing"
+    if not left and y >= g.far_right_landing_y[0]:
+        return "far_right_landing"
+    return "riverbed"

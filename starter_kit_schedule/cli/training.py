@@ -252,27 +252,49 @@ def _eval_table(r) -> Table:
     t.add_column("value", justify="right")
     pct = lambda v: f"{v:.1%}"  # noqa: E731
     sec = lambda v: _or_dash(v, "{:.2f} s")  # noqa: E731
-    rows = [("reached inner fence", pct(r.reach_inner_fence_rate)), ("reached centre", pct(r.reach_centre_rate)),
-            ("fell", pct(r.fall_rate)),
-            ("  dogs: start-up / en route / after centre",
-             " / ".join(str(r.falls_by_phase.get(k, 0)) for k in FALL_PHASES)),
-            ("  dogs: target to their left / right at spawn",
-             " / ".join(str(r.falls_by_turn_side.get(k, 0)) for k in ("left", "right"))),
-            ("out of bounds", pct(r.out_of_bounds_rate)),
-            ("time to centre: mean", sec(r.time_to_centre_mean)), ("  median", sec(r.time_to_centre_p50)),
-            ("  90th percentile", sec(r.time_to_centre_p90)), ("  max", sec(r.time_to_centre_max)),
-            ("speed on arriving: median / 90th percentile",
-             " / ".join(_or_dash(v, "{:.2f} m/s") for v in (r.arrival_speed_p50, r.arrival_speed_p90))),
-            ("off the spot at the time limit (arrived and stood): median / 90th pct / max",
-             " / ".join(_or_dash(v, "{:.2f} m") for v in (r.stand_end_distance_p50, r.stand_end_distance_p90,
-                                                         r.stand_end_distance_max))),
-            ("diverged (not scored)", str(r.diverged_episodes)), ("mean return", f"{r.mean_return:.1f}")]
+    centre = r.course is None  # stage 1's centre: a course env's route is the course table's
+    rows = [("reached inner fence", pct(r.reach_inner_fence_rate)), ("reached centre", pct(r.reach_centre_rate))] * centre
+    rows += [("fell", pct(r.fall_rate)),
+             ("  dogs: start-up / en route / after centre" if centre else "  dogs: start-up / en route",
+              " / ".join(str(r.falls_by_phase.get(k, 0)) for k in FALL_PHASES[:3 if centre else 2])),
+             ("  dogs: target to their left / right at spawn",
+              " / ".join(str(r.falls_by_turn_side.get(k, 0)) for k in ("left", "right"))),
+             ("out of bounds", pct(r.out_of_bounds_rate))]
+    rows += [("time to centre: mean", sec(r.time_to_centre_mean)), ("  median", sec(r.time_to_centre_p50)),
+             ("  90th percentile", sec(r.time_to_centre_p90)), ("  max", sec(r.time_to_centre_max)),
+             ("speed on arriving: median / 90th percentile",
+              " / ".join(_or_dash(v, "{:.2f} m/s") for v in (r.arrival_speed_p50, r.arrival_speed_p90))),
+             ("off the spot at the time limit (arrived and stood): median / 90th pct / max",
+              " / ".join(_or_dash(v, "{:.2f} m") for v in (r.stand_end_distance_p50, r.stand_end_distance_p90,
+                                                          r.stand_end_distance_max)))] * centre
+    rows += [("diverged (not scored)", str(r.diverged_episodes)), ("mean return", f"{r.mean_return:.1f}")]
     if r.official is not None:
         o = r.official
         rows += [(f"official score ({o.rounds} rounds of {o.dogs_per_round} dogs)", f"mean {o.mean:.2f} / {o.max_points}"),
                  ("  worst round", f"{o.worst} / {o.max_points}")]
     for k, v in rows:
         t.add_row(k, v)
+    return t
+
+
+def _course_table(r) -> Table | None:
+    """Stage-2 points: the official score, each item's earn rate (before voiding) and where dogs fell."""
+    c = r.course
+    if c is None:
+        return None
+    t = Table(title=f"course sections {', '.join(map(str, c.sections))}: official score ({r.simulator})")
+    t.add_column("metric")
+    t.add_column("value", justify="right")
+    t.add_row("points: mean / worst / best", f"{c.mean:.2f} / {c.worst} / {c.best} of {c.max_points}")
+    for section, mean in c.section_means.items():
+        t.add_row(f"  section {section}", f"{mean:.2f}")
+    t.add_row("finished the route", f"{c.finish_rate:.1%}")
+    t.add_row("voided (a fall or out of bounds)", f"{c.voided_rate:.1%}")
+    for item, rate in c.item_rates.items():
+        t.add_row(f"  earned {item.replace('_', ' ')}", f"{rate:.1%}")
+    if c.falls_by_element:
+        t.add_row("falls and exits by where the dog was",
+                  ", ".join(f"{name.replace('_', ' ')} {n}" for name, n in c.falls_by_element.items()))
     return t
 
 
@@ -346,6 +368,8 @@ def run_eval(checkpoint: Path, env: str | None, episodes: int = 1000, seed: int 
         result = evaluate(checkpoint, env, episodes=episodes, seed=seed, env_overrides=overrides, mirror=mirror,
                           progress=lambda n: bar.update(task, completed=n))
     console.print(_eval_table(result))
+    if (course := _course_table(result)) is not None:
+        console.print(course)
     if (failed := _failure_table(result)) is not None:
         console.print(failed)
     if result.missed_centre:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from collections import Counter
 from pathlib import Path
 from typing import Callable, Literal, get_args
 
@@ -19,6 +20,7 @@ from starter_kit.registry import env_config, merge_overrides
 from starter_kit.symmetry import mirrored_policy
 from starter_kit.core import EpisodeRecords
 from starter_kit.scoring import runs_from_episodes, score_rounds
+from starter_kit.terrain.course_geometry import ELEMENTS, CourseGeometry, element_at
 from starter_kit_schedule.trainer.checkpoint import CheckpointMeta, check_compatible, policy_overrides
 from starter_kit_schedule.trainer.config import MAX_TRAIN_SEED
 from starter_kit_schedule.trainer.trainer import load_policy
@@ -55,6 +57,10 @@ class CourseResult(BaseModel):
     finish_rate: float  # episodes that reached the route's final waypoint
     voided_rate: float
     section_means: dict[str, float]
+    # share of scored episodes that earned each scoring item, before voiding: where points are won and lost
+    item_rates: dict[str, float] = {}
+    # falls and out-of-bounds by the course part under the base when the episode ended (course order)
+    falls_by_element: dict[str, int] = {}
 
 
 LYING_BASE_HEIGHT = 0.20  # m; the walkers stand at ~0.27 and dip to ~0.23 at worst when they launch
@@ -184,9 +190,10 @@ def _map_fields(fn: Callable[[list[np.ndarray]], np.ndarray], *records: EpisodeR
     return EpisodeRecords(**out)
 
 
-def course_summary(ep: EpisodeRecords, dt: float, sections: tuple[int, ...]) -> CourseResult | None:
+def course_summary(ep: EpisodeRecords, dt: float, sections: tuple[int, ...],
+                   geometry: CourseGeometry | None = None) -> CourseResult | None:
     from starter_kit.scoring import episode_events, score_course
-    from starter_kit.scoring.stage2 import SECTION_MAX
+    from starter_kit.scoring.stage2 import SECTION_MAX, section_items
 
     ok = np.flatnonzero(~ep.diverged)
     if not len(ok):
@@ -199,7 +206,17 @@ def course_summary(ep: EpisodeRecords, dt: float, sections: tuple[int, ...]) -> 
         worst=min(totals), best=max(totals), finish_rate=float(done.mean()),
         voided_rate=float(np.mean([any(sc.voided for sc in c.sections) for c in scores])),
         section_means={str(s): float(np.mean([c.sections[i].points for c in scores])) for i, s in enumerate(sections)},
+        item_rates={k: float(np.mean([c.sections[i].items.get(k, 0) > 0 for c in scores]))
+                    for i, s in enumerate(sections) for k in section_items(s, {})},
+        falls_by_element=falls_by_element(ep, ok, geometry or CourseGeometry()),
     )
+
+
+def falls_by_element(ep: EpisodeRecords, scored: np.ndarray, geometry: CourseGeometry) -> dict[str, int]:
+    """Scored episodes that ended in a fall or out of bounds, by the course part under the base then."""
+    ended = scored[(ep.fell | ep.out_of_bounds)[scored]]
+    counts = Counter(element_at(geometry, *ep.final_pos[k]) for k in ended)
+    return {name: counts[name] for name in ELEMENTS if counts[name]}
 
 
 START_UP_SECONDS = 2.0  # the turn toward the target and the first strides
@@ -322,7 +339,8 @@ def evaluate(checkpoint: Path, env_id: str | None = None, episodes: int = 1000, 
         policy = mirrored_policy(policy, env.mirror_maps())
     start = time.monotonic()
     ep = collect_episodes(env, policy, episodes, progress)
-    course = course_summary(ep, env.dt, env.cfg.task.sections) if env.cfg.task.kind == "route" else None
+    course = (course_summary(ep, env.dt, env.cfg.task.sections, env.cfg.terrain.geometry)
+              if env.cfg.task.kind == "route" else None)
     return EvalResult(
         checkpoint=str(checkpoint), env_id=env_id, trained_on=meta.env_id, reward_id=meta.reward_id, seed=seed,
         env_steps=int(ep.length.sum()), wall_s=time.monotonic() - start, trained_env_steps=meta.env_steps,
