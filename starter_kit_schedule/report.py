@@ -219,6 +219,12 @@ def build(store: Store, campaign_id: str | None, png_dir: Path | None = None,
             if ev.get("course"):
                 c = ev["course"]
                 rows.append(["stage-2 points", f"mean {c['mean']:.1f} / {c['max_points']}, finish {c['finish_rate']:.0%}"])
+                if c.get("item_rates"):
+                    rows.append(["items earned (before voiding)", html.escape(", ".join(
+                        f"{k.replace('_', ' ')} {v:.0%}" for k, v in c["item_rates"].items()))])
+                if c.get("falls_by_element"):
+                    rows.append(["falls and exits by where", html.escape(", ".join(
+                        f"{k.replace('_', ' ')} {n}" for k, n in c["falls_by_element"].items()))])
             sec.append("<h3>Champion</h3>" + _table(["", ""], rows, "champion"))
             if videos and st["name"] in videos:
                 b64 = base64.b64encode(Path(videos[st["name"]]).read_bytes()).decode()

@@ -58,3 +58,17 @@ def test_status_shows_each_trials_terrain_levels(tmp_path):
     leveled = [t for t in trials if t["levels"]]
     assert [(t["stage"], t["levels"]) for t in leveled] == [("bumps", [(1000, [16, 0, 0]), (2000, [9, 5, 2])])]
     assert fmt_levels(leveled[0]["levels"]) == "0.6 / 2 [9 5 2]" and fmt_levels([]) == "—"
+
+
+def test_a_course_champion_shows_where_its_points_are_won_and_lost(tmp_path):
+    from starter_kit_schedule.db import repo
+
+    store = recorded_campaign(tmp_path)
+    course = {"mean": 5.2, "max_points": 20, "finish_rate": 0.1, "item_rates": {"smiley_1": 0.8, "packet_3": 0.0},
+              "falls_by_element": {"bump_field": 7, "ramp_1": 2}}
+    with store.session() as s:
+        flat = repo.campaign(s, "rec").stages[0]
+        repo.add_evaluation(s, flat.champion_checkpoint_id, "reeval", "vbot_navigation_section01", 2, 8, "course_mean",
+                            5.2, {"fall_rate": 0.3, "course": course})
+    page = build(store, "rec")
+    assert "smiley 1 80%, packet 3 0%" in page and "bump field 7, ramp 1 2" in page
