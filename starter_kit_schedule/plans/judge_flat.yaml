@@ -16,7 +16,9 @@
 # of each top trial's last five checkpoints (MotrixSim: 18.5-19.0 against wip4's 19.6 on the same 500 episodes).
 # wip4's MotrixSim losses are launches with the target behind it that sink to the ground while turning
 # round (MotrixSim: 14 of 1000 dogs never leave their spawn): judge-flat-10 drills that launch (every spawn facing
-# away, 1.5-pi rad) at wip4's saved 1e-5, and its champion must pass the face-away screen in MotrixSim.
+# away, 1.5-pi rad) at wip4's saved 1e-5 with its normaliser frozen (a face-away-only mix would move the
+# heading inputs' statistics, and with them the policy, whatever the LR), and its champion must pass the
+# face-away screen in MotrixSim.
 # docs/experiments/judge_flat.md.
 name: judge_flat
 seed: 3
@@ -37,7 +39,7 @@ stages:
       termination: {episode_seconds: 40.0}
       randomization: {push_interval_s: 4.0, push_velocity: 0.4}
     initial_checkpoint: starter_kit_schedule/pretrained/candidates/judge_flat_wip4.pt
-    warm_start: {lr_multiplier: 1.0, schedule: fixed}
+    warm_start: {lr_multiplier: 1.0, schedule: fixed, freeze_normalizer: true}
     steps_per_trial: 5000000
     num_envs: 256
     trials: 1
