@@ -40,6 +40,7 @@ class BenchRow:
     trials: int
     start_s: float = 0.0  # the command's launch to its first trial's start: every slot idle
     finish_s: float = 0.0  # its last trial's end to the command's exit, re-evaluations included
+    tail_s: float = 0.0  # per slot, idle at the end while another slot finished its last trial
 
     @property
     def ideal_s(self) -> float:
@@ -56,14 +57,14 @@ class BenchRow:
 
     @property
     def between_s(self) -> float:
-        """The unexplained time that is neither the start nor the finish: launches and bookkeeping
-        between trials, and a slot idle at the end while the other finishes its last trial."""
-        return self.unexplained_s - self.start_s - max(0.0, self.finish_s - self.reeval_s)
+        """The unexplained time that is neither the start, the tail nor the finish: the launches and
+        bookkeeping between one trial and the next in the same slot."""
+        return self.unexplained_s - self.start_s - self.tail_s - max(0.0, self.finish_s - self.reeval_s)
 
     @property
-    def per_trial_s(self) -> float:
-        """The unexplained wall time per trial, as one of the K slots sees it."""
-        return (self.wall_s - self.ideal_s) * self.parallel / max(1, self.trials)
+    def orchestration(self) -> float:
+        """The overhead less the tail: what the orchestrator costs, not the trials' uneven lengths."""
+        return (self.unexplained_s - self.tail_s) / self.wall_s
 
 
 CASE_KEYS = ("serial", "ray-one", "ray-two")
@@ -113,4 +114,13 @@ def _row(store: Store, name: str, case: BenchCase, launched: float, wall: float)
         ends = [repo.as_utc(t.finished_at).timestamp() for t in trials]
         worked = sum(e - b for b, e in zip(starts, ends))
         return BenchRow(case.name, case.parallel, wall, worked, sum(reeval), len(trials),
-                        start_s=min(starts) - launched, finish_s=launched + wall - max(ends))
+                        start_s=min(starts) - launched, finish_s=launched + wall - max(ends),
+                        tail_s=tail_seconds(ends, case.parallel))
+
+
+def tail_seconds(ends: list[float], parallel: int) -> float:
+    """Per slot, the time it stood idle at the end: the last `parallel` trials to end ran one in each
+    slot (a slot takes the next trial as soon as it is free), and each slot waited from its own last
+    end to the campaign's last."""
+    last = sorted(ends)[-parallel:]
+    return sum(last[-1] - end for end in last) / parallel

@@ -56,13 +56,14 @@ def bench_cluster(
     rows = [run_case(c, db, steps) for c in cases(ray_address, only)]
     serial = rows[0] if only[0] == "serial" else None  # the speed-up's reference, when it ran
     table = Table(title="orchestration overhead, plan bench_cluster (4 whole trials, 1 CPU each); unexplained = "
-                        "start + between + finish")
+                        "start + between + finish + tail (a slot idle while the other ends its last trial)")
     for col in ("case", "K", "campaign wall s", "Σ trials s", "Σ re-evals s", "ideal s", "start s", "between s",
-                "finish s", "overhead", "s / trial", "speed-up"):
+                "finish s", "tail s", "overhead", "less the tail", "speed-up"):
         table.add_column(col, justify="left" if col == "case" else "right")
     for r in rows:
         table.add_row(r.case, str(r.parallel), f"{r.wall_s:.0f}", f"{r.trial_s:.0f}", f"{r.reeval_s:.0f}",
                       f"{r.ideal_s:.0f}", f"{r.start_s:.1f}", f"{r.between_s:.1f}",
-                      f"{max(0.0, r.finish_s - r.reeval_s):.1f}", f"{r.overhead:.1%}", f"{r.per_trial_s:.1f}",
+                      f"{max(0.0, r.finish_s - r.reeval_s):.1f}", f"{r.tail_s:.1f}", f"{r.overhead:.1%}",
+                      f"{r.orchestration:.1%}",
                       f"{serial.wall_s / r.wall_s:.2f}×" if serial else "—")
     console.print(table)
