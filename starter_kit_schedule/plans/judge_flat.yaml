@@ -18,7 +18,8 @@
 # round (MotrixSim: 14 of 1000 dogs never leave their spawn): judge-flat-10 drills that launch (every spawn facing
 # away, 1.5-pi rad) at wip4's saved 1e-5 with its normaliser frozen (a face-away-only mix would move the
 # heading inputs' statistics, and with them the policy, whatever the LR), and its champion must pass the
-# face-away screen in MotrixSim.
+# face-away screen in MotrixSim: final 19.28, wip4 19.66 on the same 500 MotrixSim episodes, more start-up falls
+# (1 -> 4): wip4 stays.
 # docs/experiments/judge_flat.md.
 name: judge_flat
 seed: 3
