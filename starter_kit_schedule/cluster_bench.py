@@ -59,7 +59,12 @@ class BenchRow:
     def between_s(self) -> float:
         """The unexplained time that is neither the start, the tail nor the finish: the launches and
         bookkeeping between one trial and the next in the same slot."""
-        return self.unexplained_s - self.start_s - self.tail_s - max(0.0, self.finish_s - self.reeval_s)
+        return self.unexplained_s - self.start_s - self.tail_s - self.wind_down_s
+
+    @property
+    def wind_down_s(self) -> float:
+        """The finish less the re-evaluations in it: naming the champion, closing the campaign, exiting."""
+        return max(0.0, self.finish_s - self.reeval_s)
 
     @property
     def orchestration(self) -> float:

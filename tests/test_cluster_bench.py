@@ -16,7 +16,8 @@ def test_the_unexplained_time_is_the_start_the_time_between_trials_and_the_finis
                    finish_s=6.0, tail_s=tail)
     assert row.ideal_s == pytest.approx(trials / 2 + 4.0)
     assert row.unexplained_s == pytest.approx(213.0 - 200.0)
-    assert row.start_s + row.between_s + row.tail_s + (row.finish_s - row.reeval_s) == pytest.approx(row.unexplained_s)
+    assert row.wind_down_s == pytest.approx(2.0)  # 6 s from the last end to the exit, 4 of them re-evaluating
+    assert row.start_s + row.between_s + row.tail_s + row.wind_down_s == pytest.approx(row.unexplained_s)
     # between: slot A's 2 s gap, slot B's 2 s and its 1 s later start, per slot
     assert row.between_s == pytest.approx((2 + 2 + 1) / 2)
     assert row.overhead == pytest.approx(13.0 / 213.0)

@@ -63,7 +63,7 @@ def bench_cluster(
     for r in rows:
         table.add_row(r.case, str(r.parallel), f"{r.wall_s:.0f}", f"{r.trial_s:.0f}", f"{r.reeval_s:.0f}",
                       f"{r.ideal_s:.0f}", f"{r.start_s:.1f}", f"{r.between_s:.1f}",
-                      f"{max(0.0, r.finish_s - r.reeval_s):.1f}", f"{r.tail_s:.1f}", f"{r.overhead:.1%}",
+                      f"{r.wind_down_s:.1f}", f"{r.tail_s:.1f}", f"{r.overhead:.1%}",
                       f"{r.orchestration:.1%}",
                       f"{serial.wall_s / r.wall_s:.2f}×" if serial else "—")
     console.print(table)

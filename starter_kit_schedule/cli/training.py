@@ -253,20 +253,24 @@ def _eval_table(r) -> Table:
     pct = lambda v: f"{v:.1%}"  # noqa: E731
     sec = lambda v: _or_dash(v, "{:.2f} s")  # noqa: E731
     centre = r.course is None  # stage 1's centre: a course env's route is the course table's
-    rows = [("reached inner fence", pct(r.reach_inner_fence_rate)), ("reached centre", pct(r.reach_centre_rate))] * centre
+    phases = FALL_PHASES if centre else FALL_PHASES[:2]  # a route has no "after the centre"
+    rows = []
+    if centre:
+        rows += [("reached inner fence", pct(r.reach_inner_fence_rate)), ("reached centre", pct(r.reach_centre_rate))]
     rows += [("fell", pct(r.fall_rate)),
-             ("  dogs: start-up / en route / after centre" if centre else "  dogs: start-up / en route",
-              " / ".join(str(r.falls_by_phase.get(k, 0)) for k in FALL_PHASES[:3 if centre else 2])),
+             ("  dogs: " + " / ".join(p.replace("_", " ").replace("start up", "start-up") for p in phases),
+              " / ".join(str(r.falls_by_phase.get(k, 0)) for k in phases)),
              ("  dogs: target to their left / right at spawn",
               " / ".join(str(r.falls_by_turn_side.get(k, 0)) for k in ("left", "right"))),
              ("out of bounds", pct(r.out_of_bounds_rate))]
-    rows += [("time to centre: mean", sec(r.time_to_centre_mean)), ("  median", sec(r.time_to_centre_p50)),
-             ("  90th percentile", sec(r.time_to_centre_p90)), ("  max", sec(r.time_to_centre_max)),
-             ("speed on arriving: median / 90th percentile",
-              " / ".join(_or_dash(v, "{:.2f} m/s") for v in (r.arrival_speed_p50, r.arrival_speed_p90))),
-             ("off the spot at the time limit (arrived and stood): median / 90th pct / max",
-              " / ".join(_or_dash(v, "{:.2f} m") for v in (r.stand_end_distance_p50, r.stand_end_distance_p90,
-                                                          r.stand_end_distance_max)))] * centre
+    if centre:
+        rows += [("time to centre: mean", sec(r.time_to_centre_mean)), ("  median", sec(r.time_to_centre_p50)),
+                 ("  90th percentile", sec(r.time_to_centre_p90)), ("  max", sec(r.time_to_centre_max)),
+                 ("speed on arriving: median / 90th percentile",
+                  " / ".join(_or_dash(v, "{:.2f} m/s") for v in (r.arrival_speed_p50, r.arrival_speed_p90))),
+                 ("off the spot at the time limit (arrived and stood): median / 90th pct / max",
+                  " / ".join(_or_dash(v, "{:.2f} m") for v in (r.stand_end_distance_p50, r.stand_end_distance_p90,
+                                                              r.stand_end_distance_max)))]
     rows += [("diverged (not scored)", str(r.diverged_episodes)), ("mean return", f"{r.mean_return:.1f}")]
     if r.official is not None:
         o = r.official
