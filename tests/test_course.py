@@ -134,7 +134,7 @@ def test_section1_teleported_run_scores_by_hand():
     assert score.items["packet_2"] == 2 and score.items["celebrate_2026"] == 2
     assert score.points == 12 and score.finished
     # the evaluation's summary of the same episode: which items were earned, no fall anywhere
-    summary = course_summary(env._capture_episodes(np.array([0]), r.state), env.dt, (1,))
+    summary = course_summary(env._capture_episodes(np.array([0]), r.state), env.dt, (1,), env.cfg.terrain.geometry)
     assert list(summary.item_rates.items()) == [
         ("smiley_1", 1.0), ("smiley_2", 1.0), ("smiley_3", 0.0), ("packet_1", 0.0), ("packet_2", 1.0), ("packet_3", 0.0),
         ("celebrate_2026", 1.0)]
@@ -198,7 +198,7 @@ def test_falling_off_the_side_is_out_of_bounds_and_voids():
     assert r.state.out_of_bounds[0]
     s = score_course(events_of(r, env), (1,)).sections[0]
     assert s.items["smiley_1"] == 4 and s.points == 0 and s.void_reason == "out_of_bounds"
-    summary = course_summary(env._capture_episodes(np.array([0]), r.state), env.dt, (1,))
+    summary = course_summary(env._capture_episodes(np.array([0]), r.state), env.dt, (1,), env.cfg.terrain.geometry)
     assert summary.falls_by_element == {"off_side": 1} and summary.item_rates["smiley_1"] == 1.0
     assert summary.mean == 0 and summary.voided_rate == 1.0
 

@@ -111,24 +111,24 @@ def element_at(g: CourseGeometry, x: float, y: float, z: float) -> str:
     if abs(x) > g.half_width:
         return "off_side"
     left = x < g.left_x[1]
-    bands = ((g.start[0], "behind_start"), (g.start[1], "start"), (g.bumps.y1, "bump_field"),
-             (g.strip1[1], "strip_1"), (g.ramp1[1], "ramp_1"), (g.platform_2026[1], "platform_2026"),
-             (g.waves.y1, "waves"), (g.strip2[1], "strip_before_stairs"))
-    for y1, name in bands:
-        if y < y1:
-            return name
+    if name := _band(y, ((g.start[0], "behind_start"), (g.start[1], "start"), (g.bumps.y1, "bump_field"),
+                         (g.strip1[1], "strip_1"), (g.ramp1[1], "ramp_1"), (g.platform_2026[1], "platform_2026"),
+                         (g.waves.y1, "waves"), (g.strip2[1], "strip_before_stairs"))):
+        return name
     if y < g.stairs_y[1]:
         return "left_stairs" if left else "right_stairs"
     if y < g.down_stairs_y[0]:
         return _between_the_stairs(g, x, y, z, left)
     if y < g.down_stairs_y[1]:
         return "left_down_stairs" if left else "right_down_stairs"
-    for y1, name in ((g.platform_bingwu[1], "platform_bingwu"), (g.ball_zone_y[1], "ball_zone"),
+    return _band(y, ((g.platform_bingwu[1], "platform_bingwu"), (g.ball_zone_y[1], "ball_zone"),
                      (g.ramp3[1], "ramp_3"), (g.rough.y1, "random_terrain"),
-                     (g.platform_zhongguojie[1], "platform_zhongguojie")):
-        if y < y1:
-            return name
-    return "end"
+                     (g.platform_zhongguojie[1], "platform_zhongguojie"))) or "end"
+
+
+def _band(y: float, bands: tuple[tuple[float, str], ...]) -> str | None:
+    """The name of the first band (its end along y, its name) that y lies before; None past them all."""
+    return next((name for y1, name in bands if y < y1), None)
 
 
 def _between_the_stairs(g: CourseGeometry, x: float, y: float, z: float, left: bool) -> str:

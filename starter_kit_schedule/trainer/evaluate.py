@@ -191,7 +191,7 @@ def _map_fields(fn: Callable[[list[np.ndarray]], np.ndarray], *records: EpisodeR
 
 
 def course_summary(ep: EpisodeRecords, dt: float, sections: tuple[int, ...],
-                   geometry: CourseGeometry | None = None) -> CourseResult | None:
+                   geometry: CourseGeometry) -> CourseResult | None:
     from starter_kit.scoring import episode_events, score_course
     from starter_kit.scoring.stage2 import SECTION_MAX, section_items
 
@@ -208,7 +208,7 @@ def course_summary(ep: EpisodeRecords, dt: float, sections: tuple[int, ...],
         section_means={str(s): float(np.mean([c.sections[i].points for c in scores])) for i, s in enumerate(sections)},
         item_rates={k: float(np.mean([c.sections[i].items.get(k, 0) > 0 for c in scores]))
                     for i, s in enumerate(sections) for k in section_items(s, {})},
-        falls_by_element=falls_by_element(ep, ok, geometry or CourseGeometry()),
+        falls_by_element=falls_by_element(ep, ok, geometry),
     )
 
 
