@@ -439,10 +439,13 @@ def test_a_symmetrize_leg_fine_tunes_the_champions_symmetric_copy_and_its_line_s
         assert json.loads(chain.legs[-1].train_config_json)["warm_start"]["symmetrize"] is True
 
 
-def test_a_leg_stopped_midway_runs_again_on_resume(tmp_path):
+def test_a_leg_stopped_midway_runs_again_on_resume(tmp_path, monkeypatch):
     import signal as sig
 
+    from starter_kit_schedule import scheduler
     from starter_kit_schedule.scheduler import CampaignInterrupted
+
+    monkeypatch.setattr(scheduler, "POLL_S", 0.05)  # a short leg can end within one 1 s look on a quick machine
 
     plan = _retraining_plan(1, (Leg(lr_multiplier=0.5, steps=2048),))
     store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")

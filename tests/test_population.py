@@ -76,15 +76,21 @@ def test_a_population_stage_records_every_members_lineage_and_promotes_from_it(t
         assert any("generation 1; exploited" in e.message for e in repo.events(s, "pbt") if e.kind == "population")
 
 
-def test_a_population_stopped_mid_generation_resumes_where_it_was(tmp_path):
+def test_a_population_stopped_mid_generation_resumes_where_it_was(tmp_path, monkeypatch):
+    from starter_kit_schedule import scheduler
+
+    # a member of 512 steps can end within one of the scheduler's 1 s looks at it on a quick machine:
+    # look often, so that the stop is seen while one runs
+    monkeypatch.setattr(scheduler, "POLL_S", 0.05)
     store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
     create_campaign(store, _population_plan(), "stage", 0.2, "pbt2", tmp_path / "runs")
 
     def stop_in_generation_1():
         with store.session() as s:
             _, members = _members(s, "pbt2")
+            # launched: its worker is starting or training
             busy = [t for t in members if t.params["generation"] == 1 and t.status == TrialStatus.RUNNING]
-            return signal.SIGTERM if busy and (busy[0].iteration or 0) > 0 else None
+            return signal.SIGTERM if busy else None
 
     with pytest.raises(CampaignInterrupted):
         Scheduler(store, "pbt2", stop=stop_in_generation_1).run()
