@@ -143,6 +143,26 @@ def create_campaign(store: Store, plan: Plan, mode: str, budget_hours: float, ca
     return campaign_id
 
 
+def check_new_budget(budget_hours: float, spent_s: float, campaign_id: str) -> float:
+    """`automl resume --budget-hours H`: H is the campaign's whole budget from now on, what it spent
+    included, so it must be a finite number of hours above that. Returns it in seconds."""
+    import math
+
+    if not math.isfinite(budget_hours) or budget_hours * 3600.0 <= spent_s:
+        raise CampaignError(f"--budget-hours {budget_hours}: campaign {campaign_id!r} has spent {spent_s / 3600:.2f} h; "
+                            "the new budget is its whole budget, so give more than that")
+    return budget_hours * 3600.0
+
+
+def set_budget(store: Store, campaign_id: str, budget_hours: float) -> None:
+    """Give a campaign a new whole budget (checked first); its stages' shares follow when they next start."""
+    with store.session() as s:
+        camp = repo.campaign(s, campaign_id)
+        old, camp.budget_s = camp.budget_s, check_new_budget(budget_hours, camp.spent_s, campaign_id)
+        repo.add_event(s, campaign_id, "budget_changed", f"budget {old / 3600:g} h → {budget_hours:g} h "
+                       f"({camp.spent_s / 3600:.2f} h spent)")
+
+
 def record_external(s, stage_id: int, path: Path):
     """A checkpoint from outside the campaign (the shipped walker, a --warm-from or pinned file) as a
     completed "external" trial of the stage with its final checkpoint; its params carry the LR its

@@ -88,9 +88,18 @@ def test_sigterm_ends_the_running_trial_marks_the_campaign_interrupted_and_resum
         assert camp.status == "interrupted" and "automl resume c1" in camp.message
         lost = [t for t in repo.stage_trials(s, 1) if t.kind == "lost"]
         assert len(lost) == 1 and lost[0].id == 1 and "re-queued" in lost[0].error
-    res = CliRunner().invoke(app, ["resume", "c1", "--db", db])
+        budget = camp.budget_s
+    for bad, why in (("0", "has spent"), ("nan", "finite")):  # the whole budget: more than was spent
+        res = CliRunner().invoke(app, ["resume", "c1", "--db", db, "--budget-hours", bad])
+        assert res.exit_code == 2 and f"--budget-hours" in res.stderr and why in res.stderr, res.output
+    with store.session() as s:
+        assert repo.campaign(s, "c1").budget_s == budget and repo.campaign(s, "c1").status == "interrupted"
+    res = CliRunner().invoke(app, ["resume", "c1", "--db", db, "--budget-hours", "1.5"])
     assert res.exit_code == 0, res.output
     check_finished_campaign(store, "c1")
+    with store.session() as s:
+        assert repo.campaign(s, "c1").budget_s == 1.5 * 3600 != budget
+        assert [e.kind for e in repo.events(s, "c1")].count("budget_changed") == 1
 
 
 def test_bad_campaign_input_writes_nothing(tmp_path, monkeypatch):

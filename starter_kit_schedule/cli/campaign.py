@@ -158,10 +158,12 @@ def root(
 def resume(campaign: Optional[str] = typer.Argument(None, help="default: the newest campaign"),
            db: Optional[str] = typer.Option(None, help=DB_HELP),
            ray_address: Optional[str] = typer.Option(None, help="a campaign run with --executor ray: the cluster "
-                                                                "to use now (default: the one it started with)")) -> None:
+                                                                "to use now (default: the one it started with)"),
+           budget_hours: Optional[float] = typer.Option(None, help="a new whole budget (what it spent included; "
+                                                        "default: the one it has)")) -> None:
     """Continue a campaign from the database alone: its stored plan, budget clock and trials."""
     from starter_kit_schedule.db import repo
-    from starter_kit_schedule.scheduler import Scheduler
+    from starter_kit_schedule.scheduler import Scheduler, check_new_budget, set_budget
 
     store = _store(db, campaign=campaign, none="no campaign to resume")
     with store.session() as s:
@@ -172,6 +174,10 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
         campaign = camp.id
         if _stored_plan(store, camp).execution.executor == "ray":
             _check_ray()
+        if budget_hours is not None:
+            check_new_budget(budget_hours, camp.spent_s, campaign)
+    if budget_hours is not None:
+        set_budget(store, campaign, budget_hours)
     n = Scheduler(store, campaign, _reporter()).recover()
     console.print(f"resuming {campaign}" + (f"; {n} interrupted trial(s) re-queued" if n else ""))
     _run_campaign(store, campaign, ray_address)
