@@ -85,7 +85,9 @@ def cases(ray_address: str | None, only: tuple[str, ...] = CASE_KEYS) -> list[Be
     return [every[key] for key in only if key in every]
 
 
-def run_case(case: BenchCase, db_url: str | None, steps: int | None = None, budget_hours: float = 2.0) -> BenchRow:
+def run_case(case: BenchCase, db_url: str | None, steps: int | None = None, trials: int | None = None,
+             budget_hours: float = 2.0) -> BenchRow:
+    """One case's campaign, `trials` whole trials (None: the plan's four) of `steps` each."""
     work = Path(tempfile.mkdtemp(prefix="bench_cluster_"))
     db = db_url or f"sqlite:///{work / 'bench.db'}"
     name = f"bench-{int(time.time() * 1000) % 10**9}"
@@ -95,7 +97,8 @@ def run_case(case: BenchCase, db_url: str | None, steps: int | None = None, budg
         plan = work / "bench_cluster.yaml"
         plan.write_text(text)
     cmd = [sys.executable, "-m", "starter_kit_schedule.automl", "--mode", "hp-search", "--plan", str(plan),
-           "--budget-hours", str(budget_hours), "--db", db, "--campaign", name, *case.executor_args]
+           "--budget-hours", str(budget_hours), "--db", db, "--campaign", name, *case.executor_args,
+           *(("--hp-trials", str(trials)) if trials is not None else ())]
     launched, started = time.time(), time.monotonic()
     proc = subprocess.run(cmd, cwd=work, capture_output=True, text=True)
     wall = time.monotonic() - started

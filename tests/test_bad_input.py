@@ -514,6 +514,7 @@ USAGE_ROWS = [  # typer's own refusals: one line naming the command and the opti
     pytest.param(["bench", "reliability", "--campaigns", "1"], "--campaigns", id="bench-reliability-campaigns"),
     pytest.param(["bench", "sim", "--worlds", "0"], "--worlds", id="bench-sim-worlds"),
     pytest.param(["bench", "cluster", "--steps", "10"], "--steps", id="bench-cluster-steps"),
+    pytest.param(["bench", "cluster", "--trials", "1"], "--trials", id="bench-cluster-trials"),
     pytest.param(["eval", "--checkpoint", str(WALKER), "--episodes", "0"], "--episodes", id="eval-episodes-0"),
     pytest.param(["play", "--checkpoint", str(WALKER), "--seconds", "nan"], "--seconds", id="play-seconds-nan"),
     pytest.param(["probe", "--checkpoint", str(WALKER), "--min-error", "nan"], "--min-error", id="probe-min-error-nan"),

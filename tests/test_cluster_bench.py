@@ -3,7 +3,7 @@ a time, the start, the time between trials, the tail and the finish."""
 
 import pytest
 
-from starter_kit_schedule.cluster_bench import BenchRow, cases, tail_seconds
+from starter_kit_schedule.cluster_bench import BenchRow, cases, run_case, tail_seconds
 
 
 def test_the_unexplained_time_is_the_start_the_time_between_trials_and_the_finish():
@@ -29,3 +29,11 @@ def test_cases_are_chosen_by_key_and_the_ray_ones_need_a_cluster():
     assert [c.parallel for c in cases("127.0.0.1:6390", ("ray-two", "serial"))] == [2, 1]
     assert [c.name for c in cases(None)] == ["one node, serial (local)"]
     assert "--parallel" in cases("h:1", ("ray-two",))[0].executor_args
+
+
+def test_a_serial_case_runs_the_trials_asked_for_and_accounts_for_its_wall_time():
+    serial = cases(None)[0]
+    row = run_case(serial, None, steps=2048, trials=2)
+    assert row.trials == 2 and row.parallel == 1
+    assert 0 < row.trial_s + row.reeval_s <= row.wall_s  # one slot: its work fits inside the wall time
+    assert row.start_s > 0 and row.finish_s >= 0 and row.tail_s == 0.0

@@ -42,6 +42,7 @@ def bench_cluster(
                                       "give PostgreSQL for a multi-machine cluster)"),
     steps: int = typer.Option(None, min=1024, help="env steps per trial (default: the plan's 40,960)"),
     case: list[str] = typer.Option(None, help="only these cases: serial, ray-one, ray-two (default: all)"),
+    trials: int = typer.Option(4, min=2, help="whole trials per case (more: the last trials' uneven ends weigh less)"),
 ) -> None:
     """Orchestration overhead (campaign wall time against its trials' and re-evaluations' time, run K
     at a time) serially on one node and two at a time on two, the same hp-search in one run."""
@@ -53,9 +54,9 @@ def bench_cluster(
         raise UserError(f"--case {unknown[0]!r}: known: {', '.join(CASE_KEYS)}")
     if not ray_address and set(only) - {"serial"}:
         raise UserError(f"--case {next(c for c in only if c != 'serial')!r} needs --ray-address (a two-node cluster)")
-    rows = [run_case(c, db, steps) for c in cases(ray_address, only)]
+    rows = [run_case(c, db, steps, trials) for c in cases(ray_address, only)]
     serial = rows[0] if only[0] == "serial" else None  # the speed-up's reference, when it ran
-    table = Table(title="orchestration overhead, plan bench_cluster (4 whole trials, 1 CPU each); unexplained = "
+    table = Table(title=f"orchestration overhead, plan bench_cluster ({trials} whole trials, 1 CPU each); unexplained = "
                         "start + between + finish + tail (a slot idle while the other ends its last trial)")
     for col in ("case", "K", "campaign wall s", "Σ trials s", "Σ re-evals s", "ideal s", "start s", "between s",
                 "finish s", "tail s", "overhead", "less the tail", "speed-up"):
