@@ -151,7 +151,8 @@ class Stage(FrozenFinite):
     train_overrides: dict[str, Any] = Field(default_factory=dict, description="training only (e.g. a spawn curriculum)")
     reward: str
     steps_per_trial: int = Field(gt=0)
-    trials: int = Field(2, ge=1)
+    trials: int = Field(2, ge=0, description="search trials (0: no search; the initial checkpoint is the "
+                        "champion the stage evaluates and its legs continue)")
     num_envs: int = Field(256, ge=1)
     search: dict[str, Param] = Field(default_factory=dict)
     warm_start: WarmStartRule | None = WarmStartRule()
@@ -177,6 +178,9 @@ class Stage(FrozenFinite):
 
     @model_validator(mode="after")
     def _searchable(self) -> "Stage":
+        if self.trials == 0 and (self.initial_checkpoint is None or self.population is not None):
+            raise ValueError("trials 0 (no search) continues the stage's initial_checkpoint through its legs: "
+                             "give one" + (", and no population" if self.population is not None else ""))
         if len(self.legs) > self.promotion.patience:
             raise ValueError(f"{len(self.legs)} legs but promotion.patience {self.promotion.patience}: "
                              f"a leg past the patience never runs")

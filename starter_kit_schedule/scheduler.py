@@ -95,6 +95,10 @@ def check_campaign_input(plan: Plan, mode: str, budget_hours: float, campaign_id
         names = stages_to_run(plan, mode, target_stage)
     except PlanError as err:
         raise CampaignError(str(err)) from None
+    for st in (s for s in plan.stages if s.name in names and s.trials == 0):
+        if mode == "hp-search" or st.initial_checkpoint is None or st.population is not None:
+            raise CampaignError(f"stage {st.name!r}: 0 trials (--hp-trials 0) means no search, so it needs "
+                                "--mode stage or full and an initial_checkpoint (and no population) to go on from")
     first = next(i for i, s in enumerate(plan.stages) if s.name == names[0])
     if (first > 0 and plan.stages[first].warm_start is not None and warm_from is None
             and plan.stages[first].initial_checkpoint is None):

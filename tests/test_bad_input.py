@@ -268,7 +268,9 @@ def _rows():
     row("start-missing-plan-file", [*start, "--plan", "{tmp}/gone.yaml"], "gone.yaml")
     for value in ("nan", "inf", "-inf", "0", "-1"):
         row(f"start-budget-{value}", [*start, "--plan", "smoke", "--budget-hours", value], "--budget-hours", value)
-    row("start-hp-trials-0", [*start, "--plan", "smoke", "--hp-trials", "0"], "--hp-trials", "0")
+    row("start-hp-trials-negative", [*start, "--plan", "smoke", "--hp-trials", "-1"], "--hp-trials", "-1")
+    row("start-hp-trials-0-no-initial-checkpoint", [*start, "--plan", "smoke", "--hp-trials", "0"], "--hp-trials 0",
+        "'flat'", "initial_checkpoint")
     row("start-seed-negative", [*start, "--plan", "smoke", "--seed", "-1"], "--seed", "-1")
     row("start-campaign-escapes", [*start, "--plan", "smoke", "--campaign", "../escape"], "'../escape'")
     row("start-campaign-too-long", [*start, "--plan", "smoke", "--campaign", "c" * 65], "c" * 65)

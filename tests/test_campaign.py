@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 from starter_kit_schedule.cli import app
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
-from starter_kit_schedule.plan import Leg, Param, PlanError, Screen, load_plan
+from starter_kit_schedule.plan import Leg, Param, PlanError, Screen, load_plan, plan_from_json
 from starter_kit_schedule.scheduler import Scheduler, create_campaign
 from starter_kit_schedule.states import TrialStatus
 from starter_kit_schedule.trainer.config import PPOConfig
@@ -262,6 +262,24 @@ def test_retraining_an_external_champion_uses_its_saved_lr_and_a_trials_steps(tm
         assert repo.checkpoint(s, retrain.warm_start_checkpoint_id).trial_id == external.id
         assert retrain.effective_lr == pytest.approx(1e-5) == external.params["learning_rate"]
         assert retrain.steps == 2 * plan.stages[0].steps_per_trial
+
+
+def test_a_stage_of_no_trials_continues_its_initial_checkpoint_through_its_legs(tmp_path):
+    """trials 0: no search; the initial checkpoint is evaluated as the champion and its legs go on from it."""
+    plan = walker_stage_plan(trials=0, legs=(Leg(steps=1024),), promotion=load_plan("smoke").stages[0].promotion.model_copy(
+        update={"threshold": 2.0, "patience": 1}))  # reach rate 2.0: never met
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "stage", 0.1, "legs-only", tmp_path / "runs")
+    assert Scheduler(store, "legs-only").run() == "stopped"
+    with store.session() as s:
+        st = repo.campaign(s, "legs-only").stages[0]
+        assert sorted(t.kind for t in st.trials) == ["external", "retrain"]
+        external, retrain = (next(t for t in st.trials if t.kind == k) for k in ("external", "retrain"))
+        assert repo.checkpoint(s, retrain.warm_start_checkpoint_id).trial_id == external.id
+        assert retrain.params["leg"] == 0 and retrain.steps == 1024 and retrain.status == TrialStatus.COMPLETED
+    with pytest.raises(PlanError, match="initial_checkpoint"):  # nothing to go on from
+        plan_from_json(plan.model_dump(mode="json") | {"stages": [
+            plan.stages[0].model_dump(mode="json") | {"initial_checkpoint": None}]})
 
 
 def test_promote_pins_a_checkpoint_file_after_evaluating_it(tmp_path):

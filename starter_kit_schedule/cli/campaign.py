@@ -75,8 +75,9 @@ def start_campaign(mode: str, plan: str, budget_hours: float, hp_trials: Optiona
     p = load_plan(plan)
     updates = {}
     if hp_trials is not None:
-        if hp_trials < 1:
-            raise UserError(f"--hp-trials must be at least 1, got {hp_trials}")
+        if hp_trials < 0:
+            raise UserError(f"--hp-trials must be at least 0 (0: no search, the stage's initial checkpoint goes on "
+                            f"through its legs), got {hp_trials}")
         updates["stages"] = tuple(s.model_copy(update={"trials": hp_trials}) for s in p.stages)
     if seed is not None:
         if seed < 0:
@@ -121,7 +122,8 @@ def root(
     ctx: typer.Context,
     mode: Optional[str] = typer.Option(None, help="stage | full | hp-search | eval: start a campaign"),
     budget_hours: float = typer.Option(1.0, help="wall-clock budget of the whole campaign"),
-    hp_trials: Optional[int] = typer.Option(None, help="Optuna trials per stage (default: the plan's)"),
+    hp_trials: Optional[int] = typer.Option(None, help="Optuna trials per stage (default: the plan's; 0: no "
+                                            "search, the stage's initial checkpoint goes on through its legs)"),
     plan: str = typer.Option("default", help="shipped plan name or a plan YAML file"),
     stage: Optional[str] = typer.Option(None, help="--mode stage: the stage to run (default: the first)"),
     env: Optional[str] = typer.Option(None, help="--mode stage: pick the stage by env id; --mode eval: the env"),
