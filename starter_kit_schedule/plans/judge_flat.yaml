@@ -20,6 +20,9 @@
 # heading inputs' statistics, and with them the policy, whatever the LR), and its champion must pass the
 # face-away screen in MotrixSim: final 19.28, wip4 19.66 on the same 500 MotrixSim episodes, more start-up falls
 # (1 -> 4): wip4 stays.
+# Next, the lever that fixed the face-away launch in MuJoCo (plan walker's legs 0-1): wip4's exact
+# left-right symmetric copy fine-tuned in MotrixSim with the symmetry augmentation, then distilled back
+# into the kit's network; `--hp-trials 0` runs the legs straight from wip4 (no search trial).
 # docs/experiments/judge_flat.md.
 name: judge_flat
 seed: 3
@@ -44,6 +47,15 @@ stages:
     steps_per_trial: 5000000
     num_envs: 256
     trials: 1
+    legs:
+      - symmetrize: true
+        ppo: {symmetry_augmentation: true}
+        train_overrides: {curriculum: {facing_away_share: 0.5}}
+        steps: 5000000
+      - distill: true
+        ppo: {learning_rate: 1.0e-3}
+        train_overrides: {curriculum: {facing_away_share: 0.5}}
+        steps: 12000000
     promotion: {metric: official_mean, threshold: 19.9, max_fall_rate: 0.0, patience: 3, sim: motrixsim,
                 screens: [{kind: face_away, episodes: 100, max_failure_rate: 0.0}]}
     budget_share: 1.0
