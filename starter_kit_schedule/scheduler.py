@@ -453,14 +453,19 @@ class Scheduler(PopulationStage):
         """Re-evaluate the top-k completed trials' final checkpoints on fresh seeds; the best wins.
 
         The stage's initial checkpoint (an external trial of this stage) is a candidate too, so a
-        fine-tune that made it worse never replaces it."""
+        fine-tune that made it worse never replaces it; so is every retrain round, which exists to
+        challenge the champion: its training score (a 100-episode window that saturates at the top,
+        20 / 20 for both) never keeps it out of the re-evaluation (walker-1's leg 0 was left out by a
+        tie with the champion at top_k 1, and its next leg distilled the wrong teacher)."""
         from starter_kit_schedule.trainer.evaluate import evaluate
 
         with self.store.session() as s:
             trials = repo.stage_trials(s, stage_id)
             done = [t for t in trials if t.status == TrialStatus.COMPLETED and t.score is not None]  # externals: none
-            top = sorted(done, key=lambda t: t.score, reverse=True)[:cfg.top_k]
+            ranked = [t for t in done if t.kind != TrialKind.RETRAIN]
+            top = sorted(ranked, key=lambda t: t.score, reverse=True)[:cfg.top_k]
             top += [t for t in trials if t.kind == TrialKind.EXTERNAL]
+            top += [t for t in done if t.kind == TrialKind.RETRAIN]
             candidates = []
             for t in top:
                 final = repo.final_checkpoint(s, t.id)

@@ -395,6 +395,10 @@ def test_legs_continue_the_champion_with_their_own_reward_episodes_and_lr(tmp_pa
         evals = {e.env_id for t in st.trials for c in t.checkpoints for e in c.evaluations}
         assert evals == {"vbot_navigation_section01"}
         assert any("with leg 0" in e.message for e in repo.events(s, "legs") if e.kind == "continuation")
+        # every round challenged the champion on the held-out episodes, whatever its training score (top_k 1)
+        assert plan.stages[1].top_k == 1
+        for t in (first, second):
+            assert [e.kind for e in repo.final_checkpoint(s, t.id).evaluations].count("reeval") == 1
 
 
 def test_legs_past_the_patience_and_bad_leg_overrides_are_refused(tmp_path):
