@@ -9,9 +9,10 @@
 #               augmentation and half the spawns facing away, 300 iterations
 #   leg 1:      distilled into the kit's 256-128-64 networks (DAgger, LR 1e-3), 489 iterations
 # Each leg runs only while the champion misses the bar. Evaluated in MuJoCo, the engine it was made in;
-# the judges' engine is plan judge_flat's. About 3.3 h on 2 cores: the trial 27 min, leg 0 ~75 min (wide
-# networks, mirrored minibatches: ~1.6k steps/s), leg 1 ~45 min, ~15 min of re-evaluations after each round
-# (walker-1: docs/experiments/flat_walkers.md).
+# the judges' engine is plan judge_flat's. About 3 h on 2 cores: the trial 27 min, leg 0 74 min (wide
+# networks, mirrored minibatches: ~1.7k steps/s), leg 1 30 min, ~10 min of re-evaluations after each round.
+# walker-1 ran it all: the drill 19.84 / 20 (champion), leg 0 19.66, leg 1 19.80 on the same 1000 MuJoCo
+# episodes, as the shipped walker's 19.84 (docs/experiments/flat_walkers.md).
 name: walker
 seed: 131
 trial_timeout_s: 900
