@@ -247,15 +247,21 @@ def test_a_champion_that_meets_the_bar_is_screened_before_promotion(tmp_path):
         assert failed == 0 or "screen face_away" in st.decision
 
 
+def _walker_stage_that_never_promotes(tmp_path, name, **stage_updates):
+    """walker_stage_plan whose bar (reach rate 2.0) is never met, run to its stop after one round."""
+    never = load_plan("smoke").stages[0].promotion.model_copy(update={"threshold": 2.0, "patience": 1})
+    plan = walker_stage_plan(promotion=never, **stage_updates)
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "stage", 0.1, name, tmp_path / "runs")
+    assert Scheduler(store, name).run() == "stopped"
+    return store, plan
+
+
 def test_retraining_an_external_champion_uses_its_saved_lr_and_a_trials_steps(tmp_path):
     """When the walker itself is the best and misses the bar, the retrain goes on from it at the LR
     its optimizer was at when saved (1e-5, not the 3e-4 its run was configured with), for twice a
     trial's steps (not twice the walker's whole history)."""
-    plan = walker_stage_plan(promotion=load_plan("smoke").stages[0].promotion.model_copy(
-        update={"threshold": 2.0, "patience": 1}))  # reach rate 2.0: never met
-    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
-    create_campaign(store, plan, "stage", 0.1, "again", tmp_path / "runs")
-    assert Scheduler(store, "again").run() == "stopped"
+    store, plan = _walker_stage_that_never_promotes(tmp_path, "again")
     with store.session() as s:
         st = repo.campaign(s, "again").stages[0]
         (external,), (retrain,) = ([t for t in st.trials if t.kind == k] for k in ("external", "retrain"))
@@ -266,11 +272,7 @@ def test_retraining_an_external_champion_uses_its_saved_lr_and_a_trials_steps(tm
 
 def test_a_stage_of_no_trials_continues_its_initial_checkpoint_through_its_legs(tmp_path):
     """trials 0: no search; the initial checkpoint is evaluated as the champion and its legs go on from it."""
-    plan = walker_stage_plan(trials=0, legs=(Leg(steps=1024),), promotion=load_plan("smoke").stages[0].promotion.model_copy(
-        update={"threshold": 2.0, "patience": 1}))  # reach rate 2.0: never met
-    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
-    create_campaign(store, plan, "stage", 0.1, "legs-only", tmp_path / "runs")
-    assert Scheduler(store, "legs-only").run() == "stopped"
+    store, plan = _walker_stage_that_never_promotes(tmp_path, "legs-only", trials=0, legs=(Leg(steps=1024),))
     with store.session() as s:
         st = repo.campaign(s, "legs-only").stages[0]
         assert sorted(t.kind for t in st.trials) == ["external", "retrain"]
