@@ -143,6 +143,17 @@ class Leg(FrozenFinite):
         return self
 
 
+def no_search_problem(stage: "Stage", mode: str = "stage") -> str | None:
+    """Why a stage of 0 trials (no search) cannot run, else None: it continues its initial_checkpoint
+    through its legs, so it needs one, no population, and a mode that retrains (not hp-search)."""
+    if stage.trials > 0:
+        return None
+    if stage.initial_checkpoint is None or stage.population is not None or mode == "hp-search":
+        return (f"stage {stage.name!r}: 0 trials (no search, --hp-trials 0) continues its initial_checkpoint through "
+                "its legs: it needs one, no population, and --mode stage or full")
+    return None
+
+
 class Stage(FrozenFinite):
     name: str = Field(pattern=r"^[a-z0-9_]+$")
     env_id: str
@@ -178,9 +189,8 @@ class Stage(FrozenFinite):
 
     @model_validator(mode="after")
     def _searchable(self) -> "Stage":
-        if self.trials == 0 and (self.initial_checkpoint is None or self.population is not None):
-            raise ValueError("trials 0 (no search) continues the stage's initial_checkpoint through its legs: "
-                             "give one" + (", and no population" if self.population is not None else ""))
+        if (why := no_search_problem(self)) is not None:
+            raise ValueError(why)
         if len(self.legs) > self.promotion.patience:
             raise ValueError(f"{len(self.legs)} legs but promotion.patience {self.promotion.patience}: "
                              f"a leg past the patience never runs")

@@ -23,7 +23,7 @@ from starter_kit_schedule.warm_workers import kill_group
 from starter_kit_schedule.decisions import (average_members, continuation, decide_promotion, meets_threshold,
                                             metric_value, reeval_candidates, screen_failure, stage_budget,
                                             trial_deadline, unclocked_s)
-from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Plan, PlanError, plan_from_json
+from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Plan, PlanError, no_search_problem, plan_from_json
 from starter_kit_schedule.population import PopulationStage
 from starter_kit_schedule.trials import lr_at
 from starter_kit_schedule.plan import Stage as StagePlan  # a stage as planned; db.models.Stage: as run
@@ -95,10 +95,9 @@ def check_campaign_input(plan: Plan, mode: str, budget_hours: float, campaign_id
         names = stages_to_run(plan, mode, target_stage)
     except PlanError as err:
         raise CampaignError(str(err)) from None
-    for st in (s for s in plan.stages if s.name in names and s.trials == 0):
-        if mode == "hp-search" or st.initial_checkpoint is None or st.population is not None:
-            raise CampaignError(f"stage {st.name!r}: 0 trials (--hp-trials 0) means no search, so it needs "
-                                "--mode stage or full and an initial_checkpoint (and no population) to go on from")
+    for why in (no_search_problem(st, mode) for st in plan.stages if st.name in names):
+        if why is not None:  # also for a plan changed in code (--hp-trials 0), which no validator saw
+            raise CampaignError(why)
     first = next(i for i, s in enumerate(plan.stages) if s.name == names[0])
     if (first > 0 and plan.stages[first].warm_start is not None and warm_from is None
             and plan.stages[first].initial_checkpoint is None):

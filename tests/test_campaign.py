@@ -91,7 +91,7 @@ def test_sigterm_ends_the_running_trial_marks_the_campaign_interrupted_and_resum
         budget = camp.budget_s
     for bad, why in (("0", "has spent"), ("nan", "finite")):  # the whole budget: more than was spent
         res = CliRunner().invoke(app, ["resume", "c1", "--db", db, "--budget-hours", bad])
-        assert res.exit_code == 2 and f"--budget-hours" in res.stderr and why in res.stderr, res.output
+        assert res.exit_code == 2 and "--budget-hours" in res.stderr and why in res.stderr, res.output
     with store.session() as s:
         assert repo.campaign(s, "c1").budget_s == budget and repo.campaign(s, "c1").status == "interrupted"
     res = CliRunner().invoke(app, ["resume", "c1", "--db", db, "--budget-hours", "1.5"])

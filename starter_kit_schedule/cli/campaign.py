@@ -165,7 +165,7 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
                                                         "default: the one it has)")) -> None:
     """Continue a campaign from the database alone: its stored plan, budget clock and trials."""
     from starter_kit_schedule.db import repo
-    from starter_kit_schedule.scheduler import Scheduler, check_new_budget, set_budget
+    from starter_kit_schedule.scheduler import Scheduler, set_budget
 
     store = _store(db, campaign=campaign, none="no campaign to resume")
     with store.session() as s:
@@ -176,9 +176,7 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
         campaign = camp.id
         if _stored_plan(store, camp).execution.executor == "ray":
             _check_ray()
-        if budget_hours is not None:
-            check_new_budget(budget_hours, camp.spent_s, campaign)
-    if budget_hours is not None:
+    if budget_hours is not None:  # checked against what it spent before anything is written
         set_budget(store, campaign, budget_hours)
     n = Scheduler(store, campaign, _reporter()).recover()
     console.print(f"resuming {campaign}" + (f"; {n} interrupted trial(s) re-queued" if n else ""))
