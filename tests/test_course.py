@@ -240,3 +240,19 @@ def test_route_and_spawn_must_lie_on_the_course():
         make_env("vbot_navigation_section01", task={"spawn": {"x": (6.0, 7.0), "y": (-3.0, -2.0)}})
     with pytest.raises(EnvConfigError, match=r"task.sections \[3\] are not built"):
         make_env("vbot_navigation_section01", task={"sections": (3,)})
+
+
+def test_field_edges_are_no_steeper_than_the_field():
+    """A cut-off bump at the entry edge is a wall the dog meets first (62° with a 0.15 m linear taper)."""
+    from starter_kit.terrain.heightfields import bumps
+
+    spec = CourseGeometry().bumps
+    for seed in range(3):
+        h = bumps(10.0, spec.y1 - spec.y0, spec.max_height, np.random.default_rng(seed), spec.cell, spec.edge_ramp)
+        slope = np.degrees(np.arctan(np.hypot(*np.gradient(h, spec.cell))))
+        edge_rows = int(0.4 / spec.cell)
+        edges = np.concatenate([slope[:edge_rows], slope[-edge_rows:]])
+        inside = slope[edge_rows:-edge_rows]
+        assert h[0].max() == 0.0 and h[-1].max() == 0.0  # meets the platforms without a step
+        assert np.percentile(edges, 90) <= np.percentile(inside, 90)
+        assert edges.max() <= inside.max() + 5.0

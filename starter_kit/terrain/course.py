@@ -57,7 +57,7 @@ class CourseGround(Arena):
     def _field(self, name: str, spec: HeightFieldSpec, rng: np.random.Generator) -> np.ndarray:
         width = 2 * self.g.half_width
         amplitude = 0.0 if (self.cfg.stairs_only and name == "waves") else spec.max_height * self.scale
-        return GENERATORS[name](width, spec.y1 - spec.y0, amplitude, rng, spec.cell)
+        return GENERATORS[name](width, spec.y1 - spec.y0, amplitude, rng, spec.cell, spec.edge_ramp)
 
     # ---------------------------------------------------------------- building
 

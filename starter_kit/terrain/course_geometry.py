@@ -19,6 +19,7 @@ class HeightFieldSpec(Frozen):
     base_z: float  # height of the field's zero level
     max_height: float  # highest bump above base_z at difficulty 1
     cell: float = Field(0.05, gt=0, description="grid spacing, m *(ours)*")
+    edge_ramp: float = Field(0.75, ge=0, description="length over which the field eases into its neighbours, m *(ours)*")
 
 
 class CourseGeometry(Frozen):
@@ -82,7 +83,7 @@ class CourseGeometry(Frozen):
     ball_wall_y1: float = 30.36
     ball_wall_height: float = 1.0  # *(ours)*
     ramp3: tuple[float, float, float, float] = (27.33, 27.83, 1.294, 1.494)  # 21.8°
-    rough: HeightFieldSpec = HeightFieldSpec(y0=27.83, y1=30.83, base_z=1.343, max_height=0.149)
+    rough: HeightFieldSpec = HeightFieldSpec(y0=27.83, y1=30.83, base_z=1.343, max_height=0.149, edge_ramp=0.0)
     platform_zhongguojie: tuple[float, float, float] = (30.83, 33.83, 1.494)
     zhongguojie_wall_x: float = 4.52
     zhongguojie_wall_height: float = 1.0  # *(ours)*
