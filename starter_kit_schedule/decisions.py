@@ -153,6 +153,19 @@ def continuation(stage, round_index: int):
     return stage.legs[round_index] if round_index < len(stage.legs) else None
 
 
+NETWORK_KEYS = ("actor_hidden_dims", "critic_hidden_dims")
+
+
+def distillation_copies_teacher(student_dims: dict, teacher_dims: dict) -> str | None:
+    """Why a distillation leg would only copy the champion into the network it already has, else None.
+    A DAgger student approaches its teacher and cannot pass it: with the same sizes that is the
+    teacher again at best (judge-flat-11's distillation leg, after a losing symmetric leg, took the
+    stage's own walker as its teacher and spent 20 min copying it)."""
+    if all(list(student_dims.get(k) or ()) == list(teacher_dims.get(k) or ()) for k in NETWORK_KEYS):
+        return f"the champion already has the student's network ({', '.join(f'{k} {student_dims[k]}' for k in NETWORK_KEYS)})"
+    return None
+
+
 
 @dataclass(frozen=True)
 class Member:

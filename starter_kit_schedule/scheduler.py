@@ -20,12 +20,14 @@ from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
 from starter_kit_schedule.db.store import Session, Store
 from starter_kit_schedule.executors import Launch, LocalExecutor
 from starter_kit_schedule.warm_workers import kill_group
-from starter_kit_schedule.decisions import (average_members, continuation, decide_promotion, meets_threshold,
+from starter_kit_schedule.decisions import (NETWORK_KEYS, average_members, continuation, decide_promotion,
+                                            distillation_copies_teacher, meets_threshold,
                                             metric_value, reeval_candidates, screen_failure, stage_budget,
                                             trial_deadline, unclocked_s)
 from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Plan, PlanError, no_search_problem, plan_from_json
 from starter_kit_schedule.population import PopulationStage
 from starter_kit_schedule.trials import lr_at
+from starter_kit_schedule.trainer.config import PPOConfig
 from starter_kit_schedule.plan import Stage as StagePlan  # a stage as planned; db.models.Stage: as run
 from starter_kit_schedule.states import TERMINAL, CampaignStatus, StageStatus, TrialKind, TrialStatus
 
@@ -407,7 +409,9 @@ class Scheduler(PopulationStage):
             with self.store.session() as s:
                 st = s.get(Stage, stage_id)
                 # rounds that ran: a retrain lost to a stop or a crash is run again, its leg not skipped
-                rounds = st.rounds = sum(t.kind == TrialKind.RETRAIN for t in repo.stage_trials(s, stage_id))
+                retrains = [t for t in repo.stage_trials(s, stage_id) if t.kind == TrialKind.RETRAIN]
+                rounds = st.rounds = len(retrains)  # the leg index; a skipped leg (PRUNED) spends no patience
+                rounds_run = sum(t.status != TrialStatus.PRUNED for t in retrains)
                 score = fall = steps = None
                 if champion is not None:
                     ck = repo.checkpoint(s, champion)
@@ -419,8 +423,8 @@ class Scheduler(PopulationStage):
             screened = None
             if p.screens and meets_threshold(score, fall, p.threshold, p.max_fall_rate):
                 screened = self._screen(champion, cfg)
-            decision = decide_promotion(score, fall, steps or 0, p.threshold, p.max_fall_rate, p.min_steps, rounds,
-                                        p.patience, left - MIN_TRIAL_S, self._mode() != "hp-search", screened)
+            decision = decide_promotion(score, fall, steps or 0, p.threshold, p.max_fall_rate, p.min_steps,
+                                        rounds_run, p.patience, left - MIN_TRIAL_S, self._mode() != "hp-search", screened)
             self._event("decision", f"stage {cfg.name}: {decision.action} ({decision.reason})")
             if decision.action == "promote":
                 return self._end_stage(stage_id, StageStatus.PROMOTED, decision.reason)
@@ -441,12 +445,29 @@ class Scheduler(PopulationStage):
                     params[ON_LEG_KEY] = on  # past the last leg: on as the champion trained, its leg's setting kept
                 on_leg = params.get(LEG_KEY, params.get(ON_LEG_KEY))
                 reward = cfg.legs[on_leg].reward if on_leg is not None else None
+                skip = self._leg_copies_champion(s, cfg, leg, champion)
+                if skip is not None:  # recorded as a round that ran nothing, so a resume skips it too
+                    t = s.get(Trial, self._new_trial(stage_id, cfg, params, None, TrialKind.RETRAIN,
+                                                     0, champion, 0.0, reward=reward, session=s,
+                                                     status=TrialStatus.PRUNED))
+                    t.finished_at, t.error = utcnow(), f"leg {rounds} skipped: {skip}"
+                    repo.add_event(s, self.campaign_id, "continuation", f"stage {cfg.name}: {t.error}")
+                    self.report.line(f"  {t.error}")
+                    continue
             if leg is not None:
                 self._event("continuation", f"stage {cfg.name}: round {params[LEG_KEY] + 1} continues checkpoint "
                             f"{champion} with leg {params[LEG_KEY]} ({leg.model_dump(exclude_defaults=True)})")
             trial_id = self._new_trial(stage_id, cfg, params, None, TrialKind.RETRAIN, steps_more, champion,
                                        trial_deadline(left, 1), same_lr=True, reward=reward)
             self._run_trial(trial_id, None, None)
+
+    def _leg_copies_champion(self, s: Session, cfg: StagePlan, leg, champion: int) -> str | None:
+        """Why this leg would only copy the champion (a distillation into the sizes it has), else None."""
+        if leg is None or not leg.distill:
+            return None
+        student = PPOConfig.model_validate({**self.plan.ppo, **leg.ppo})
+        teacher = repo.checkpoint(s, champion).meta or {}
+        return distillation_copies_teacher({k: getattr(student, k) for k in NETWORK_KEYS}, teacher)
 
     def _name_champion(self, stage_id: int, cfg: StagePlan) -> int | None:
         """Re-evaluate the top-k completed trials' final checkpoints on fresh seeds; the best wins.
@@ -559,8 +580,10 @@ class Scheduler(PopulationStage):
 
     def _new_trial(self, stage_id: int, cfg: StagePlan, params: dict, number: int | None, kind: TrialKind, steps: int,
                    warm_checkpoint_id: int | None, deadline: float, same_lr: bool = False,
-                   reward: str | None = None, session: Session | None = None) -> int:
-        """A queued trial row (in `session`, so several are written together, else in its own)."""
+                   reward: str | None = None, session: Session | None = None,
+                   status: TrialStatus = TrialStatus.QUEUED) -> int:
+        """A queued trial row (in `session`, so several are written together, else in its own); a
+        skipped round's is born PRUNED."""
         with nullcontext(session) if session is not None else self.store.session() as s:
             st = s.get(Stage, stage_id)
             n = len(repo.stage_trials(s, stage_id))
@@ -568,7 +591,7 @@ class Scheduler(PopulationStage):
             if same_lr and warm_checkpoint_id is not None:  # a retrain continues at the LR its champion ran at
                 params = {**params, "learning_rate": lr_at(repo.checkpoint(s, warm_checkpoint_id))}
             t = Trial(stage_id=stage_id, optuna_number=number, kind=kind, params=params, reward_variant=reward or cfg.reward,
-                      seed=seed, steps=steps, status=TrialStatus.QUEUED, deadline_s=deadline,
+                      seed=seed, steps=steps, status=status, deadline_s=deadline,
                       warm_start_checkpoint_id=warm_checkpoint_id)
             s.add(t)
             s.flush()

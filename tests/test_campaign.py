@@ -284,6 +284,24 @@ def test_a_stage_of_no_trials_continues_its_initial_checkpoint_through_its_legs(
             plan.stages[0].model_dump(mode="json") | {"initial_checkpoint": None}]})
 
 
+def test_a_distillation_leg_that_would_copy_the_champion_into_its_own_network_is_skipped(tmp_path):
+    """A leg distilling the champion into the sizes it already has is recorded as skipped (no worker,
+    no patience spent) and the next round goes on from the champion."""
+    from starter_kit_schedule.trainer.checkpoint import load_checkpoint
+
+    meta, _ = load_checkpoint(ROOT / WALKER)
+    own = {"actor_hidden_dims": list(meta.actor_hidden_dims), "critic_hidden_dims": list(meta.critic_hidden_dims)}
+    store, plan = _walker_stage_that_never_promotes(tmp_path, "copy", trials=0, legs=(Leg(distill=True, steps=1024, ppo=own),))
+    with store.session() as s:
+        st = repo.campaign(s, "copy").stages[0]
+        retrains = sorted((t for t in st.trials if t.kind == "retrain"), key=lambda t: t.id)
+        assert [(t.status, t.steps) for t in retrains] == [(TrialStatus.PRUNED, 0), (TrialStatus.COMPLETED, 2 * plan.stages[0].steps_per_trial)]
+        assert "leg 0 skipped: the champion already has the student's network" in retrains[0].error
+        assert not Path(retrains[0].run_dir).exists()  # nothing launched
+        assert "leg" not in retrains[1].params  # a plain retrain of the walker, not the distillation again
+        assert any("leg 0 skipped" in e.message for e in repo.events(s, "copy") if e.kind == "continuation")
+
+
 def test_promote_pins_a_checkpoint_file_after_evaluating_it(tmp_path):
     db = f"sqlite:///{tmp_path / 'db.sqlite'}"
     store = Store(db)

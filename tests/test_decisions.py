@@ -79,3 +79,13 @@ def test_reeval_candidates_add_the_peak_only_when_asked_and_when_it_is_another_c
     assert reeval_candidates(13, seen, peak=True) == [13]  # the final is the peak: once
     assert reeval_candidates(None, seen, peak=True) == [13]
     assert reeval_candidates(15, [], peak=True) == [15]
+
+
+def test_a_distillation_into_the_teachers_own_sizes_is_a_copy():
+    from starter_kit_schedule.decisions import distillation_copies_teacher
+
+    kit = {"actor_hidden_dims": [256, 128, 64], "critic_hidden_dims": [256, 128, 64]}
+    assert "already has the student's network" in distillation_copies_teacher(kit, {k: tuple(v) for k, v in kit.items()})
+    wide = {"actor_hidden_dims": [512, 256, 128], "critic_hidden_dims": [512, 256, 128]}
+    assert distillation_copies_teacher(kit, wide) is None  # a symmetric copy distilled back: a real leg
+    assert distillation_copies_teacher(kit, {}) is None  # sizes unknown: run it
