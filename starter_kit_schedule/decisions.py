@@ -156,6 +156,28 @@ def continuation(stage, round_index: int):
 NETWORK_KEYS = ("actor_hidden_dims", "critic_hidden_dims")
 
 
+@dataclass(frozen=True)
+class LostRun:
+    """A trial whose process was killed (kind lost), as recorded."""
+
+    trial_id: int
+    params: dict
+    steps: int
+    warm_checkpoint_id: int | None
+    seed: int
+    run_dir: str
+
+
+def lost_twin(params: dict, steps: int, warm_checkpoint_id: int | None, lost: Sequence[LostRun],
+              taken: set[str]) -> LostRun | None:
+    """The lost trial whose work a new trial redoes — the same parameters, steps and starting
+    checkpoint — and whose run folder no live trial has taken over; the latest such. Its folder's
+    checkpoint is where the new one goes on from (a long trial spans sessions instead of starting over)."""
+    same = [r for r in lost if r.params == params and r.steps == steps and r.warm_checkpoint_id == warm_checkpoint_id
+            and r.run_dir not in taken]
+    return max(same, key=lambda r: r.trial_id) if same else None
+
+
 def distillation_copies_teacher(student_dims: dict, teacher_dims: dict) -> str | None:
     """Why a distillation leg would only copy the champion into the network it already has, else None.
     A DAgger student approaches its teacher and cannot pass it: with the same sizes that is the

@@ -20,8 +20,8 @@ from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
 from starter_kit_schedule.db.store import Session, Store
 from starter_kit_schedule.executors import Launch, LocalExecutor
 from starter_kit_schedule.warm_workers import kill_group
-from starter_kit_schedule.decisions import (NETWORK_KEYS, average_members, continuation, decide_promotion,
-                                            distillation_copies_teacher, meets_threshold,
+from starter_kit_schedule.decisions import (NETWORK_KEYS, LostRun, average_members, continuation, decide_promotion,
+                                            distillation_copies_teacher, lost_twin, meets_threshold,
                                             metric_value, reeval_candidates, screen_failure, stage_budget,
                                             trial_deadline, unclocked_s)
 from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Plan, PlanError, no_search_problem, plan_from_json
@@ -596,7 +596,31 @@ class Scheduler(PopulationStage):
             s.add(t)
             s.flush()
             t.run_dir = str(self.run_root / cfg.name / f"trial_{t.id:04d}")
+            if status == TrialStatus.QUEUED and kind in (TrialKind.SEARCH, TrialKind.RETRAIN):
+                self._go_on_from_lost(s, t)
             return t.id
+
+    def _go_on_from_lost(self, s: Session, t: Trial) -> None:
+        """A trial that redoes a lost one's work takes over its run folder and seed when the folder
+        holds a checkpoint of the very same config: the worker goes on from there."""
+        from starter_kit_schedule.worker import resumable, trial_train_config
+
+        trials = repo.stage_trials(s, t.stage_id)
+        lost = [LostRun(x.id, dict(x.params), x.steps, x.warm_start_checkpoint_id, x.seed, x.run_dir)
+                for x in trials if x.kind == TrialKind.LOST and x.run_dir]
+        taken = {x.run_dir for x in trials if x.kind != TrialKind.LOST and x.id != t.id}
+        twin = lost_twin(dict(t.params), t.steps, t.warm_start_checkpoint_id, lost, taken)
+        if twin is None:
+            return
+        fresh = t.seed, t.run_dir
+        t.seed, t.run_dir = twin.seed, twin.run_dir
+        if not resumable(trial_train_config(s, t)):
+            t.seed, t.run_dir = fresh
+            return
+        for ck in s.get(Trial, twin.trial_id).checkpoints:  # one run, one trial: its evaluations count for it
+            ck.trial_id = t.id
+        repo.add_event(s, self.campaign_id, "trial_resumed", f"trial {t.id} goes on from lost trial "
+                       f"{twin.trial_id}'s last checkpoint ({twin.run_dir})")
 
     def _run_trial(self, trial_id: int, study, number: int | None) -> TrialStatus:
         """Run one trial to its end (retrains; a stage's search keeps several going in run_stage)."""

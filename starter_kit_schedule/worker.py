@@ -34,33 +34,52 @@ def continues_its_run(kind: TrialKind, params: dict) -> bool:
     return kind == TrialKind.RETRAIN or (kind == TrialKind.MEMBER and params.get(GENERATION_KEY, 0) > 0)
 
 
+def trial_train_config(s, t):
+    """The TrainConfig the trial row `t` runs (read in session `s`): what its worker trains, and what a
+    lost trial's successor must match to go on from its checkpoint."""
+    from starter_kit_schedule.trials import lr_at, train_config
+
+    plan = plan_from_json(t.stage.campaign.plan)
+    stage = plan.stage(t.stage.name)
+    warm = repo.checkpoint(s, t.warm_start_checkpoint_id) if t.warm_start_checkpoint_id else None
+    warm_path = Path(warm.path) if warm else None
+    warm_base_lr = lr_at(warm) if warm else None  # where the warm start's run was when it saved it
+    warm_dims = {k: list(warm.meta[k]) for k in ("actor_hidden_dims", "critic_hidden_dims")} if warm else None
+    return train_config(plan, stage, dict(t.params), t.seed, t.steps, Path(t.run_dir), t.deadline_s, warm_path,
+                        warm_base_lr, retrain=continues_its_run(t.kind, t.params), warm_dims=warm_dims)
+
+
+def resumable(cfg) -> bool:
+    """Whether cfg's run folder holds a checkpoint of this very config to go on from (a lost trial's)."""
+    from starter_kit_schedule.trainer.checkpoint import load_checkpoint
+
+    latest = Path(cfg.run_dir) / "checkpoints" / "latest.pt"
+    return latest.is_file() and load_checkpoint(latest)[0].config_hash == cfg.config_hash()
+
+
 def run_trial(store: Store, trial_id: int) -> TrialStatus:
-    """Run the trial to a terminal state; returns it."""
+    """Run the trial to a terminal state (going on from a lost predecessor's checkpoint where its
+    folder holds one of the same config); returns it."""
     from starter_kit_schedule.trainer.checkpoint import load_checkpoint
     from starter_kit_schedule.trainer.evaluate import evaluate
     from starter_kit_schedule.trainer.trainer import Trainer
-    from starter_kit_schedule.trials import eval_every, lr_at, train_config
+    from starter_kit_schedule.trials import eval_every
 
     with store.session() as s:
         t = repo.trial(s, trial_id)
         if t.status in TERMINAL:  # given up (re-queued by a resume) before this process got going
             return t.status
-        st, camp = t.stage, t.stage.campaign
-        plan = plan_from_json(camp.plan)
-        stage = plan.stage(st.name)
-        warm = repo.checkpoint(s, t.warm_start_checkpoint_id) if t.warm_start_checkpoint_id else None
-        warm_path = Path(warm.path) if warm else None
-        warm_base_lr = lr_at(warm) if warm else None  # where the warm start's run was when it saved it
-        warm_dims = {k: list(warm.meta[k]) for k in ("actor_hidden_dims", "critic_hidden_dims")} if warm else None
-        cfg = train_config(plan, stage, dict(t.params), t.seed, t.steps, Path(t.run_dir), t.deadline_s, warm_path,
-                           warm_base_lr, retrain=continues_its_run(t.kind, t.params), warm_dims=warm_dims)
+        plan = plan_from_json(t.stage.campaign.plan)
+        stage = plan.stage(t.stage.name)
+        cfg = trial_train_config(s, t)
         # a worker on another node has a pid that means nothing where the orchestrator runs
         pid = None if os.environ.get("MOTRIX_REMOTE_WORKER") else os.getpid()
         t.status, t.pid, t.started_at, t.heartbeat_at = TrialStatus.RUNNING, pid, utcnow(), utcnow()
         env_overrides = plan.eval_env_overrides(stage)  # held-out evaluations: in the promotion rule's engine
         t_params = dict(t.params)
     metric = stage.promotion.metric
-    scores: list[float] = []
+    with store.session() as s:  # a run gone on from a lost trial's checkpoint keeps its earlier evaluations
+        scores: list[float] = [e.score for e in repo.trial_evaluations(s, trial_id, ("intermediate",))]
 
     def record(trainer, kind: str) -> float:
         path = trainer.save()
@@ -80,7 +99,7 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
         return value
 
     try:
-        trainer = Trainer(cfg)
+        trainer = Trainer(cfg, resume=resumable(cfg))
         with store.session() as s:
             t = repo.trial(s, trial_id)
             t.effective_lr = trainer.learning_rate  # read back from the optimizer

@@ -518,3 +518,39 @@ def test_a_leg_stopped_midway_runs_again_on_resume(tmp_path, monkeypatch):
         assert [t.params.get("leg") for t in lost] == [0]
         assert [t.params.get("leg") for t in retrains] == [0] and retrains[0].status == TrialStatus.COMPLETED
         assert st.rounds == 1 and "patience (1)" in st.decision
+
+
+def test_a_trial_stopped_midway_goes_on_from_its_last_checkpoint_on_resume(tmp_path, monkeypatch):
+    """A long trial spans sessions: after a stop, `automl resume` redoes the lost trial's work in its
+    run folder from its last saved checkpoint (same seed, same config), not from iteration 0."""
+    import signal as sig
+
+    from starter_kit_schedule import scheduler
+    from starter_kit_schedule.scheduler import CampaignInterrupted
+
+    monkeypatch.setattr(scheduler, "POLL_S", 0.05)
+    plan = _retraining_plan(1, (Leg(lr_multiplier=0.5, steps=4096),))
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "full", 0.2, "goon", tmp_path / "runs")
+
+    def stop_after_a_checkpoint():
+        with store.session() as s:
+            busy = [t for st in repo.campaign(s, "goon").stages for t in st.trials
+                    if t.kind == "retrain" and t.status == TrialStatus.RUNNING
+                    and any(c.iteration >= 4 for c in t.checkpoints)]
+            return sig.SIGTERM if busy else None
+
+    with pytest.raises(CampaignInterrupted):
+        Scheduler(store, "goon", stop=stop_after_a_checkpoint).run()
+    assert Scheduler(store, "goon").run() == "stopped"
+    with store.session() as s:
+        st = repo.campaign(s, "goon").stages[1]
+        (lost,) = [t for t in st.trials if t.kind == "lost"]
+        (again,) = [t for t in st.trials if t.kind == "retrain"]
+        assert again.status == TrialStatus.COMPLETED and again.run_dir == lost.run_dir and again.seed == lost.seed
+        iterations = sorted(c.iteration for c in again.checkpoints)  # the lost run's checkpoints are its own now
+        assert not lost.checkpoints and iterations[0] <= 4 and len(iterations) == len(set(iterations))  # no restart
+        assert iterations[-1] == again.iteration and again.env_steps >= 4096
+        assert len(repo.trial_evaluations(s, again.id, ("intermediate",))) == len(iterations) - 1
+        assert any(f"goes on from lost trial {lost.id}" in e.message for e in repo.events(s, "goon")
+                   if e.kind == "trial_resumed")
