@@ -6,7 +6,9 @@
 # outputs, no clip). course-1 (noise 0.3, LR 3e-4, entropy 0.002, levels moved at 80 % / 40 % route
 # progress) lost the walker within 3.6 M steps: its std grew, falls rose to 50 %, every world sank
 # to level 0; course-2 fine-tunes more gently and moves levels at 50 % / 20 %. Minimums to resolve the issue: section 1 ≥ 12 / 20, stairs ≥ 50 % finished,
-# section 2 ≥ 20 / 60, section 3 ≥ 10 / 25, long course ≥ 35 / 105; falls ≤ 10 %.
+# section 2 ≥ 20 / 60, section 3 ≥ 10 / 25, long course ≥ 35 / 105; falls ≤ 10 %. course-3 (the walker
+# re-based on section 1's normaliser statistics, the field's edges eased) lost it as well: section 1 now
+# trains from scratch (course-4).
 name: course
 seed: 11
 trial_timeout_s: 900
@@ -17,27 +19,28 @@ stages:
     env_id: vbot_navigation_section01
     difficulty: 1.0
     reward: course_s1_v1
-    env_overrides:
-      control: {action_clip: null}
+    # from scratch (course-4): three fine-tunes of the flat walker (course-1..3) lost it, even on the
+    # flat level (course-3: 70 % falls at difficulty 0 after 12 M steps, MuJoCo; its adaptive LR sat on
+    # its 1e-5 floor, every update past the KL bound); a policy that learns walking on the levels from
+    # level 0 up knows the course's height scan (the back wall behind the start reads +1 m) from the
+    # start. The spec's control law (action clip), one long trial that spans sessions (`automl resume`
+    # goes on from its last checkpoint).
     train_overrides:
-      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
-    initial_checkpoint: starter_kit_schedule/pretrained/candidates/judge_flat_wip4.pt
-    # a new task: the walker's std sits at its 0.05 floor and its critic knows only flat ground; its
-    # normalisers learnt the height scan's flat-ground spread (0.03 m): re-based on 10 s of section 1 (course-3)
-    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30,
-                 refit_normalizer_steps: 1000}
+      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 1, promote_progress: 0.5, demote_progress: 0.2}}
     search:
-      learning_rate: {kind: fixed, value: 1.0e-4}
-    steps_per_trial: 12000000
-    num_envs: 256
+      learning_rate: {kind: fixed, value: 1.0e-3}
+      entropy_coef: {kind: fixed, value: 0.005}
+    steps_per_trial: 200000000
+    num_envs: 1024
     trials: 1
     legs:
       - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
-        steps: 3000000
+        steps: 10000000
     promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 1, sim: motrixsim}
     budget_share: 0.2
     eval_episodes: 30
-    eval_every: 150
+    eval_every: 400
+    prune: false
     top_k: 1
     reeval_episodes: 100
     reeval_peak: true
