@@ -24,12 +24,12 @@ stages:
     # its 1e-5 floor, every update past the KL bound); a policy that learns walking on the levels from
     # level 0 up knows the course's height scan (the back wall behind the start reads +1 m) from the
     # start. The spec's control law (action clip), one long trial that spans sessions (`automl resume`
-    # goes on from its last checkpoint).
+    # goes on from its last checkpoint). course-4's entropy bonus (0.005) grew the action std 0.88 -> 1.35
+    # over 20 M steps while the reward sat at ~40 (alive): course-5 has none (the plan's 0.0).
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 1, promote_progress: 0.5, demote_progress: 0.2}}
     search:
       learning_rate: {kind: fixed, value: 1.0e-3}
-      entropy_coef: {kind: fixed, value: 0.005}
     steps_per_trial: 200000000
     num_envs: 1024
     trials: 1
