@@ -490,27 +490,32 @@ def test_a_symmetrize_leg_fine_tunes_the_champions_symmetric_copy_and_its_line_s
         assert json.loads(chain.legs[-1].train_config_json)["warm_start"]["symmetrize"] is True
 
 
-def test_a_leg_stopped_midway_runs_again_on_resume(tmp_path, monkeypatch):
+def _stop_in_the_leg_then_resume(tmp_path, monkeypatch, name, leg_steps, ready):
+    """The retraining plan's leg stopped by SIGTERM once its running trial is `ready`, then resumed to its end."""
     import signal as sig
 
     from starter_kit_schedule import scheduler
     from starter_kit_schedule.scheduler import CampaignInterrupted
 
     monkeypatch.setattr(scheduler, "POLL_S", 0.05)  # a short leg can end within one 1 s look on a quick machine
-
-    plan = _retraining_plan(1, (Leg(lr_multiplier=0.5, steps=2048),))
+    plan = _retraining_plan(1, (Leg(lr_multiplier=0.5, steps=leg_steps),))
     store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
-    create_campaign(store, plan, "full", 0.2, "legstop", tmp_path / "runs")
+    create_campaign(store, plan, "full", 0.2, name, tmp_path / "runs")
 
     def stop_in_the_leg():
         with store.session() as s:
-            busy = [t for st in repo.campaign(s, "legstop").stages for t in st.trials
-                    if t.kind == "retrain" and t.status == TrialStatus.RUNNING and (t.iteration or 0) > 0]
+            busy = [t for st in repo.campaign(s, name).stages for t in st.trials
+                    if t.kind == "retrain" and t.status == TrialStatus.RUNNING and ready(t)]
             return sig.SIGTERM if busy else None
 
     with pytest.raises(CampaignInterrupted):
-        Scheduler(store, "legstop", stop=stop_in_the_leg).run()
-    assert Scheduler(store, "legstop").run() == "stopped"
+        Scheduler(store, name, stop=stop_in_the_leg).run()
+    assert Scheduler(store, name).run() == "stopped"
+    return store
+
+
+def test_a_leg_stopped_midway_runs_again_on_resume(tmp_path, monkeypatch):
+    store = _stop_in_the_leg_then_resume(tmp_path, monkeypatch, "legstop", 2048, lambda t: (t.iteration or 0) > 0)
     with store.session() as s:
         st = repo.campaign(s, "legstop").stages[1]
         lost = [t for t in st.trials if t.kind == "lost"]
@@ -523,26 +528,8 @@ def test_a_leg_stopped_midway_runs_again_on_resume(tmp_path, monkeypatch):
 def test_a_trial_stopped_midway_goes_on_from_its_last_checkpoint_on_resume(tmp_path, monkeypatch):
     """A long trial spans sessions: after a stop, `automl resume` redoes the lost trial's work in its
     run folder from its last saved checkpoint (same seed, same config), not from iteration 0."""
-    import signal as sig
-
-    from starter_kit_schedule import scheduler
-    from starter_kit_schedule.scheduler import CampaignInterrupted
-
-    monkeypatch.setattr(scheduler, "POLL_S", 0.05)
-    plan = _retraining_plan(1, (Leg(lr_multiplier=0.5, steps=4096),))
-    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
-    create_campaign(store, plan, "full", 0.2, "goon", tmp_path / "runs")
-
-    def stop_after_a_checkpoint():
-        with store.session() as s:
-            busy = [t for st in repo.campaign(s, "goon").stages for t in st.trials
-                    if t.kind == "retrain" and t.status == TrialStatus.RUNNING
-                    and any(c.iteration >= 4 for c in t.checkpoints)]
-            return sig.SIGTERM if busy else None
-
-    with pytest.raises(CampaignInterrupted):
-        Scheduler(store, "goon", stop=stop_after_a_checkpoint).run()
-    assert Scheduler(store, "goon").run() == "stopped"
+    store = _stop_in_the_leg_then_resume(tmp_path, monkeypatch, "goon", 4096,
+                                         lambda t: any(c.iteration >= 4 for c in t.checkpoints))
     with store.session() as s:
         st = repo.campaign(s, "goon").stages[1]
         (lost,) = [t for t in st.trials if t.kind == "lost"]
