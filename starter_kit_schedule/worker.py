@@ -9,7 +9,9 @@ from __future__ import annotations
 
 import argparse
 import os
+import signal
 import sys
+import threading
 import traceback
 from pathlib import Path
 
@@ -105,14 +107,20 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
             t.effective_lr = trainer.learning_rate  # read back from the optimizer
             t.reward_id = trainer.reward_fn.reward_id
         every = eval_every(stage, cfg)
+        terminated = _save_on_sigterm()
 
         def callback(progress) -> bool:
             stop = store.transact(lambda s: repo.heartbeat(s, trial_id, progress.iteration, progress.env_steps))
             if progress.iteration % every == 0 and progress.iteration < progress.total_iterations:
                 record(trainer, "intermediate")
-            return stop
+            return stop or terminated.is_set()
 
         result = trainer.learn(callback)
+        if terminated.handled:  # from here on a stop is at once: the final evaluation is not waited for
+            signal.signal(signal.SIGTERM, signal.SIG_DFL)
+        if terminated.is_set():  # the orchestrator stops: keep this iteration for `automl resume`, die of the signal
+            trainer.save()
+            os.kill(os.getpid(), signal.SIGTERM)
         if result.stopped == "diverged":
             return _finish(store, trial_id, TrialStatus.FAILED, result, error="training diverged (NaN loss or weights)")
         with store.session() as s:
@@ -135,6 +143,18 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
             repo.add_event(s, t.stage.campaign_id, "trial_failed", f"trial {trial_id} failed: {t.error}",
                            level="error", traceback=traceback.format_exc()[-4000:])
         return TrialStatus.FAILED
+
+
+def _save_on_sigterm() -> threading.Event:
+    """An event set by SIGTERM (where this thread may install handlers): the trial ends at its next
+    iteration and saves, instead of dying mid-iteration and losing the work since its last checkpoint."""
+    terminated = threading.Event()
+    terminated.handled = True
+    try:
+        signal.signal(signal.SIGTERM, lambda *_: terminated.set())
+    except ValueError:  # not the main thread (some executors): the default, immediate death
+        terminated.handled = False
+    return terminated
 
 
 def _finish(store: Store, trial_id: int, status: TrialStatus, result, score=None, peak=None, decline=False,

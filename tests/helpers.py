@@ -67,6 +67,15 @@ def campaign_cmd(db, name, *extra, plan="smoke"):
             "--budget-hours", "0.25", "--db", db, "--campaign", name, *extra]
 
 
+def long_smoke(tmp_path: Path) -> Path:
+    """The smoke plan with 4× longer first-stage trials: a worker forked warm starts in about a
+    second, and a fault must land while both trials train, not after they ended."""
+    text = (ROOT / "starter_kit_schedule" / "plans" / "smoke.yaml").read_text()
+    path = tmp_path / "smoke_long.yaml"
+    path.write_text(text.replace("steps_per_trial: 1024", "steps_per_trial: 4096", 1))
+    return path
+
+
 def check_finished_campaign(store, name, trials_per_stage=2):
     with store.session() as s:
         camp = repo.campaign(s, name)

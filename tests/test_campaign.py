@@ -19,7 +19,7 @@ from starter_kit_schedule.states import TrialStatus
 from starter_kit_schedule.trainer.config import PPOConfig
 from starter_kit_schedule.trainer.lineage import lineage
 
-from helpers import campaign_cmd, check_finished_campaign
+from helpers import campaign_cmd, check_finished_campaign, long_smoke
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -76,7 +76,9 @@ def test_sigterm_ends_the_running_trial_marks_the_campaign_interrupted_and_resum
     monkeypatch.chdir(tmp_path)
     db = f"sqlite:///{tmp_path / 'automl.db'}"
     store = Store(db)
-    proc = subprocess.Popen(campaign_cmd(db, "c1"), stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+    # 4× longer trials: a warm worker can finish a smoke trial before the stop reaches it
+    proc = subprocess.Popen(campaign_cmd(db, "c1", plan=long_smoke(tmp_path)), stdout=subprocess.DEVNULL,
+                            stderr=subprocess.PIPE, text=True)
     worker = _wait_for_trial(store, "c1", 1, proc)
     proc.send_signal(signal.SIGTERM)  # what a scheduler's or a terminal's stop sends
     _, err = proc.communicate(timeout=60)
@@ -490,8 +492,9 @@ def test_a_symmetrize_leg_fine_tunes_the_champions_symmetric_copy_and_its_line_s
         assert json.loads(chain.legs[-1].train_config_json)["warm_start"]["symmetrize"] is True
 
 
-def _stop_in_the_leg_then_resume(tmp_path, monkeypatch, name, leg_steps, ready):
-    """The retraining plan's leg stopped by SIGTERM once its running trial is `ready`, then resumed to its end."""
+def _stop_in_the_leg_then_resume(tmp_path, monkeypatch, name, leg_steps, ready, between=lambda store: None):
+    """The retraining plan's leg stopped by SIGTERM once its running trial is `ready`, then (after
+    `between`) resumed to its end."""
     import signal as sig
 
     from starter_kit_schedule import scheduler
@@ -510,6 +513,7 @@ def _stop_in_the_leg_then_resume(tmp_path, monkeypatch, name, leg_steps, ready):
 
     with pytest.raises(CampaignInterrupted):
         Scheduler(store, name, stop=stop_in_the_leg).run()
+    between(store)
     assert Scheduler(store, name).run() == "stopped"
     return store
 
@@ -528,8 +532,17 @@ def test_a_leg_stopped_midway_runs_again_on_resume(tmp_path, monkeypatch):
 def test_a_trial_stopped_midway_goes_on_from_its_last_checkpoint_on_resume(tmp_path, monkeypatch):
     """A long trial spans sessions: after a stop, `automl resume` redoes the lost trial's work in its
     run folder from its last saved checkpoint (same seed, same config), not from iteration 0."""
+    from starter_kit_schedule.trainer.checkpoint import load_checkpoint
+
+    def saved_where_it_stopped(store):  # the worker saves at SIGTERM: no iteration since its last evaluation is lost
+        with store.session() as s:
+            (lost,) = [t for t in repo.campaign(s, "goon").stages[1].trials if t.kind == "lost"]
+            meta, _ = load_checkpoint(Path(lost.run_dir) / "checkpoints" / "latest.pt")
+            assert meta.iteration == lost.iteration
+
     store = _stop_in_the_leg_then_resume(tmp_path, monkeypatch, "goon", 4096,
-                                         lambda t: any(c.iteration >= 4 for c in t.checkpoints))
+                                         lambda t: bool(t.checkpoints) and (t.iteration or 0)  # past a checkpoint
+                                         > max(c.iteration for c in t.checkpoints) >= 4, saved_where_it_stopped)
     with store.session() as s:
         st = repo.campaign(s, "goon").stages[1]
         (lost,) = [t for t in st.trials if t.kind == "lost"]

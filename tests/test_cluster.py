@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 from typer.testing import CliRunner
 
-from helpers import ROOT, campaign_cmd, check_finished_campaign
+from helpers import ROOT, campaign_cmd, check_finished_campaign, long_smoke
 from starter_kit_schedule.cli import app
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
@@ -64,15 +64,6 @@ def _missing(what: str) -> None:
 
 def ray_args(address: str) -> list[str]:
     return ["--executor", "ray", "--ray-address", address, "--parallel", "2"]
-
-
-def long_smoke(tmp_path: Path) -> Path:
-    """The smoke plan with 4× longer first-stage trials: a worker forked warm starts in about a
-    second, and a fault must land while both trials train, not after they ended."""
-    text = (ROOT / "starter_kit_schedule" / "plans" / "smoke.yaml").read_text()
-    path = tmp_path / "smoke_long.yaml"
-    path.write_text(text.replace("steps_per_trial: 1024", "steps_per_trial: 4096", 1))
-    return path
 
 
 def _running(store, name: str, n: int, timeout: float = 240.0, after: int = 0) -> list[int]:
