@@ -452,7 +452,8 @@ def test_average_and_distill_are_stage_features_a_campaign_runs(tmp_path):
 
     assert average_members([(1, 10, False), (2, 20, False), (3, 30, True), (4, 40, False)], 2) == [2, 4]
     assert average_members([(1, 10, False), (2, 20, True)], 3) == [] and average_members([(1, 1, False)] * 3, 0) == []
-    plan = _retraining_plan(1, (Leg(distill=True, steps=512),), reeval_average=2)
+    student_net = {"actor_hidden_dims": [16], "critic_hidden_dims": [16]}  # another network: not a copy, not skipped
+    plan = _retraining_plan(1, (Leg(distill=True, steps=512, ppo=student_net),), reeval_average=2)
     store = _run_to_a_stop(tmp_path, plan, "avg")
     with store.session() as s:
         st = repo.campaign(s, "avg").stages[1]

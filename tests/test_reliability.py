@@ -17,7 +17,7 @@ from starter_kit_schedule.scheduler import CHARGE_S, Scheduler, create_campaign
 
 KILLS = 3  # of the orchestrator, and as many of a worker
 SEED = 33  # of the kill moments: a failure is replayed by the same seed
-KILL_SPAN_S = 25.0  # the moments fall within this: a smoke campaign of warm-forked workers runs ~30 s quiet
+KILL_SPAN_S = 25.0  # the moments fall within this: the 4× smoke campaign of warm-forked workers runs longer quiet
 
 
 def test_unclocked_time_is_the_beats_after_the_last_charge():
@@ -55,10 +55,13 @@ def killed(tmp_path_factory):
     work = tmp_path_factory.mktemp("kills")
     db = f"sqlite:///{work / 'automl.db'}"
     rng = random.Random(SEED)
-    worker_plan = rel.smoke_plan(work / "smoke.yaml", max_consecutive_failures=KILLS + 1)  # kills are no failures
+    # 4× longer trials: on an idle machine a smoke campaign of warm workers ended (15 s) before its kills
+    stages = tuple(st.model_copy(update={"steps_per_trial": 4 * st.steps_per_trial}) for st in load_plan("smoke").stages)
+    plan = rel.smoke_plan(work / "smoke_long.yaml", stages=stages)
+    worker_plan = rel.smoke_plan(work / "smoke.yaml", stages=stages, max_consecutive_failures=KILLS + 1)  # kills: no failures
     runs = rel.run_pair(db, work, [
         {"name": "orchestrator", "target": "orchestrator", "moments": rel.kill_moments(rng, KILLS, KILL_SPAN_S),
-         "training": True, "timeout_s": 600.0},
+         "training": True, "plan": plan, "timeout_s": 600.0},
         {"name": "worker", "target": "worker", "moments": rel.kill_moments(rng, KILLS, KILL_SPAN_S),
          "training": True, "plan": worker_plan, "timeout_s": 600.0}])
     return {r.name: r for r in runs}, work

@@ -78,7 +78,8 @@ def test_a_warm_start_can_rebase_its_normalisers_on_the_new_env_keeping_the_poli
     compute what the checkpoint computes."""
     source = train(tiny(tmp_path, "flat", env_overrides={"observation": {"height_scan": True}}))
     steps = 30
-    cfg = tiny(tmp_path, "bumps", env_id="vbot_navigation_section01",
+    at_the_field = {"task": {"spawn": {"x": [-4.5, 4.5], "y": [-1.7, -1.55]}}}  # the scan reaches past its eased edge
+    cfg = tiny(tmp_path, "bumps", env_id="vbot_navigation_section01", env_overrides=at_the_field,
                warm_start=WarmStart(checkpoint=source.checkpoint, learning_rate=1e-4, refit_normalizer_steps=steps))
     trainer = Trainer(cfg)
     meta, state = load_checkpoint(source.checkpoint)
