@@ -18,7 +18,7 @@ from pathlib import Path
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import utcnow
 from starter_kit_schedule.db.store import Store
-from starter_kit_schedule.decisions import metric_value, trial_score
+from starter_kit_schedule.decisions import NETWORK_KEYS, metric_value, trial_score
 from starter_kit_schedule.plan import GENERATION_KEY, plan_from_json
 from starter_kit_schedule.states import TERMINAL, TrialKind, TrialStatus
 
@@ -46,7 +46,7 @@ def trial_train_config(s, t):
     warm = repo.checkpoint(s, t.warm_start_checkpoint_id) if t.warm_start_checkpoint_id else None
     warm_path = Path(warm.path) if warm else None
     warm_base_lr = lr_at(warm) if warm else None  # where the warm start's run was when it saved it
-    warm_dims = {k: list(warm.meta[k]) for k in ("actor_hidden_dims", "critic_hidden_dims")} if warm else None
+    warm_dims = {k: list(warm.meta[k]) for k in NETWORK_KEYS} if warm else None
     return train_config(plan, stage, dict(t.params), t.seed, t.steps, Path(t.run_dir), t.deadline_s, warm_path,
                         warm_base_lr, retrain=continues_its_run(t.kind, t.params), warm_dims=warm_dims)
 
@@ -113,14 +113,14 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
             stop = store.transact(lambda s: repo.heartbeat(s, trial_id, progress.iteration, progress.env_steps))
             if progress.iteration % every == 0 and progress.iteration < progress.total_iterations:
                 record(trainer, "intermediate")
-            return stop or terminated.is_set()
+            return stop or (terminated is not None and terminated.is_set())
 
         result = trainer.learn(callback)
-        if terminated.handled:  # from here on a stop is at once: the final evaluation is not waited for
+        if terminated is not None:  # from here on a stop is at once: the final evaluation is not waited for
             signal.signal(signal.SIGTERM, signal.SIG_DFL)
-        if terminated.is_set():  # the orchestrator stops: keep this iteration for `automl resume`, die of the signal
-            trainer.save()
-            os.kill(os.getpid(), signal.SIGTERM)
+            if terminated.is_set():  # the orchestrator stops: keep this iteration for `automl resume`, die of it
+                trainer.save()
+                os.kill(os.getpid(), signal.SIGTERM)
         if result.stopped == "diverged":
             return _finish(store, trial_id, TrialStatus.FAILED, result, error="training diverged (NaN loss or weights)")
         with store.session() as s:
@@ -145,15 +145,15 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
         return TrialStatus.FAILED
 
 
-def _save_on_sigterm() -> threading.Event:
-    """An event set by SIGTERM (where this thread may install handlers): the trial ends at its next
-    iteration and saves, instead of dying mid-iteration and losing the work since its last checkpoint."""
+def _save_on_sigterm() -> threading.Event | None:
+    """An event set by SIGTERM: the trial ends at its next iteration and saves, instead of dying
+    mid-iteration and losing the work since its last checkpoint. None where this thread may not
+    install handlers (some executors): there SIGTERM kills at once, as by default."""
     terminated = threading.Event()
-    terminated.handled = True
     try:
         signal.signal(signal.SIGTERM, lambda *_: terminated.set())
-    except ValueError:  # not the main thread (some executors): the default, immediate death
-        terminated.handled = False
+    except ValueError:
+        return None
     return terminated
 
 
