@@ -67,8 +67,9 @@ MOVES: dict[type[StrEnum], dict[StrEnum, frozenset[StrEnum]]] = {
     TrialStatus: {
         _T.QUEUED: frozenset({_T.RUNNING, _T.FAILED}),  # failed: re-queued by a resume before it started
         _T.RUNNING: frozenset({_T.RUNNING, *TERMINAL}),  # the scheduler and the worker both mark it running
-        # terminal: parameters run again are a new row
-        _T.COMPLETED: frozenset(), _T.PRUNED: frozenset(), _T.FAILED: frozenset(),
+        # terminal: parameters run again are a new row; failed: its files never reached the orchestrator
+        # (its node was lost after its worker ended), so nothing of it can be used
+        _T.COMPLETED: frozenset({_T.FAILED}), _T.PRUNED: frozenset({_T.FAILED}), _T.FAILED: frozenset(),
     },
     TrialKind: {
         _K.SEARCH: frozenset({_K.LOST}),

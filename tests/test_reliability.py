@@ -3,7 +3,10 @@ counted twice, no lock errors with several writers on one SQLite file. `automl b
 runs the same at full size."""
 
 import random
+import shutil
+import signal
 from datetime import datetime, timedelta, timezone
+from pathlib import Path
 
 import pytest
 
@@ -13,7 +16,7 @@ from starter_kit_schedule.db.models import Event, Trial
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.decisions import unclocked_s
 from starter_kit_schedule.plan import load_plan
-from starter_kit_schedule.scheduler import CHARGE_S, Scheduler, create_campaign
+from starter_kit_schedule.scheduler import CHARGE_S, Scheduler, create_campaign, make_executor
 
 KILLS = 3  # of the orchestrator, and as many of a worker
 SEED = 33  # of the kill moments: a failure is replayed by the same seed
@@ -123,3 +126,60 @@ def test_a_transaction_cut_off_by_a_lost_connection_runs_again_and_others_errors
     with pytest.raises(OperationalError):
         store.transact(broken)
     assert len(calls) == 1
+
+
+class _FilesLostOnce:
+    """The local executor, except that the first trial comes back as from a node lost after its worker
+    finished: killed, its run folder's checkpoints never copied back."""
+
+    def __init__(self, inner):
+        self.inner, self.parallel, self.cpus_per_trial = inner, inner.parallel, inner.cpus_per_trial
+        self.lost: int | None = None
+
+    def launch(self, launch):
+        proc = self.inner.launch(launch)
+        if self.lost is not None:
+            return proc
+        self.lost = launch.trial_id
+        return _KilledAfterFinishing(proc, Path(launch.run_dir))
+
+    def close(self):
+        self.inner.close()
+
+
+class _KilledAfterFinishing:
+    def __init__(self, proc, run_dir: Path):
+        self.proc, self.run_dir, self.pid = proc, run_dir, proc.pid
+
+    def poll(self):
+        return None if self.proc.poll() is None else self._lost()
+
+    def wait(self):
+        self.proc.wait()
+        return self._lost()
+
+    def signal(self, sig):
+        self.proc.signal(sig)
+
+    def _lost(self) -> int:
+        shutil.rmtree(self.run_dir / "checkpoints", ignore_errors=True)
+        return -signal.SIGKILL
+
+
+def test_a_trial_whose_files_never_came_back_is_re_queued_not_counted(tmp_path):
+    """CI, 2026-12-24: a node died between its worker's end and the return of its files; the trial
+    counted as completed and the stage's re-evaluation failed on its missing checkpoint."""
+    plan = load_plan("smoke")
+    plan = plan.model_copy(update={"stages": (plan.stages[0].model_copy(update={"trials": 1, "top_k": 1}),)})
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "stage", 0.2, "gone", tmp_path / "runs")
+    sched = Scheduler(store, "gone")
+    sched._executor = _FilesLostOnce(make_executor(plan.execution))
+    assert sched.run() == "completed"
+    with store.session() as s:
+        trials = repo.campaign(s, "gone").stages[0].trials
+        (lost,) = [t for t in trials if t.kind == "lost"]
+        assert lost.id == sched._executor.lost and "before its files reached" in lost.error
+        (done,) = [t for t in trials if t.kind == "search"]
+        assert done.status == "completed" and done.checkpoints
+        assert all(Path(c.path).is_file() for c in done.checkpoints if not c.deleted)
