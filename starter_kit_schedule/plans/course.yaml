@@ -18,14 +18,16 @@ stages:
   - name: section1
     env_id: vbot_navigation_section01
     difficulty: 1.0
-    reward: course_s1_v1
+    reward: course_s1_v2
     # from scratch (course-4): three fine-tunes of the flat walker (course-1..3) lost it, even on the
     # flat level (course-3: 70 % falls at difficulty 0 after 12 M steps, MuJoCo; its adaptive LR sat on
     # its 1e-5 floor, every update past the KL bound); a policy that learns walking on the levels from
     # level 0 up knows the course's height scan (the back wall behind the start reads +1 m) from the
     # start. The spec's control law (action clip), one long trial that spans sessions (`automl resume`
     # goes on from its last checkpoint). course-4's entropy bonus (0.005) grew the action std 0.88 -> 1.35
-    # over 20 M steps while the reward sat at ~40 (alive): course-5 has none (the plan's 0.0).
+    # over 20 M steps while the reward sat at ~40 (alive): course-5 has none (the plan's 0.0). course-5
+    # learned to stand facing its target (course_s1_v1 paid an early gait less than its penalties cost):
+    # course-6 trains with course_s1_v2, the flat walkers' from-scratch strengths.
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 1, promote_progress: 0.5, demote_progress: 0.2}}
     search:
