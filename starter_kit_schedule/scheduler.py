@@ -686,10 +686,12 @@ class Scheduler(PopulationStage):
         elapsed = time.monotonic() - w.started
         with self.store.session() as s:
             t = repo.trial(s, w.trial_id)
-            lost_files = [c.path for c in t.checkpoints if not c.deleted and not Path(c.path).is_file()]
-            if t.status not in TERMINAL and -code in KILL_SIGNALS:
+            killed = -code in KILL_SIGNALS
+            # a finished trial's files are looked for only when its process was killed: its node may have died first
+            lost_files = [c.path for c in t.checkpoints if not c.deleted and not Path(c.path).is_file()] if killed else []
+            if t.status not in TERMINAL and killed:
                 self._requeue(s, t, f"worker killed by signal {-code}; re-queued", w.study)
-            elif -code in KILL_SIGNALS and lost_files:  # it finished, then its node died before its files came back
+            elif lost_files:  # it finished, then its node died before its files came back
                 self._requeue(s, t, f"finished, but its process was killed (signal {-code}) before its files reached "
                               f"this machine ({lost_files[-1]} missing); re-queued", w.study)
             elif t.status not in TERMINAL:
