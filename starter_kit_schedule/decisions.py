@@ -73,6 +73,17 @@ def trial_score(scores: Sequence[float], window: int = 2, decline: float = 0.15)
     return TrialScore(final, peak, dropped and scores.index(peak) < len(scores) - 1)
 
 
+def plateaued(scores: Sequence[float], patience: int, window: int = 2) -> bool:
+    """Whether a trial's held-out evaluations (in time order) have stopped improving: the running
+    mean of `window` (one evaluation is noisy) has not beaten its best for `patience` evaluations.
+    patience 0: never — the trial runs its steps."""
+    if patience <= 0 or len(scores) < window + patience:
+        return False
+    smooth = [sum(scores[i - window + 1:i + 1]) / window for i in range(window - 1, len(scores))]
+    best = max(range(len(smooth)), key=lambda i: (smooth[i], -i))  # the first time the best was reached
+    return len(smooth) - 1 - best >= patience
+
+
 @dataclass(frozen=True)
 class Decision:
     action: Literal["promote", "continue", "stop"]

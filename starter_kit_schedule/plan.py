@@ -175,6 +175,9 @@ class Stage(FrozenFinite):
     eval_every: int = Field(0, ge=0, description="iterations between intermediate evaluations (0: 4 per trial)")
     prune: bool = Field(True, description="stop a trial whose intermediate evaluations fall below the median of "
                         "earlier trials' (patiently, never in its first third); false: every trial runs to its end")
+    plateau_patience: int = Field(0, ge=0, description="end a trial early once its intermediate evaluations (a "
+                                  "running mean of 2) have not beaten their best for this many; it then completes as "
+                                  "usual (final evaluation, re-evaluation, legs). 0: every trial runs its steps")
     top_k: int = Field(2, ge=1, description="trials re-evaluated on fresh seeds before naming a champion")
     reeval_episodes: int = Field(100, ge=1)
     reeval_peak: bool = Field(False, description="also re-evaluate each top trial's checkpoint with the best "

@@ -18,7 +18,7 @@ from pathlib import Path
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import utcnow
 from starter_kit_schedule.db.store import Store
-from starter_kit_schedule.decisions import NETWORK_KEYS, metric_value, trial_score
+from starter_kit_schedule.decisions import NETWORK_KEYS, metric_value, plateaued, trial_score
 from starter_kit_schedule.plan import GENERATION_KEY, plan_from_json
 from starter_kit_schedule.states import TERMINAL, TrialKind, TrialStatus
 
@@ -36,12 +36,12 @@ def continues_its_run(kind: TrialKind, params: dict) -> bool:
     return kind == TrialKind.RETRAIN or (kind == TrialKind.MEMBER and params.get(GENERATION_KEY, 0) > 0)
 
 
-def trial_train_config(s, t):
-    """The TrainConfig the trial row `t` runs (read in session `s`): what its worker trains, and what a
-    lost trial's successor must match to go on from its checkpoint."""
+def trial_train_config(s, t, plan=None):
+    """The TrainConfig the trial row `t` runs (read in session `s`) under its campaign's plan (or
+    `plan`): what its worker trains, and what a lost trial's successor must match to go on from its checkpoint."""
     from starter_kit_schedule.trials import lr_at, train_config
 
-    plan = plan_from_json(t.stage.campaign.plan)
+    plan = plan or plan_from_json(t.stage.campaign.plan)
     stage = plan.stage(t.stage.name)
     warm = repo.checkpoint(s, t.warm_start_checkpoint_id) if t.warm_start_checkpoint_id else None
     warm_path = Path(warm.path) if warm else None
@@ -113,6 +113,12 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
             stop = store.transact(lambda s: repo.heartbeat(s, trial_id, progress.iteration, progress.env_steps))
             if progress.iteration % every == 0 and progress.iteration < progress.total_iterations:
                 record(trainer, "intermediate")
+            if not stop and plateaued(scores, stage.plateau_patience):  # ends as a completed trial, not a pruned one
+                store.transact(lambda s: repo.add_event(
+                    s, repo.trial(s, trial_id).stage.campaign_id, "plateaued",
+                    f"trial {trial_id} ended at iteration {progress.iteration}: its evaluations have not improved "
+                    f"for {stage.plateau_patience}"))
+                return True
             return stop or (terminated is not None and terminated.is_set())
 
         result = trainer.learn(callback)

@@ -555,3 +555,68 @@ def test_a_trial_stopped_midway_goes_on_from_its_last_checkpoint_on_resume(tmp_p
         assert len(repo.trial_evaluations(s, again.id, ("intermediate",))) == len(iterations) - 1
         assert any(f"goes on from lost trial {lost.id}" in e.message for e in repo.events(s, "goon")
                    if e.kind == "trial_resumed")
+
+
+def test_a_trial_whose_evaluations_plateau_ends_early_and_completes(tmp_path):
+    """plateau_patience ends a trial (and a leg) once its running-mean evaluation has not beaten its
+    best for that many evaluations: 1 s episodes of section 1 score 0 every time, so the flat line
+    ends each of bumps' trials after its third intermediate evaluation, long before its steps."""
+    store = _run_to_a_stop(tmp_path, _retraining_plan(1, (Leg(steps=4096),), plateau_patience=1), "flatline")
+    with store.session() as s:
+        st = repo.campaign(s, "flatline").stages[1]
+        ended = [e.message for e in repo.events(s, "flatline") if e.kind == "plateaued"]
+        for t in st.trials:
+            intermediate = repo.trial_evaluations(s, t.id, ("intermediate",))
+            assert t.status == TrialStatus.COMPLETED and [e.score for e in intermediate] == [0.0, 0.0, 0.0]
+            assert t.iteration < t.steps // (16 * 8)  # fewer iterations than its steps would take
+            assert [e.kind for e in repo.trial_evaluations(s, t.id, ("final",))] == ["final"]
+            assert any(m.startswith(f"trial {t.id} ended at iteration {t.iteration}") for m in ended)
+        assert [t.kind for t in st.trials] == ["search", "retrain"]
+
+
+def test_resume_with_an_amended_plan_goes_on_under_it_and_refuses_to_restart_a_trial(tmp_path, monkeypatch):
+    """`automl resume --plan`: a campaign stopped in its leg goes on under the amended plan (here: the
+    plateau rule, which ends the resumed leg), recorded as an event; an amendment that would change
+    the stopped trial's training, or the stages, is refused and writes nothing."""
+    from starter_kit_schedule.amend import amend_plan
+    from starter_kit_schedule.scheduler import CampaignError
+
+    leg = Leg(lr_multiplier=0.5, steps=8192)
+
+    def amend(store):
+        for bad, expect in ((_retraining_plan(1, (leg.model_copy(update={"lr_multiplier": 0.25}),)), "has run that leg"),
+                            (_retraining_plan(1, (leg,), num_envs=8), "stages.1.num_envs changes how stage 'bumps'"),
+                            (load_plan("quick"), "its stages are"),
+                            (_retraining_plan(1, (leg,)).model_copy(update={"ppo": {**load_plan("smoke").ppo,
+                                                                                    "num_learning_epochs": 2}}),
+                             r"changes the training of trial \d+ \(stage bumps")):
+            with pytest.raises(CampaignError, match=expect):
+                amend_plan(store, "amend", bad, "bad.yaml")
+        with store.session() as s:
+            assert plan_from_json(repo.campaign(s, "amend").plan).stages[1].plateau_patience == 0
+        assert amend_plan(store, "amend", _retraining_plan(1, (leg,), plateau_patience=1), "new.yaml") == [
+            "stages.1.plateau_patience"]
+
+    store = _stop_in_the_leg_then_resume(tmp_path, monkeypatch, "amend", 8192, lambda t: (t.iteration or 0) > 4, amend)
+    with store.session() as s:
+        st = repo.campaign(s, "amend").stages[1]
+        (lost,) = [t for t in st.trials if t.kind == "lost"]
+        (again,) = [t for t in st.trials if t.kind == "retrain"]
+        assert again.run_dir == lost.run_dir and again.status == TrialStatus.COMPLETED  # went on, then plateaued
+        assert again.iteration < 8192 // (16 * 8)
+        kinds = [e.kind for e in repo.events(s, "amend")]
+        assert kinds.count("plan_amended") == 1 and "plateaued" in kinds[kinds.index("plan_amended"):]
+
+
+def test_resume_with_a_plan_of_other_stages_exits_2_and_keeps_the_stored_plan(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    db = f"sqlite:///{tmp_path / 'automl.db'}"
+    store = Store(db)
+    create_campaign(store, load_plan("smoke"), "full", 0.2, "keep", tmp_path / "runs")
+    with store.session() as s:
+        before = repo.campaign(s, "keep").plan
+    res = CliRunner().invoke(app, ["resume", "keep", "--db", db, "--plan", "quick"])
+    assert res.exit_code == 2 and "--plan quick: its stages are" in res.stderr
+    assert len(res.stderr.strip().splitlines()) == 1
+    with store.session() as s:
+        assert repo.campaign(s, "keep").plan == before and "plan_amended" not in [e.kind for e in repo.events(s, "keep")]

@@ -89,3 +89,16 @@ def test_a_distillation_into_the_teachers_own_sizes_is_a_copy():
     wide = {"actor_hidden_dims": [512, 256, 128], "critic_hidden_dims": [512, 256, 128]}
     assert distillation_copies_teacher(kit, wide) is None  # a symmetric copy distilled back: a real leg
     assert distillation_copies_teacher(kit, {}) is None  # sizes unknown: run it
+
+
+def test_plateaued_reads_the_running_mean_against_its_best():
+    from starter_kit_schedule.decisions import plateaued
+
+    rising = [0.0, 1.0, 2.0, 3.0, 4.0]
+    assert not plateaued(rising, 2) and not plateaued(rising, 0)
+    peaked = [1.0, 5.6, 1.7, 3.9, 4.0, 2.7]  # running means 3.3, 3.7, 2.8, 3.9, 3.3: best (3.9) one ago
+    assert plateaued(peaked, 1) and not plateaued(peaked, 2)
+    assert plateaued([0.27, 0.0, 0.8, 4.4, 5.6, 1.73, 3.87, 4.0, 2.67], 4)  # course-6's MotrixSim evaluations
+    assert not plateaued([0.27, 0.0, 0.8, 4.4, 5.6, 1.73, 3.87, 4.0, 2.67], 5)
+    assert plateaued([0.0, 0.0, 0.0], 1) and not plateaued([0.0, 0.0], 1)  # a flat line: its first is its best
+    assert not plateaued([1.0, 9.0, 9.0], 1)  # the newest mean is the best

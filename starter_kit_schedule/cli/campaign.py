@@ -162,10 +162,14 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
            ray_address: Optional[str] = typer.Option(None, help="a campaign run with --executor ray: the cluster "
                                                                 "to use now (default: the one it started with)"),
            budget_hours: Optional[float] = typer.Option(None, help="a new whole budget (what it spent included; "
-                                                        "default: the one it has)")) -> None:
-    """Continue a campaign from the database alone: its stored plan, budget clock and trials."""
+                                                        "default: the one it has)"),
+           plan: Optional[str] = typer.Option(None, help="go on under this amended plan (name or YAML file; the same "
+                                              "stages, and no change to the training a trial goes on with)")) -> None:
+    """Continue a campaign from the database alone: its stored plan (or an amended one), budget clock and trials."""
     from starter_kit_schedule.db import repo
-    from starter_kit_schedule.scheduler import Scheduler, set_budget
+    from starter_kit_schedule.amend import amend_plan
+    from starter_kit_schedule.plan import load_plan
+    from starter_kit_schedule.scheduler import Scheduler, check_new_budget, set_budget
 
     store = _store(db, campaign=campaign, none="no campaign to resume")
     with store.session() as s:
@@ -173,10 +177,15 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
         if camp is None:
             known = ", ".join(c.id for c in repo.campaigns(s)) or "(none)"
             raise UserError(f"unknown campaign {campaign!r}; known: {known}" if campaign else "no campaign to resume")
-        campaign = camp.id
+        campaign, spent_s = camp.id, camp.spent_s
         if _stored_plan(store, camp).execution.executor == "ray":
             _check_ray()
-    if budget_hours is not None:  # checked against what it spent before anything is written
+    amended = load_plan(plan) if plan is not None else None  # every input checked before anything is written
+    if budget_hours is not None:
+        check_new_budget(budget_hours, spent_s, campaign)
+    if amended is not None and (changes := amend_plan(store, campaign, amended, plan)):
+        console.print(f"plan amended from {plan}: {', '.join(changes)}")
+    if budget_hours is not None:
         set_budget(store, campaign, budget_hours)
     n = Scheduler(store, campaign, _reporter()).recover()
     console.print(f"resuming {campaign}" + (f"; {n} interrupted trial(s) re-queued" if n else ""))

@@ -33,6 +33,10 @@ stages:
     search:
       learning_rate: {kind: fixed, value: 1.0e-3}
     steps_per_trial: 200000000
+    # the judges' score stopped following MuJoCo's training: course-6's MotrixSim evaluations rose to
+    # ~4-5 / 20 by 50 M steps and stayed there to 100 M while MuJoCo's went on (13.6 at 80 M): the trial
+    # ends once four evaluations in a row have not beaten its best running mean, and the MotrixSim leg goes on
+    plateau_patience: 4
     num_envs: 1024
     trials: 1
     legs:
