@@ -62,7 +62,7 @@ def amend_plan(store: Store, campaign_id: str, plan: Plan, source: str) -> list[
         if before != after:
             raise CampaignError(f"--plan {source}: its stages are {', '.join(after)}; campaign {campaign_id!r}'s are "
                                 f"{', '.join(before)} (an amendment changes stages, it does not add, drop or reorder them)")
-        changes = plan_changes(camp.plan, plan.model_dump(mode="json"))
+        changes = plan_changes(old.model_dump(mode="json"), plan.model_dump(mode="json"))  # keys added since: defaults
         if not changes:
             return []
         for st in camp.stages:

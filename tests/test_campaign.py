@@ -620,3 +620,22 @@ def test_resume_with_a_plan_of_other_stages_exits_2_and_keeps_the_stored_plan(tm
     assert len(res.stderr.strip().splitlines()) == 1
     with store.session() as s:
         assert repo.campaign(s, "keep").plan == before and "plan_amended" not in [e.kind for e in repo.events(s, "keep")]
+
+
+def test_an_amendment_names_only_what_it_changes_in_a_plan_stored_before_a_key_existed(tmp_path):
+    """A plan stored by an older version lacks keys added since (their defaults): amending it with
+    the same plan plus one change names that change alone."""
+    from starter_kit_schedule.amend import amend_plan
+
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    plan = load_plan("smoke")
+    create_campaign(store, plan, "full", 0.2, "old", tmp_path / "runs")
+    with store.session() as s:
+        camp = repo.campaign(s, "old")
+        camp.plan = {**camp.plan, "stages": [{k: v for k, v in st.items() if k != "plateau_patience"}
+                                             for st in camp.plan["stages"]]}
+    assert amend_plan(store, "old", plan, "same.yaml") == []
+    new = plan.model_copy(update={"stages": (plan.stages[0], plan.stages[1].model_copy(update={"plateau_patience": 3}))})
+    assert amend_plan(store, "old", new, "new.yaml") == ["stages.1.plateau_patience"]
+    with store.session() as s:
+        assert plan_from_json(repo.campaign(s, "old").plan).stages[1].plateau_patience == 3
