@@ -39,10 +39,14 @@ stages:
     plateau_patience: 4
     num_envs: 1024
     trials: 1
+    # MotrixSim trains 1024 worlds at ~10k steps/s here (course-6's first leg), so the judges' engine
+    # gets 30 M steps over two legs
     legs:
       - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
         steps: 10000000
-    promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 1, sim: motrixsim}
+      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+        steps: 20000000
+    promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 400
