@@ -39,14 +39,19 @@ stages:
     plateau_patience: 4
     num_envs: 1024
     trials: 1
-    # MotrixSim trains 1024 worlds at ~10k steps/s here (course-6's first leg), so the judges' engine
-    # gets 30 M steps over two legs
+    # MotrixSim trains 1024 worlds at ~12k steps/s here (course-6's first leg), so the judges' engine
+    # gets 70 M steps over four legs; course-6's first (10 M) took its 100-episode MotrixSim score from
+    # 4.3 to 5.4 / 20 and its falls from 64 % to 62 %
     legs:
       - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
         steps: 10000000
       - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
         steps: 20000000
-    promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim}
+      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+        steps: 20000000
+      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+        steps: 20000000
+    promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 4, sim: motrixsim}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 400
