@@ -47,9 +47,12 @@ stages:
         steps: 10000000
       - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
         steps: 20000000
+      # its falls are what zero the judges' score (a fall voids the run): course_s1_v3 charges one -50, not -20
       - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+        reward: course_s1_v3
         steps: 20000000
       - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+        reward: course_s1_v3
         steps: 20000000
     promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 4, sim: motrixsim}
     budget_share: 0.2

@@ -1,0 +1,115 @@
+name: course_s1_v3
+based_on: course_s1_v2
+content_hash: f994a79d31df73bd
+status: candidate
+hypothesis: 'The official scorer voids a run on a fall, but course_s1_v2 charges a fall -20 against ~150
+  of return earned per episode: course-6 in MotrixSim fell in 62 % of 100 episodes (56 on the bump field)
+  after reaching smiley 1 in 96 %. -50 (as flat_nav_v26 for the judged walker) makes a fall cost a third
+  of an episode''s return, while walking the route still pays far more than standing (audit).'
+notes: Section 1 in MotrixSim (course-6's MotrixSim legs 2-3).
+tags:
+- flat
+- navigation
+envs:
+- vbot_navigation_section01
+scale_by_dt: true
+clip_negative: false
+terms:
+  progress:
+    weight: 10.0
+  approach_velocity:
+    weight: 8.0
+    params:
+      max_speed: 1.5
+      gain: 3.0
+      sigma: 1.0
+      align_exponent: 2.0
+  heading:
+    weight: 0.3
+    params:
+      sigma: 0.5
+      min_distance: 0.5
+  fine_position:
+    weight: 1.0
+    params:
+      sigma: 0.05
+  stand_still:
+    weight: 1.0
+    params:
+      sigma: 0.1
+      include_yaw: false
+  pose_at_target:
+    weight: -0.2
+  orientation:
+    weight: -2.0
+  lin_vel_z:
+    weight: -1.0
+  ang_vel_xy:
+    weight: -0.02
+  base_height:
+    weight: -20.0
+    params:
+      target: 0.26
+  torques:
+    weight: -2.0e-05
+  joint_acc:
+    weight: -1.0e-08
+  action_rate:
+    weight: -0.1
+  feet_air_time:
+    weight: 0.5
+    params:
+      target: 0.2
+      max_time: 0.5
+      min_speed: 0.3
+  foot_slip:
+    weight: -0.05
+  leg_collision:
+    weight: -1.0
+  joint_limits:
+    weight: -2.0
+    params:
+      soft_fraction: 0.9
+  alive:
+    weight: 1.0
+  termination:
+    weight: -50.0
+  waypoint_bonus:
+    weight: 3.0
+    term: task_event
+    params:
+      event: waypoint
+  finish_bonus:
+    weight: 10.0
+    term: task_event
+    params:
+      event: route_done
+  celebration_spin:
+    weight: 0.5
+  foot_clearance:
+    weight: -0.5
+    params:
+      target: 0.08
+  zones:
+    weight: 4.0
+    term: zone_entries
+    params:
+      events:
+      - smiley_1
+      - smiley_2
+      - smiley_3
+  packets:
+    weight: 2.0
+    term: zone_entries
+    params:
+      events:
+      - packet_1
+      - packet_2
+      - packet_3
+  celebrate:
+    weight: 5.0
+    term: zone_entries
+    params:
+      events:
+      - celebrate_platform_2026
+phases: []
