@@ -40,8 +40,8 @@ stages:
     num_envs: 1024
     trials: 1
     # MotrixSim trains 1024 worlds at ~12k steps/s here (course-6's first leg), so the judges' engine
-    # gets 70 M steps over four legs; course-6's first (10 M) took its 100-episode MotrixSim score from
-    # 4.3 to 5.4 / 20 and its falls from 64 % to 62 %
+    # gets 110 M steps over six legs; in course-6 the first two (30 M) took the 100-episode MotrixSim score
+    # from 4.3 to 8.18 / 20 and its falls from 64 % to 50 %
     legs:
       - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
         steps: 10000000
@@ -54,7 +54,13 @@ stages:
       - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
         reward: course_s1_v3
         steps: 20000000
-    promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 4, sim: motrixsim}
+      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+        reward: course_s1_v3
+        steps: 20000000
+      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+        reward: course_s1_v3
+        steps: 20000000
+    promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 6, sim: motrixsim}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 400
