@@ -69,6 +69,17 @@ class SimConfig(Frozen):
     # the engine: MuJoCo (training), or MotrixSim, which the judges run (float32 PGS, pyramidal
     # friction; it ignores integrator, cone and impratio)
     backend: Literal["mujoco", "motrixsim"] = "mujoco"
+    # both engines in one batch (training for the judges without losing MuJoCo): this share of the
+    # worlds, the last ones, steps in MotrixSim and the rest in MuJoCo; backend 'mujoco' and one 10 ms
+    # step per action (the judges' timing for MotrixSim's worlds, one model timestep for both)
+    motrix_share: float = Field(0.0, ge=0.0, lt=1.0)
+
+    @model_validator(mode="after")
+    def _one_timing_for_both(self) -> "SimConfig":
+        if self.motrix_share > 0 and (self.backend != "mujoco" or self.substeps != 1):
+            raise ValueError(f"sim.motrix_share {self.motrix_share} needs sim.backend 'mujoco' and sim.substeps 1 "
+                             f"(got {self.backend!r}, {self.substeps}): the MotrixSim worlds step as the judges do")
+        return self
 
     @property
     def steps_per_action(self) -> int:
@@ -80,7 +91,9 @@ class SimConfig(Frozen):
         """The engine and the timing, as evaluation results name them."""
         n = self.steps_per_action
         torque = "recomputed every step" if self.pd_every_substep and n > 1 else "held"
-        return f"{self.backend}: {n} × {self.control_dt / n * 1000:g} ms physics step(s) per action, torque {torque}"
+        mix = f" ({self.motrix_share:.0%} of the worlds in motrixsim)" if self.motrix_share else ""
+        return (f"{self.backend}{mix}: {n} × {self.control_dt / n * 1000:g} ms physics step(s) per action, "
+                f"torque {torque}")
 
 
 class ObservationConfig(Frozen):
@@ -334,9 +347,9 @@ class EnvConfig(Frozen):
     def _levels_supported(self) -> "EnvConfig":
         if getattr(self.terrain, "levels", None) is None:
             return self
-        if self.sim.backend != "mujoco":
-            raise ValueError(f"terrain.levels needs sim.backend 'mujoco' (MotrixSim steps one model for "
-                             f"every world), got {self.sim.backend!r}")
+        if self.sim.backend != "mujoco" or self.sim.motrix_share:
+            raise ValueError(f"terrain.levels needs sim.backend 'mujoco' and no sim.motrix_share (MotrixSim steps "
+                             f"one model for every world), got {self.sim.backend!r}, {self.sim.motrix_share}")
         if self.task.kind != "route":
             raise ValueError(f"terrain.levels moves worlds by route progress: it needs task.kind 'route', "
                              f"got {self.task.kind!r}")

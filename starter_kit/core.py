@@ -108,7 +108,8 @@ class VBotEnv:
         self.arena.after_compile(self.model)
         self.events = EventManager(build_terms(cfg, self.arena))
         self.task = make_task(cfg.task, num_envs, self.arena, self.dt, cfg.curriculum)
-        self.physics = make_physics(cfg.sim.backend, spec, self.model, num_envs, cfg.sim.nthread or owned_cpus())
+        self.physics = make_physics(cfg.sim.backend, spec, self.model, num_envs, cfg.sim.nthread or owned_cpus(),
+                                    cfg.sim.motrix_share)
         self.levels = None if not isinstance(self.arena, LeveledCourse) else LevelCurriculum(
             self.arena, self.arena.level_models(self.model, lambda a: compile_model(build_spec(cfg, a))),
             self.physics, num_envs, seed)

@@ -102,3 +102,36 @@ def test_a_ten_dog_forty_second_evaluation_in_motrixsim():
     assert result.reach_centre_rate >= 0.9  # it walks there in the judges' engine (standing is another matter)
     lengths = result.env_steps / 10
     assert lengths > 900  # episodes run on after the arrival at ~7 s, until a fall or 40 s
+
+
+def test_a_split_batch_steps_each_world_in_its_own_engine():
+    """sim.motrix_share: the last share of the worlds steps in MotrixSim and the rest in MuJoCo; each
+    world's trajectory (state, contacts, terminations) is what its own engine alone gives it."""
+    kw = dict(num_envs=6, seed=4, observation={"height_scan": True})
+    one_step = {"substeps": 1}
+    split = make_env(FLAT, sim={**one_step, "motrix_share": 0.5}, **kw)
+    mj = make_env(FLAT, sim=one_step, **kw)
+    mx = make_env(FLAT, sim={**one_step, "backend": "motrixsim"}, **kw)
+    rng = np.random.default_rng(0)
+    for _ in range(60):
+        a = rng.uniform(-1, 1, (6, 12))
+        rs, rj, rx = split.step(a), mj.step(a), mx.step(a)
+        for got, want in ((rs.state.base_pos[:3], rj.state.base_pos[:3]), (rs.state.base_pos[3:], rx.state.base_pos[3:]),
+                          (rs.obs["policy"][:3], rj.obs["policy"][:3]), (rs.obs["policy"][3:], rx.obs["policy"][3:]),
+                          (rs.state.foot_force[:3], rj.state.foot_force[:3]), (rs.state.foot_force[3:], rx.state.foot_force[3:])):
+            np.testing.assert_allclose(got, want, atol=1e-6)
+        np.testing.assert_array_equal(rs.terminated, np.r_[rj.terminated[:3], rx.terminated[3:]])
+    assert np.abs(rj.state.base_pos[3:] - rx.state.base_pos[3:]).max() > 1e-3  # the engines differ: the split matters
+    assert split.cfg.sim.describe() == "mujoco (50% of the worlds in motrixsim): 1 × 10 ms physics step(s) per action, torque held"
+
+
+@pytest.mark.parametrize("sim, why", [({"motrix_share": 0.5}, "needs sim.backend 'mujoco' and sim.substeps 1"),
+                                      ({"motrix_share": 0.5, "substeps": 1, "backend": "motrixsim"}, "sim.backend 'mujoco'")])
+def test_a_split_batch_needs_the_judges_timing(sim, why):
+    from starter_kit.config import EnvConfigError
+
+    with pytest.raises(EnvConfigError, match=why):
+        env_config(FLAT, sim=sim)
+    with pytest.raises(EnvConfigError, match="no sim.motrix_share"):
+        env_config("vbot_navigation_section01", sim={"motrix_share": 0.25, "substeps": 1},
+                   terrain={"levels": {"count": 3}})

@@ -74,8 +74,16 @@ class Physics(ABC):
         raise PhysicsError(f"{type(self).__name__} steps one model for every world")
 
 
-def make_physics(backend: str, spec: mujoco.MjSpec, model: mujoco.MjModel, num_envs: int, nthread: int) -> Physics:
-    """The backend by name, over the scene (its spec, compiled to `model`)."""
+def make_physics(backend: str, spec: mujoco.MjSpec, model: mujoco.MjModel, num_envs: int, nthread: int,
+                 motrix_share: float = 0.0) -> Physics:
+    """The backend by name, over the scene (its spec, compiled to `model`); with a MotrixSim share,
+    MuJoCo's worlds first and that share of them (the last ones, at least one) in MotrixSim."""
+    motrix_worlds = min(max(round(motrix_share * num_envs), 1), num_envs - 1) if motrix_share > 0 and num_envs > 1 else 0
+    if backend == "mujoco" and motrix_worlds:
+        from starter_kit.physics.split import SplitPhysics
+
+        return SplitPhysics([make_physics("mujoco", spec, model, num_envs - motrix_worlds, nthread),
+                             make_physics("motrixsim", spec, model, motrix_worlds, nthread)])
     if backend == "mujoco":
         from starter_kit.physics.mujoco_batch import MujocoPhysics
 

@@ -51,13 +51,15 @@ stages:
       - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
         reward: course_s1_v3
         steps: 20000000
-      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+      # 30 M MotrixSim steps cost the MuJoCo score (13.56 -> 7.14 / 20, falls 23 -> 59 %, 44 on the ramp):
+      # then half the worlds in each engine, so that the policy is judged well in both
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         reward: course_s1_v3
         steps: 20000000
-      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         reward: course_s1_v3
         steps: 20000000
-      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         reward: course_s1_v3
         steps: 20000000
     promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 6, sim: motrixsim}
