@@ -125,6 +125,15 @@ def test_a_split_batch_steps_each_world_in_its_own_engine():
     assert split.cfg.sim.describe() == "mujoco (50% of the worlds in motrixsim): 1 × 10 ms physics step(s) per action, torque held"
 
 
+def test_randomisation_hooks_reach_both_parts_of_a_split_batch():
+    env = make_env(FLAT, num_envs=4, seed=0, sim={"substeps": 1, "motrix_share": 0.5},
+                   randomization={"added_base_mass": {"low": 5.0, "high": 5.0}})
+    for _ in range(200):
+        r = env.step(np.zeros((4, 12)))
+    np.testing.assert_allclose(r.state.foot_force[..., 2].sum(axis=1), (16.428 + 5.0) * 9.81, rtol=0.02)
+    assert [type(p).__name__ for p in env.physics.parts] == ["MujocoPhysics", "MotrixPhysics"]
+
+
 @pytest.mark.parametrize("sim, why", [({"motrix_share": 0.5}, "needs sim.backend 'mujoco' and sim.substeps 1"),
                                       ({"motrix_share": 0.5, "substeps": 1, "backend": "motrixsim"}, "sim.backend 'mujoco'")])
 def test_a_split_batch_needs_the_judges_timing(sim, why):
