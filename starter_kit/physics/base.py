@@ -74,11 +74,18 @@ class Physics(ABC):
         raise PhysicsError(f"{type(self).__name__} steps one model for every world")
 
 
+def motrix_world_count(share: float, num_envs: int) -> int:
+    """How many of num_envs worlds a MotrixSim share gets: at least one and never all (one world: none)."""
+    if share <= 0 or num_envs < 2:
+        return 0
+    return min(max(round(share * num_envs), 1), num_envs - 1)
+
+
 def make_physics(backend: str, spec: mujoco.MjSpec, model: mujoco.MjModel, num_envs: int, nthread: int,
                  motrix_share: float = 0.0) -> Physics:
     """The backend by name, over the scene (its spec, compiled to `model`); with a MotrixSim share,
     MuJoCo's worlds first and that share of them (the last ones, at least one) in MotrixSim."""
-    motrix_worlds = min(max(round(motrix_share * num_envs), 1), num_envs - 1) if motrix_share > 0 and num_envs > 1 else 0
+    motrix_worlds = motrix_world_count(motrix_share, num_envs)
     if backend == "mujoco" and motrix_worlds:
         from starter_kit.physics.split import SplitPhysics
 

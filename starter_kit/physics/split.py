@@ -16,27 +16,25 @@ from starter_kit.physics.base import ContactReadout, Physics
 class SplitPhysics(Physics):
     def __init__(self, parts: list[Physics]):
         self.parts = parts
-        self._lo = np.cumsum([0] + [p.num_envs for p in parts])
-        self.num_envs = int(self._lo[-1])
+        lo = np.cumsum([0] + [p.num_envs for p in parts])
+        self._parts = [(p, slice(int(a), int(b))) for p, a, b in zip(parts, lo[:-1], lo[1:])]  # each part's worlds
+        self.num_envs = int(lo[-1])
         self.qpos = np.concatenate([p.qpos for p in parts]).astype(np.float64)
         self.qvel = np.concatenate([p.qvel for p in parts]).astype(np.float64)
         self.ctrl = np.concatenate([p.ctrl for p in parts]).astype(np.float64)
 
-    def _slices(self):
-        return [(p, slice(int(lo), int(lo) + p.num_envs)) for p, lo in zip(self.parts, self._lo)]
-
     def _down(self) -> None:
-        for p, s in self._slices():
+        for p, s in self._parts:
             p.qpos[:], p.qvel[:], p.ctrl[:] = self.qpos[s], self.qvel[s], self.ctrl[s]
 
     def _up(self) -> None:
-        for p, s in self._slices():
+        for p, s in self._parts:
             self.qpos[s], self.qvel[s], self.ctrl[s] = p.qpos, p.qvel, p.ctrl
 
     def _by_part(self, ids: np.ndarray):
         """(part, its local ids, the positions in ids they came from) for every part with some."""
         ids = np.asarray(ids)
-        for p, s in self._slices():
+        for p, s in self._parts:
             at = np.flatnonzero((ids >= s.start) & (ids < s.stop))
             if at.size:
                 yield p, ids[at] - s.start, at
