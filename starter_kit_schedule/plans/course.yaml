@@ -62,7 +62,21 @@ stages:
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         reward: course_s1_v3
         steps: 20000000
-    promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 6, sim: motrixsim}
+      # legs 3-4 (mixed) took MotrixSim 9.58 -> 10.76 / 20 and its falls 41 -> 28 % (MuJoCo 12.12, 29 %):
+      # the mixed legs go on
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        reward: course_s1_v3
+        steps: 20000000
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        reward: course_s1_v3
+        steps: 20000000
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        reward: course_s1_v3
+        steps: 20000000
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        reward: course_s1_v3
+        steps: 20000000
+    promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 10, sim: motrixsim}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 400
