@@ -135,6 +135,9 @@ class Leg(FrozenFinite):
                              "it use unless its ppo says otherwise)")
     ppo: dict[str, Any] = Field(default_factory=dict, description="PPO settings of this leg and the retrains on "
                                 "from it, over the plan's (e.g. symmetry_augmentation, or a distillation's LR)")
+    noise_std: float | None = Field(None, gt=0, description="reset the champion's action std at this leg's start: "
+                                    "a std near its floor keeps an adaptive LR on its own floor (each update's KL "
+                                    "grows as 1/std²), so the champion barely moves")
 
     @model_validator(mode="after")
     def _one_start(self) -> "Leg":

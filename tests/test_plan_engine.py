@@ -37,6 +37,18 @@ def test_a_warm_start_rule_warms_the_critic_and_resets_noise_but_a_retrain_does_
     assert (again.critic_warmup_iterations, again.noise_std, again.learning_rate) == (0, None, 1e-3)
 
 
+def test_a_leg_resets_the_action_std_in_its_own_round_only(tmp_path):
+    from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Leg
+    from starter_kit_schedule.trials import train_config
+    st = stage(legs=(Leg(steps=500), Leg(steps=500, noise_std=0.25)), promotion=Promotion(patience=2))
+    plan = Plan(name="p", stages=(st,))
+    common = dict(seed=0, steps=500, run_dir=tmp_path, deadline_s=None, warm_checkpoint=tmp_path / "c.pt",
+                  warm_base_lr=1e-5, retrain=True)
+    assert train_config(plan, st, {LEG_KEY: 1}, **common).warm_start.noise_std == 0.25
+    assert train_config(plan, st, {LEG_KEY: 0}, **common).warm_start.noise_std is None
+    assert train_config(plan, st, {ON_LEG_KEY: 1}, **common).warm_start.noise_std is None  # goes on, no reset
+
+
 @pytest.mark.parametrize("name", sorted(p.stem for p in (Path(__file__).parents[1] / "starter_kit_schedule" /
                                                           "plans").glob("*.yaml")))
 def test_every_shipped_plan_passes_the_checks_a_campaign_runs(name):

@@ -63,10 +63,12 @@ stages:
         reward: course_s1_v3
         steps: 20000000
       # legs 3-4 (mixed) took MotrixSim 9.58 -> 10.76 / 20 and its falls 41 -> 28 % (MuJoCo 12.12, 29 %):
-      # the mixed legs go on
+      # the mixed legs go on. Through leg 4 the adaptive LR sat on its 1e-5 floor at an action std of 0.12
+      # (each update's KL grows as 1/std², so the policy barely moved): leg 6 resets the std to 0.2
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         reward: course_s1_v3
         steps: 20000000
+        noise_std: 0.2
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         reward: course_s1_v3
         steps: 20000000
