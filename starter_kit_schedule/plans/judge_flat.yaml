@@ -20,9 +20,11 @@
 # heading inputs' statistics, and with them the policy, whatever the LR), and its champion must pass the
 # face-away screen in MotrixSim: final 19.28, wip4 19.66 on the same 500 MotrixSim episodes, more start-up falls
 # (1 -> 4): wip4 stays.
-# Next, the lever that fixed the face-away launch in MuJoCo (plan walker's legs 0-1): wip4's exact
-# left-right symmetric copy fine-tuned in MotrixSim with the symmetry augmentation, then distilled back
-# into the kit's network; `--hp-trials 0` runs the legs straight from wip4 (no search trial).
+# judge-flat-11 fine-tuned wip4's exact left-right symmetric copy in MotrixSim with the symmetry
+# augmentation: 20 -> 11 / 20 over 5 M steps (wip4 stays). Every fine-tune so far trained 256 worlds
+# in MotrixSim alone (~2.6k steps/s here, 6k samples per update); the course's section-1 legs, which
+# improved in both engines leg after leg, train 1024 worlds with half of them in each engine (~12k steps/s).
+# judge-flat-12 does that from wip4: `--hp-trials 0` runs the legs straight from it (no search trial).
 # docs/experiments/judge_flat.md.
 name: judge_flat
 seed: 3
@@ -43,19 +45,17 @@ stages:
       termination: {episode_seconds: 40.0}
       randomization: {push_interval_s: 4.0, push_velocity: 0.4}
     initial_checkpoint: starter_kit_schedule/pretrained/candidates/judge_flat_wip4.pt
-    warm_start: {lr_multiplier: 1.0, schedule: fixed, freeze_normalizer: true}
-    steps_per_trial: 5000000
-    num_envs: 256
-    trials: 1
+    warm_start: {lr_multiplier: 1.0, schedule: adaptive, freeze_normalizer: true}
+    steps_per_trial: 10000000
+    num_envs: 1024
+    trials: 0
     legs:
-      - symmetrize: true
-        ppo: {symmetry_augmentation: true}
-        train_overrides: {curriculum: {facing_away_share: 0.5}}
-        steps: 5000000
-      - distill: true
-        ppo: {learning_rate: 1.0e-3}
-        train_overrides: {curriculum: {facing_away_share: 0.5}}
-        steps: 12000000
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, curriculum: {facing_away_share: 0.5}}
+        steps: 10000000
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, curriculum: {facing_away_share: 0.5}}
+        steps: 10000000
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, curriculum: {facing_away_share: 0.5}}
+        steps: 10000000
     promotion: {metric: official_mean, threshold: 19.9, max_fall_rate: 0.0, patience: 3, sim: motrixsim,
                 screens: [{kind: face_away, episodes: 100, max_failure_rate: 0.0}]}
     budget_share: 1.0
