@@ -1,14 +1,15 @@
-# The course curriculum judged in MotrixSim (issue 35): each section from the judges'-engine walker
-# (or the previous stage's champion), trained in MuJoCo on terrain levels up to the official difficulty
-# (MotrixSim steps one model for all worlds, so levels train in MuJoCo), then a leg in MotrixSim at
-# the official difficulty with the judges' timing. Every held-out evaluation, promotion included, runs
-# in MotrixSim at difficulty 1.0 with the official scorer. The control law is the walker's (raw
-# outputs, no clip). course-1 (noise 0.3, LR 3e-4, entropy 0.002, levels moved at 80 % / 40 % route
-# progress) lost the walker within 3.6 M steps: its std grew, falls rose to 50 %, every world sank
-# to level 0; course-2 fine-tunes more gently and moves levels at 50 % / 20 %. Minimums to resolve the issue: section 1 ≥ 12 / 20, stairs ≥ 50 % finished,
-# section 2 ≥ 20 / 60, section 3 ≥ 10 / 25, long course ≥ 35 / 105; falls ≤ 10 %. course-3 (the walker
-# re-based on section 1's normaliser statistics, the field's edges eased) lost it as well: section 1 now
-# trains from scratch (course-4).
+# The course curriculum judged in MotrixSim (issue 35): section 1 from scratch, each later section from
+# the previous stage's champion, trained in MuJoCo on terrain levels up to the official difficulty
+# (MotrixSim steps one model for all worlds, so levels train in MuJoCo), then legs at the official
+# difficulty with half the worlds in MotrixSim at the judges' timing. Every held-out evaluation,
+# promotion included, runs in MotrixSim at difficulty 1.0 with the official scorer. The control law is
+# the spec's (the ±1 action clip). course-1..3 fine-tuned the flat walker (raw outputs, no clip) and
+# lost it: course-1 (noise 0.3, LR 3e-4, entropy 0.002, levels moved at 80 % / 40 % route progress)
+# within 3.6 M steps (its std grew, falls rose to 50 %, every world sank to level 0); course-2 more
+# gently, levels moved at 50 % / 20 %; course-3 with the walker re-based on section 1's normaliser
+# statistics and the field's edges eased. Section 1 now trains from scratch (course-4..6).
+# Minimums to resolve the issue: section 1 ≥ 12 / 20, stairs ≥ 50 % finished, section 2 ≥ 20 / 60,
+# section 3 ≥ 10 / 25, long course ≥ 35 / 105; falls ≤ 10 %.
 name: course
 seed: 11
 trial_timeout_s: 900
@@ -86,24 +87,28 @@ stages:
     top_k: 1
     reeval_episodes: 100
     reeval_peak: true
+# The later stages warm-start from section 1's champion, trained with the spec's control law (the ±1
+# action clip): they keep it (a warm start that drops the clip changes what every action means). Their
+# legs train half the worlds in each engine (section 1's legs 3-4 improved in both; its MotrixSim-only
+# legs lowered the MuJoCo score), on 1024 worlds (~12k steps/s here, 4x the 256-world throughput).
   - name: stairs
     env_id: vbot_navigation_stairs
     difficulty: 1.0
     reward: course_s2_v1
-    env_overrides:
-      control: {action_clip: null}
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
     search:
       learning_rate: {kind: fixed, value: 1.0e-4}
-    steps_per_trial: 12000000
-    num_envs: 256
+    steps_per_trial: 20000000
+    num_envs: 1024
     trials: 1
     legs:
-      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
-        steps: 3000000
-    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 1, sim: motrixsim}
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        steps: 10000000
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        steps: 10000000
+    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 2, sim: motrixsim}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 150
@@ -114,20 +119,20 @@ stages:
     env_id: vbot_navigation_section02
     difficulty: 1.0
     reward: course_s2_v1
-    env_overrides:
-      control: {action_clip: null}
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
     search:
       learning_rate: {kind: fixed, value: 1.0e-4}
-    steps_per_trial: 12000000
-    num_envs: 256
+    steps_per_trial: 20000000
+    num_envs: 1024
     trials: 1
     legs:
-      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
-        steps: 3000000
-    promotion: {metric: course_mean, threshold: 20.0, max_fall_rate: 0.1, patience: 1, sim: motrixsim}
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        steps: 10000000
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        steps: 10000000
+    promotion: {metric: course_mean, threshold: 20.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 150
@@ -138,20 +143,20 @@ stages:
     env_id: vbot_navigation_section03
     difficulty: 1.0
     reward: course_s3_v1
-    env_overrides:
-      control: {action_clip: null}
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
     search:
       learning_rate: {kind: fixed, value: 1.0e-4}
-    steps_per_trial: 12000000
-    num_envs: 256
+    steps_per_trial: 20000000
+    num_envs: 1024
     trials: 1
     legs:
-      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
-        steps: 3000000
-    promotion: {metric: course_mean, threshold: 10.0, max_fall_rate: 0.1, patience: 1, sim: motrixsim}
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        steps: 10000000
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        steps: 10000000
+    promotion: {metric: course_mean, threshold: 10.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 150
@@ -162,20 +167,20 @@ stages:
     env_id: vbot_navigation_long_course
     difficulty: 1.0
     reward: course_long_v1
-    env_overrides:
-      control: {action_clip: null}
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
     search:
       learning_rate: {kind: fixed, value: 1.0e-4}
-    steps_per_trial: 12000000
-    num_envs: 256
+    steps_per_trial: 20000000
+    num_envs: 1024
     trials: 1
     legs:
-      - train_overrides: {sim: {backend: motrixsim, substeps: 1}, terrain: {levels: null}}
-        steps: 3000000
-    promotion: {metric: course_mean, threshold: 35.0, max_fall_rate: 0.1, patience: 1, sim: motrixsim}
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        steps: 10000000
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        steps: 10000000
+    promotion: {metric: course_mean, threshold: 35.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 150
