@@ -135,6 +135,10 @@ class Leg(FrozenFinite):
                              "it use unless its ppo says otherwise)")
     ppo: dict[str, Any] = Field(default_factory=dict, description="PPO settings of this leg and the retrains on "
                                 "from it, over the plan's (e.g. symmetry_augmentation, or a distillation's LR)")
+    learning_rate: float | None = Field(None, gt=0, description="the LR this leg's round starts at, instead of the "
+                                        "champion's × lr_multiplier (its retrains on go on at the LR it ended at)")
+    schedule: Literal["fixed", "adaptive"] | None = Field(None, description="LR schedule of this leg and the "
+                                                          "retrains on from it (None: the stage's warm-start rule's)")
     noise_std: float | None = Field(None, gt=0, description="reset the champion's action std at this leg's start: "
                                     "a std near its floor keeps an adaptive LR on its own floor (each update's KL "
                                     "grows as 1/std²), so the champion barely moves")

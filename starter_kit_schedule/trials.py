@@ -19,7 +19,7 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
     """The trial's training: plan PPO defaults ← searched PPO params; reward.<term> → weights; warm
     start at (the trial's LR, else the champion's) × the stage's LR multiplier. A retrain continues
     its own champion at that champion's LR (multiplier 1), with neither critic warm-up nor a noise reset
-    (but a leg's own round resets the std where the leg says so),
+    (a leg's own round may reset the std and restart the LR; its schedule holds for the retrains on),
     and with its networks' sizes (`warm_dims`: the checkpoint's hidden dims), as does a symmetrising
     leg (twice them) unless its ppo names sizes."""
     # a leg's own round applies all of it; a plain retrain on from its champion keeps its reward and
@@ -39,11 +39,14 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
         base = params.get("learning_rate", warm_base_lr if warm_base_lr is not None else ppo.learning_rate)
         rule = stage.warm_start or WarmStartRule()
         multiplier = (leg.lr_multiplier if leg and first_round else 1.0) if retrain else rule.lr_multiplier
+        if retrain and leg and first_round and leg.learning_rate is not None:
+            base, multiplier = leg.learning_rate, 1.0
+        schedule = leg.schedule if retrain and leg and leg.schedule else rule.schedule
         leg_noise = {"noise_std": leg.noise_std} if retrain and leg and first_round and leg.noise_std else {}
         fresh_reward = leg_noise if retrain else {"critic_warmup_iterations": rule.critic_warmup_iterations,
                                            "noise_std": rule.noise_std,  # a retrain continues its own run
                                            "refit_normalizer_steps": rule.refit_normalizer_steps}
-        warm = WarmStart(checkpoint=warm_checkpoint, learning_rate=base * multiplier, schedule=rule.schedule,
+        warm = WarmStart(checkpoint=warm_checkpoint, learning_rate=base * multiplier, schedule=schedule,
                          freeze_normalizer=rule.freeze_normalizer, symmetrize=symmetrize,
                          **fresh_reward)
     env = merge_overrides(plan.stage_env_overrides(stage), stage.train_overrides)

@@ -71,3 +71,20 @@ def test_lr_at_is_the_saved_lr_and_a_distilled_students_is_its_teachers():
     student = ck(1e-3, Row(warm_start_checkpoint=teacher, effective_lr=1e-3, params={}), distill={"teacher": "t.pt"})
     assert lr_at(teacher) == 2e-5 and lr_at(student) == 2e-5
     assert lr_at(Row(meta={}, trial=Row(warm_start_checkpoint=None, effective_lr=None, params={"learning_rate": 4e-4}))) == 4e-4
+
+
+def test_a_leg_restarts_the_lr_once_and_its_schedule_holds_for_the_retrains_on(tmp_path):
+    """What legs 0-6 of course-6 lacked: they went on at the 1e-5 their champion was saved at, fixed."""
+    from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Leg
+    from starter_kit_schedule.trials import train_config
+    st = stage(legs=(Leg(steps=500), Leg(steps=500, learning_rate=1e-4, schedule="adaptive")),
+               promotion=Promotion(patience=2))
+    plan = Plan(name="p", stages=(st,))
+    common = dict(seed=0, steps=500, run_dir=tmp_path, deadline_s=None, warm_checkpoint=tmp_path / "c.pt",
+                  warm_base_lr=1e-5, retrain=True)
+    first = train_config(plan, st, {LEG_KEY: 1, "learning_rate": 1e-5}, **common).warm_start
+    assert (first.learning_rate, first.schedule) == (1e-4, "adaptive")
+    on = train_config(plan, st, {ON_LEG_KEY: 1, "learning_rate": 3e-5}, **common).warm_start
+    assert (on.learning_rate, on.schedule) == (3e-5, "adaptive")  # goes on where the leg's LR ended
+    plain = train_config(plan, st, {LEG_KEY: 0, "learning_rate": 1e-5}, **common).warm_start
+    assert (plain.learning_rate, plain.schedule) == (1e-5, "fixed")  # the stage's warm-start rule

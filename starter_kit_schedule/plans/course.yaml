@@ -64,21 +64,29 @@ stages:
         reward: course_s1_v3
         steps: 20000000
       # legs 3-4 (mixed) took MotrixSim 9.58 -> 10.76 / 20 and its falls 41 -> 28 % (MuJoCo 12.12, 29 %):
-      # the mixed legs go on. Through leg 4 the adaptive LR sat on its 1e-5 floor at an action std of 0.12
-      # (each update's KL grows as 1/std², so the policy barely moved): leg 6 resets the std to 0.2
+      # the mixed legs go on (leg 5: 10.1 / 32 %, a plateau). Leg 6 resets the action std (0.12) to 0.2.
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         reward: course_s1_v3
         steps: 20000000
         noise_std: 0.2
+      # every leg so far trained at a fixed 1e-5 (the stage's warm-start rule is fixed; the LR its
+      # champion was saved at), 1 % of the trial's 1e-3, and their training curves stayed flat (falls
+      # ~30 %, route finished ~35 % over leg 4): legs 7-9 restart at 1e-4 on the KL-bounded schedule
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         reward: course_s1_v3
         steps: 20000000
+        learning_rate: 1.0e-4
+        schedule: adaptive
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         reward: course_s1_v3
         steps: 20000000
+        learning_rate: 1.0e-4
+        schedule: adaptive
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         reward: course_s1_v3
         steps: 20000000
+        learning_rate: 1.0e-4
+        schedule: adaptive
     promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 10, sim: motrixsim}
     budget_share: 0.2
     eval_episodes: 30
