@@ -77,17 +77,33 @@ stages:
         steps: 20000000
         learning_rate: 1.0e-4
         schedule: adaptive
+      # leg 6's std reset took MotrixSim 10.76 -> 13.2 / 20 and falls 28 -> 18 % (100 episodes); leg 7's
+      # LR settled at ~5e-5 (adaptive) while its std fell 0.156 -> 0.141: legs 8-11 take both levers
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         reward: course_s1_v3
         steps: 20000000
         learning_rate: 1.0e-4
         schedule: adaptive
+        noise_std: 0.2
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         reward: course_s1_v3
         steps: 20000000
         learning_rate: 1.0e-4
         schedule: adaptive
-    promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 10, sim: motrixsim}
+        noise_std: 0.2
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        reward: course_s1_v3
+        steps: 20000000
+        learning_rate: 1.0e-4
+        schedule: adaptive
+        noise_std: 0.2
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        reward: course_s1_v3
+        steps: 20000000
+        learning_rate: 1.0e-4
+        schedule: adaptive
+        noise_std: 0.2
+    promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 12, sim: motrixsim}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 400
