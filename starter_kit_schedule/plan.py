@@ -139,9 +139,8 @@ class Leg(FrozenFinite):
                                         "champion's × lr_multiplier (its retrains on go on at the LR it ended at)")
     schedule: Literal["fixed", "adaptive"] | None = Field(None, description="LR schedule of this leg and the "
                                                           "retrains on from it (None: the stage's warm-start rule's)")
-    noise_std: float | None = Field(None, gt=0, description="reset the champion's action std at this leg's start: "
-                                    "a std near its floor keeps an adaptive LR on its own floor (each update's KL "
-                                    "grows as 1/std²), so the champion barely moves")
+    noise_std: float | None = Field(None, gt=0, description="reset the champion's action std once, at this leg's "
+                                    "start: a converged std explores little (course-6's leg 6: 0.12 -> 0.2)")
 
     @model_validator(mode="after")
     def _one_start(self) -> "Leg":

@@ -39,10 +39,11 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
         base = params.get("learning_rate", warm_base_lr if warm_base_lr is not None else ppo.learning_rate)
         rule = stage.warm_start or WarmStartRule()
         multiplier = (leg.lr_multiplier if leg and first_round else 1.0) if retrain else rule.lr_multiplier
-        if retrain and leg and first_round and leg.learning_rate is not None:
+        own_round = retrain and leg is not None and first_round
+        if own_round and leg.learning_rate is not None:
             base, multiplier = leg.learning_rate, 1.0
         schedule = leg.schedule if retrain and leg and leg.schedule else rule.schedule
-        leg_noise = {"noise_std": leg.noise_std} if retrain and leg and first_round and leg.noise_std else {}
+        leg_noise = {"noise_std": leg.noise_std} if own_round and leg.noise_std else {}
         fresh_reward = leg_noise if retrain else {"critic_warmup_iterations": rule.critic_warmup_iterations,
                                            "noise_std": rule.noise_std,  # a retrain continues its own run
                                            "refit_normalizer_steps": rule.refit_normalizer_steps}
