@@ -109,7 +109,8 @@ stages:
     eval_every: 400
     prune: false
     top_k: 1
-    reeval_episodes: 100
+    # the issue's minimums count 200 episodes: course-6 promoted on 100 (7 % falls), 200 gave 12 %
+    reeval_episodes: 200
     reeval_peak: true
 # The later stages warm-start from section 1's champion, trained with the spec's control law (the ±1
 # action clip): they keep it (a warm start that drops the clip changes what every action means). Their
@@ -137,7 +138,7 @@ stages:
     eval_episodes: 30
     eval_every: 150
     top_k: 1
-    reeval_episodes: 100
+    reeval_episodes: 200
     reeval_peak: true
   - name: section2
     env_id: vbot_navigation_section02
@@ -161,7 +162,7 @@ stages:
     eval_episodes: 30
     eval_every: 150
     top_k: 1
-    reeval_episodes: 100
+    reeval_episodes: 200
     reeval_peak: true
   - name: section3
     env_id: vbot_navigation_section03
@@ -185,7 +186,7 @@ stages:
     eval_episodes: 30
     eval_every: 150
     top_k: 1
-    reeval_episodes: 100
+    reeval_episodes: 200
     reeval_peak: true
   - name: long
     env_id: vbot_navigation_long_course
@@ -209,5 +210,5 @@ stages:
     eval_episodes: 30
     eval_every: 150
     top_k: 1
-    reeval_episodes: 60
+    reeval_episodes: 200
     reeval_peak: true
