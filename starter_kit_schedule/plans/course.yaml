@@ -120,6 +120,8 @@ stages:
     env_id: vbot_navigation_stairs
     difficulty: 1.0
     reward: course_s2_v1
+    # from course-6's section-1 champion where the campaign has none of its own (`--stage stairs`)
+    initial_checkpoint: starter_kit_schedule/pretrained/course_section1.pt
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
