@@ -146,6 +146,9 @@ class Leg(FrozenFinite):
     def _one_start(self) -> "Leg":
         if self.distill and self.symmetrize:
             raise ValueError("a leg distils the champion or symmetrises it, not both")
+        if self.learning_rate is not None and (self.lr_multiplier != 1.0 or self.distill):
+            raise ValueError("a leg's learning_rate is where its round starts: not with lr_multiplier, nor with "
+                             "distill (a distillation's LR is its ppo.learning_rate)")
         return self
 
 

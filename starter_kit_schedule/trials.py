@@ -38,8 +38,8 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
     if warm_checkpoint is not None and (stage.warm_start is not None or retrain):
         base = params.get("learning_rate", warm_base_lr if warm_base_lr is not None else ppo.learning_rate)
         rule = stage.warm_start or WarmStartRule()
-        multiplier = (leg.lr_multiplier if leg and first_round else 1.0) if retrain else rule.lr_multiplier
         own_round = retrain and leg is not None and first_round
+        multiplier = (leg.lr_multiplier if own_round else 1.0) if retrain else rule.lr_multiplier
         if own_round and leg.learning_rate is not None:
             base, multiplier = leg.learning_rate, 1.0
         schedule = leg.schedule if retrain and leg and leg.schedule else rule.schedule

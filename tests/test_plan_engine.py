@@ -88,3 +88,12 @@ def test_a_leg_restarts_the_lr_once_and_its_schedule_holds_for_the_retrains_on(t
     assert (on.learning_rate, on.schedule) == (3e-5, "adaptive")  # goes on where the leg's LR ended
     plain = train_config(plan, st, {LEG_KEY: 0, "learning_rate": 1e-5}, **common).warm_start
     assert (plain.learning_rate, plain.schedule) == (1e-5, "fixed")  # the stage's warm-start rule
+
+
+@pytest.mark.parametrize("extra", [{"lr_multiplier": 0.5}, {"distill": True}])
+def test_a_leg_learning_rate_refuses_a_second_way_to_set_it(extra):
+    from pydantic import ValidationError
+
+    from starter_kit_schedule.plan import Leg
+    with pytest.raises(ValidationError, match="learning_rate"):
+        Leg(learning_rate=1e-4, **extra)
