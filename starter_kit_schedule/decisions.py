@@ -103,6 +103,15 @@ def screen_failure(results: Sequence[tuple[str, int, int, float]]) -> str | None
     return None
 
 
+def engine_screen_failure(sim: str, metric: str, score: float, fall_rate: float, threshold: float,
+                          max_fall_rate: float) -> str | None:
+    """Why a champion fails the stage's bar when evaluated again in engine `sim`; None: it holds there."""
+    if meets_threshold(score, fall_rate, threshold, max_fall_rate):
+        return None
+    return (f"screen engine {sim}: {metric} {score:.3g} < {threshold:g}" if score < threshold
+            else f"screen engine {sim}: fall rate {fall_rate:.2f} > {max_fall_rate:g}")
+
+
 def decide_promotion(champion_score: float | None, champion_fall_rate: float | None, champion_steps: int,
                      threshold: float, max_fall_rate: float, min_steps: int, rounds_used: int, patience: int,
                      budget_left_s: float, retrain_allowed: bool, screened: str | None = None) -> Decision:

@@ -65,14 +65,25 @@ class WarmStartRule(FrozenFinite):
 
 
 class Screen(FrozenFinite):
-    """A targeted check a champion must pass before promotion, run in the stage's judged engine. The
-    face-away screen: stage-1 episodes that all start with the target behind the dog, each side apart
-    (`automl probe`): where walkers' last failures come from, about four times as dense as official
-    spawns."""
+    """A targeted check a champion that meets the stage's bar must also pass before promotion.
+    face_away (run in the stage's judged engine): stage-1 episodes that all start with the target
+    behind the dog, each side apart (`automl probe`): where walkers' last failures come from, about
+    four times as dense as official spawns. engine: the stage's held-out evaluation again in the other
+    engine `sim` (at its default timing), which must meet the same threshold and fall rate: a
+    champion judged in MotrixSim that must also hold in MuJoCo."""
 
-    kind: Literal["face_away"] = "face_away"
-    episodes: int = Field(50, ge=1, description="episodes per side")
-    max_failure_rate: float = Field(0.0, ge=0, le=1, description="falls and lying-down time-outs over both sides")
+    kind: Literal["face_away", "engine"] = "face_away"
+    episodes: int = Field(50, ge=1, description="episodes (face_away: per side)")
+    max_failure_rate: float = Field(0.0, ge=0, le=1, description="face_away: falls and lying-down time-outs over "
+                                                                  "both sides")
+    sim: Literal["mujoco", "motrixsim"] | None = Field(None, description="engine: the engine it runs in")
+
+    @model_validator(mode="after")
+    def _engine_names_its_sim(self):
+        if (self.kind == "engine") != (self.sim is not None):
+            raise ValueError("screen.sim: an engine screen names the engine it runs in (mujoco or motrixsim); "
+                             "a face_away screen runs in the stage's judged engine and takes none")
+        return self
 
 
 class Promotion(FrozenFinite):

@@ -21,9 +21,9 @@ from starter_kit_schedule.db.store import Session, Store
 from starter_kit_schedule.executors import Launch, LocalExecutor
 from starter_kit_schedule.warm_workers import kill_group
 from starter_kit_schedule.decisions import (NETWORK_KEYS, LostRun, average_members, continuation, decide_promotion,
-                                            distillation_copies_teacher, lost_twin, meets_threshold,
-                                            metric_value, reeval_candidates, screen_failure, stage_budget,
-                                            trial_deadline, unclocked_s)
+                                            distillation_copies_teacher, engine_screen_failure, lost_twin,
+                                            meets_threshold, metric_value, reeval_candidates, screen_failure,
+                                            stage_budget, trial_deadline, unclocked_s)
 from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Plan, PlanError, no_search_problem, plan_from_json
 from starter_kit_schedule.population import PopulationStage
 from starter_kit_schedule.trials import lr_at
@@ -70,9 +70,11 @@ class Reporter:
 
 
 def stages_to_run(plan: Plan, mode: str, target: str | None) -> list[str]:
+    """--mode stage: the one stage (default the first); full: from `target` (default the first) to the end."""
     if mode == "stage":
         return [plan.stage(target).name] if target else [plan.stages[0].name]
-    return [s.name for s in plan.stages]
+    first = plan.stages.index(plan.stage(target)) if target else 0
+    return [s.name for s in plan.stages[first:]]
 
 
 CAMPAIGN_ID = r"[A-Za-z0-9][A-Za-z0-9_.-]{0,63}"  # a folder under runs/campaigns, a 64-character key
@@ -540,31 +542,55 @@ class Scheduler(PopulationStage):
 
     def _screen(self, checkpoint_id: int, cfg: StagePlan) -> str | None:
         """Run the stage's screens on the champion (once: a resumed campaign reads the recorded
-        result), in the stage's judged engine; why it failed one, else None."""
+        result); why it failed the first it fails, else None."""
+        reasons = [self._engine_screen(checkpoint_id, cfg, screen) if screen.kind == "engine"
+                   else self._face_away_screen(checkpoint_id, cfg, screen) for screen in cfg.promotion.screens]
+        self._charge(self._stage_id)
+        return next((why for why in reasons if why is not None), None)
+
+    def _recorded_screen(self, checkpoint_id: int, name: str) -> tuple[dict | None, Path]:
+        with self.store.session() as s:
+            ck = repo.checkpoint(s, checkpoint_id)
+            done = [e for e in ck.evaluations if e.kind == "screen" and e.metric == name]
+            return (done[-1].metrics if done else None), Path(ck.path)
+
+    def _face_away_screen(self, checkpoint_id: int, cfg: StagePlan, screen) -> str | None:
+        """Face-away launches in the stage's judged engine."""
         from starter_kit_schedule.trainer.probe import run_probe
 
-        results = []
-        for screen in cfg.promotion.screens:
-            name = f"{screen.kind}:{screen.episodes}"
+        name = f"{screen.kind}:{screen.episodes}"
+        recorded, path = self._recorded_screen(checkpoint_id, name)
+        if recorded is None:
+            base = self.plan.eval_env_overrides(cfg)
+            cells = run_probe(path, cfg.env_id, [SCREEN_SEED_OFFSET + checkpoint_id], screen.episodes, base_overrides=base)
+            recorded = {"cells": [c.model_dump(mode="json") for c in cells],
+                        "failures": sum(c.failures for c in cells), "episodes": sum(c.episodes for c in cells)}
             with self.store.session() as s:
-                ck = repo.checkpoint(s, checkpoint_id)
-                done = [e for e in ck.evaluations if e.kind == "screen" and e.metric == name]
-                recorded, path = (done[-1].metrics if done else None), Path(ck.path)
-            if recorded is None:
-                base = self.plan.eval_env_overrides(cfg)
-                cells = run_probe(path, cfg.env_id,
-                                  [SCREEN_SEED_OFFSET + checkpoint_id], screen.episodes, base_overrides=base)
-                recorded = {"cells": [c.model_dump(mode="json") for c in cells],
-                            "failures": sum(c.failures for c in cells), "episodes": sum(c.episodes for c in cells)}
-                with self.store.session() as s:
-                    repo.add_evaluation(s, checkpoint_id, "screen", cfg.env_id, SCREEN_SEED_OFFSET + checkpoint_id,
-                                        recorded["episodes"], name, recorded["failures"] / recorded["episodes"],
-                                        recorded)
-                self.report.line(f"  screened checkpoint {checkpoint_id} ({screen.kind}): {recorded['failures']} of "
-                                 f"{recorded['episodes']} failed")
-            results.append((screen.kind, recorded["failures"], recorded["episodes"], screen.max_failure_rate))
-        self._charge(self._stage_id)
-        return screen_failure(results)
+                repo.add_evaluation(s, checkpoint_id, "screen", cfg.env_id, SCREEN_SEED_OFFSET + checkpoint_id,
+                                    recorded["episodes"], name, recorded["failures"] / recorded["episodes"], recorded)
+            self.report.line(f"  screened checkpoint {checkpoint_id} ({screen.kind}): {recorded['failures']} of "
+                             f"{recorded['episodes']} failed")
+        return screen_failure([(screen.kind, recorded["failures"], recorded["episodes"], screen.max_failure_rate)])
+
+    def _engine_screen(self, checkpoint_id: int, cfg: StagePlan, screen) -> str | None:
+        """The stage's held-out evaluation in another engine, at that engine's default timing."""
+        from starter_kit_schedule.trainer.evaluate import evaluate
+
+        name = f"engine:{screen.sim}:{screen.episodes}"
+        recorded, path = self._recorded_screen(checkpoint_id, name)
+        p = cfg.promotion
+        if recorded is None:
+            overrides = {**self.plan.stage_env_overrides(cfg), "sim": {"backend": screen.sim}}
+            result = evaluate(path, cfg.env_id, episodes=screen.episodes, seed=SCREEN_SEED_OFFSET + checkpoint_id,
+                              env_overrides=overrides)
+            recorded = result.model_dump(mode="json")
+            with self.store.session() as s:
+                repo.add_evaluation(s, checkpoint_id, "screen", cfg.env_id, result.seed, result.episodes, name,
+                                    metric_value(recorded, p.metric), recorded)
+            self.report.line(f"  screened checkpoint {checkpoint_id} in {screen.sim}: {p.metric} "
+                             f"{metric_value(recorded, p.metric):.3g}, fall rate {recorded['fall_rate']:.2f}")
+        return engine_screen_failure(screen.sim, p.metric, metric_value(recorded, p.metric), recorded["fall_rate"],
+                                     p.threshold, p.max_fall_rate)
 
     def _end_stage(self, stage_id: int, status: StageStatus, reason: str) -> StageStatus:
         with self._clock_lock:

@@ -136,6 +136,9 @@ def test_bad_plans_name_the_key(tmp_path):
     bad.write_text(text.replace("learning_rate: {kind: float", "gravity: {kind: float", 1))
     with pytest.raises(PlanError, match="'gravity' is not searchable"):
         load_plan(bad)
+    bad.write_text(text.replace("threshold: 0.0, patience: 0}", "threshold: 0.0, patience: 0, screens: [{kind: engine}]}", 1))
+    with pytest.raises(PlanError, match=r"stages.0.promotion.screens.0.*names the engine it runs in"):
+        load_plan(bad)
 
 
 def test_a_failing_stage_stops_with_a_clear_message(tmp_path):
@@ -231,22 +234,28 @@ def test_a_retrain_continues_at_the_learning_rate_its_champion_ran_at(tmp_path):
 
 
 def test_a_champion_that_meets_the_bar_is_screened_before_promotion(tmp_path):
-    """A stage's screens run on a champion that meets its threshold, once, in the stage's engine;
-    the decision follows the recorded result."""
+    """A stage's screens run on a champion that meets its threshold, once: face-away launches in the
+    stage's engine, and the stage's evaluation again in the other engine (MotrixSim here), which must
+    meet the same bar; the decision follows the recorded results."""
     promotion = load_plan("smoke").stages[0].promotion.model_copy(update={
-        "screens": (Screen(kind="face_away", episodes=2, max_failure_rate=0.0),)})
+        "screens": (Screen(kind="face_away", episodes=2, max_failure_rate=0.0),
+                    Screen(kind="engine", sim="motrixsim", episodes=3))})
     plan = walker_stage_plan(promotion=promotion)
     store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
     create_campaign(store, plan, "stage", 0.1, "screened", tmp_path / "runs")
     Scheduler(store, "screened").run()
     with store.session() as s:
         st = repo.campaign(s, "screened").stages[0]
-        (screen,) = [e for e in repo.checkpoint(s, st.champion_checkpoint_id).evaluations if e.kind == "screen"]
-        cells = screen.metrics["cells"]
-        assert [c["side"] for c in cells] == ["left", "right"] and screen.episodes == 4
-        failed = screen.metrics["failures"]
-        assert (st.status == "promoted") == (failed == 0)
+        screens = {e.metric: e for e in repo.checkpoint(s, st.champion_checkpoint_id).evaluations if e.kind == "screen"}
+        face, engine = screens["face_away:2"], screens["engine:motrixsim:3"]
+        cells = face.metrics["cells"]
+        assert [c["side"] for c in cells] == ["left", "right"] and face.episodes == 4
+        assert engine.episodes == 3 and engine.metrics["simulator"].startswith("motrixsim")
+        failed = face.metrics["failures"]
+        holds = engine.score >= promotion.threshold and engine.metrics["fall_rate"] <= promotion.max_fall_rate
+        assert (st.status == "promoted") == (failed == 0 and holds)
         assert failed == 0 or "screen face_away" in st.decision
+        assert not failed == 0 or holds or "screen engine motrixsim" in st.decision
 
 
 def _walker_stage_that_never_promotes(tmp_path, name, **stage_updates):
@@ -639,3 +648,26 @@ def test_an_amendment_names_only_what_it_changes_in_a_plan_stored_before_a_key_e
     assert amend_plan(store, "old", new, "new.yaml") == ["stages.1.plateau_patience"]
     with store.session() as s:
         assert plan_from_json(repo.campaign(s, "old").plan).stages[1].plateau_patience == 3
+
+
+def test_a_full_campaign_can_start_the_curriculum_at_a_later_stage(tmp_path):
+    """`--mode full --stage X` runs X and every stage after it (the earlier ones are skipped), and a
+    stage that warm-starts needs a champion to stand in for the skipped one's."""
+    from starter_kit_schedule.scheduler import CampaignError, stages_to_run
+
+    plan = load_plan("default")
+    names = [s.name for s in plan.stages]
+    assert stages_to_run(plan, "full", names[2]) == names[2:]
+    assert stages_to_run(plan, "full", None) == names
+    assert stages_to_run(plan, "stage", names[2]) == [names[2]]
+    smoke = load_plan("smoke")
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    with pytest.raises(CampaignError, match="has none: give --warm-from"):
+        create_campaign(store, smoke, "full", 0.1, "later", tmp_path / "runs", "bumps")
+    first = smoke.stages[0].model_copy(update={"warm_start": None})
+    second = smoke.stages[1].model_copy(update={"warm_start": None})
+    create_campaign(store, smoke.model_copy(update={"stages": (first, second)}), "full", 0.1, "later", tmp_path / "runs",
+                    "bumps")
+    with store.session() as s:
+        assert [(st.name, st.status) for st in repo.campaign(s, "later").stages] == [("flat", "skipped"),
+                                                                                      ("bumps", "pending")]

@@ -3,7 +3,7 @@
 import pytest
 
 from starter_kit_schedule.decisions import (
-    checkpoint_rank_key, decide_promotion, metric_value, pick_checkpoints, screen_failure, stage_budget, trial_deadline,
+    checkpoint_rank_key, decide_promotion, engine_screen_failure, metric_value, pick_checkpoints, screen_failure, stage_budget, trial_deadline,
     trial_score,
 )
 
@@ -43,6 +43,14 @@ def test_a_failed_screen_keeps_a_champion_that_meets_the_bar_from_promotion():
     held = decide_promotion(19.5, 0.0, 5000, **args, screened=why)
     assert held.action == "continue" and held.reason.startswith(why)
     assert decide_promotion(19.5, 0.0, 5000, **args, screened=None).action == "promote"
+
+
+def test_an_engine_screen_holds_the_champion_to_the_same_bar_in_the_other_engine():
+    assert engine_screen_failure("mujoco", "course_mean", 14.8, 0.175, 12.0, 0.1) == \
+        "screen engine mujoco: fall rate 0.17 > 0.1"
+    assert engine_screen_failure("mujoco", "course_mean", 11.0, 0.05, 12.0, 0.1) == \
+        "screen engine mujoco: course_mean 11 < 12"
+    assert engine_screen_failure("mujoco", "course_mean", 12.0, 0.1, 12.0, 0.1) is None  # at the bar passes
 
 
 def test_metric_value_reads_official_and_course_metrics():

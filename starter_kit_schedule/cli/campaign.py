@@ -125,7 +125,7 @@ def root(
     hp_trials: Optional[int] = typer.Option(None, help="Optuna trials per stage (default: the plan's; 0: no "
                                             "search, the stage's initial checkpoint goes on through its legs)"),
     plan: str = typer.Option("default", help="shipped plan name or a plan YAML file"),
-    stage: Optional[str] = typer.Option(None, help="--mode stage: the stage to run (default: the first)"),
+    stage: Optional[str] = typer.Option(None, help="--mode stage: the stage to run; --mode full: the stage to start the curriculum at (default: the first)"),
     env: Optional[str] = typer.Option(None, help="--mode stage: pick the stage by env id; --mode eval: the env"),
     campaign: Optional[str] = typer.Option(None, help="campaign name (default: <plan>-<time>)"),
     db: Optional[str] = typer.Option(None, help=DB_HELP),

@@ -103,13 +103,53 @@ stages:
         learning_rate: 1.0e-4
         schedule: adaptive
         noise_std: 0.2
-    promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 12, sim: motrixsim}
+    promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 12, sim: motrixsim,
+                screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 400
     prune: false
     top_k: 1
     # the issue's minimums count 200 episodes: course-6 promoted on 100 (7 % falls), 200 gave 12 %
+    reeval_episodes: 200
+    reeval_peak: true
+  # course-6's champion (pretrained/course_section1.pt) on 200 episodes: MotrixSim 14.72 / 20, 12 % falls (16
+  # of 24 on the bump field); MuJoCo 14.80, 17.5 % falls (26 of 35 rolling down the ramp between the
+  # packets); it never celebrates (2 points unsought). The polish goes on from it with legs 8-9's levers
+  # (LR restarted at 1e-4 on the KL-bounded schedule, std reset to 0.2), more MuJoCo worlds (60 %: its
+  # falls are the higher) and course_s1_v4 (the turn on the platform paid above standing there); promoted
+  # only when the bar holds in both engines (the MuJoCo screen, 2 x 5 ms).
+  - name: section1_polish
+    env_id: vbot_navigation_section01
+    difficulty: 1.0
+    reward: course_s1_v4
+    initial_checkpoint: starter_kit_schedule/pretrained/course_section1.pt
+    warm_start: {lr_multiplier: 1.0, schedule: adaptive}
+    steps_per_trial: 10000000
+    num_envs: 1024
+    trials: 0
+    legs:
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.4}}
+        steps: 10000000
+        learning_rate: 1.0e-4
+        schedule: adaptive
+        noise_std: 0.2
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.4}}
+        steps: 10000000
+        learning_rate: 1.0e-4
+        schedule: adaptive
+        noise_std: 0.2
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.4}}
+        steps: 10000000
+        learning_rate: 1.0e-4
+        schedule: adaptive
+        noise_std: 0.2
+    promotion: {metric: course_mean, threshold: 12.0, max_fall_rate: 0.1, patience: 3, sim: motrixsim,
+                screens: [{kind: engine, sim: mujoco, episodes: 200}]}
+    budget_share: 0.2
+    eval_episodes: 30
+    eval_every: 100
+    top_k: 1
     reeval_episodes: 200
     reeval_peak: true
 # The later stages warm-start from section 1's champion, trained with the spec's control law (the ±1
@@ -119,7 +159,8 @@ stages:
   - name: stairs
     env_id: vbot_navigation_stairs
     difficulty: 1.0
-    reward: course_s2_v1
+    # section 1's scale (course_s2_v1 pays a quarter of it: the warm-started critic would start 4x off)
+    reward: course_stairs_v1
     # from course-6's section-1 champion where the campaign has none of its own (`--stage stairs`)
     initial_checkpoint: starter_kit_schedule/pretrained/course_section1.pt
     train_overrides:
@@ -135,7 +176,8 @@ stages:
         steps: 10000000
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
-    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 2, sim: motrixsim}
+    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 2, sim: motrixsim,
+                screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 150
@@ -159,7 +201,8 @@ stages:
         steps: 10000000
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
-    promotion: {metric: course_mean, threshold: 20.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim}
+    promotion: {metric: course_mean, threshold: 20.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim,
+                screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 150
@@ -183,7 +226,8 @@ stages:
         steps: 10000000
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
-    promotion: {metric: course_mean, threshold: 10.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim}
+    promotion: {metric: course_mean, threshold: 10.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim,
+                screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 150
@@ -207,7 +251,8 @@ stages:
         steps: 10000000
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
-    promotion: {metric: course_mean, threshold: 35.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim}
+    promotion: {metric: course_mean, threshold: 35.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim,
+                screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 150
