@@ -24,7 +24,8 @@
 # augmentation: 20 -> 11 / 20 over 5 M steps (wip4 stays). Every fine-tune so far trained 256 worlds
 # in MotrixSim alone (~2.6k steps/s here, 6k samples per update); the course's section-1 legs, which
 # improved in both engines leg after leg, train 1024 worlds with half of them in each engine (~12k steps/s).
-# judge-flat-12 does that from wip4: `--hp-trials 0` runs the legs straight from it (no search trial).
+# judge-flat-12 did that from wip4 (`--hp-trials 0`): its one leg's candidates scored 17.2-19.0 against wip4's
+# 19.54 on the same 500 MotrixSim episodes (falls 4-12 % against 0.2 %): wip4 stays.
 # docs/experiments/judge_flat.md.
 name: judge_flat
 seed: 3
