@@ -156,6 +156,9 @@ stages:
 # action clip): they keep it (a warm start that drops the clip changes what every action means). Their
 # legs train half the worlds in each engine (section 1's legs 3-4 improved in both; its MotrixSim-only
 # legs lowered the MuJoCo score), on 1024 worlds (~12k steps/s here, 4x the 256-world throughput).
+# Their rewards keep section 1's scale (course_stairs_v1, course_s3_v2, course_long_v2: progress 10, approach 8,
+# a fall -50, the celebration paid): the course_*_v1 variants paid a quarter of it, so a warm-started critic
+# would start 4x off and a fall would cost little. Each champion must also hold in MuJoCo (the engine screen).
   - name: stairs
     env_id: vbot_navigation_stairs
     difficulty: 1.0
@@ -187,7 +190,7 @@ stages:
   - name: section2
     env_id: vbot_navigation_section02
     difficulty: 1.0
-    reward: course_s2_v1
+    reward: course_stairs_v1
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
@@ -212,7 +215,7 @@ stages:
   - name: section3
     env_id: vbot_navigation_section03
     difficulty: 1.0
-    reward: course_s3_v1
+    reward: course_s3_v2
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
@@ -237,7 +240,7 @@ stages:
   - name: long
     env_id: vbot_navigation_long_course
     difficulty: 1.0
-    reward: course_long_v1
+    reward: course_long_v2
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
