@@ -174,12 +174,17 @@ stages:
     steps_per_trial: 20000000
     num_envs: 1024
     trials: 1
+    # course-8's trial climbed the levels slowly (mean level 1.9 -> 2.5 of 9 over its first 7 M steps, the
+    # route finished in ~40 % of its training episodes, 0 % at difficulty 1.0): two more legs on the levels
+    # (MuJoCo; each restarts its worlds on levels 0-4) before the legs at the official difficulty
     legs:
+      - steps: 20000000
+      - steps: 20000000
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
-    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 2, sim: motrixsim,
+    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 4, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.2
     eval_episodes: 30
