@@ -236,9 +236,15 @@ class CurriculumConfig(Frozen):
         "both", description="those spawns' target lies to the dog's left (heading error > 0), right, or either")
     target_moves: TargetMoves | None = Field(
         None, description="move the target after each stop (None = the official fixed centre)")
+    finish_spawn_share: float = Field(
+        0.0, ge=0, le=1,
+        description="course routes: share of spawns on the route's last waypoint with the route done (its zones "
+                    "and bonuses spent), where the celebration can be practised; 0 = the official spawns")
+    finish_spawn_radius: float = Field(0.3, gt=0, description="those spawns lie within this of the last waypoint, m")
 
     @property
     def active(self) -> bool:
+        """A stage-1 (centre task) curriculum is on."""
         return self.facing_away_share > 0 or self.target_moves is not None
 
 
@@ -340,6 +346,9 @@ class EnvConfig(Frozen):
     def _curricula_fit_the_task(self) -> "EnvConfig":
         if self.curriculum.active and self.task.kind != "centre":
             raise ValueError(f"curriculum (facing-away spawns, moving targets) is for the stage-1 centre task, "
+                             f"not task.kind {self.task.kind!r}")
+        if self.curriculum.finish_spawn_share > 0 and self.task.kind != "route":
+            raise ValueError("curriculum.finish_spawn_share is for course routes (task.kind 'route'), "
                              f"not task.kind {self.task.kind!r}")
         return self
 

@@ -207,9 +207,10 @@ class VBotEnv:
             return
         if self.levels is not None:  # before the physics resets: the world's next level's model
             ran = (self.episode_step[ids] > 0) & ~self._diverged_now[ids]  # a blown-up world's position means nothing
+            ran &= ~getattr(self.task, "practising", np.zeros(self.num_envs, bool))[ids]  # began at the finish
             self.levels.episodes_end(ids, self.task.progress(ids, self.qpos[ids, :2], self.spawn_pose[ids, :2]), ran)
         self.physics.reset(ids)
-        spawn = np.array([self.task.spawn(self.rngs[i]) for i in ids])
+        spawn = np.array([self.task.spawn(self.rngs[i], i) for i in ids])
         self.events.reset(self._worlds(), ids)  # randomisation, dynamic obstacles
         self.qpos[ids, 0:2] = spawn[:, :2]
         self.qpos[ids, 2] = self.arena.surface_height(spawn[:, :2], worlds=ids) + self.cfg.task.spawn_height

@@ -64,7 +64,7 @@ class CentreTask:
         self.moves = (MovingTargets(cur.target_moves, num_envs, dt, self._home, cfg.centre_radius)
                       if cur.target_moves is not None else None)
 
-    def spawn(self, rng: np.random.Generator) -> tuple[float, float, float]:
+    def spawn(self, rng: np.random.Generator, world: int | None = None) -> tuple[float, float, float]:
         """One spawn pose (x, y, yaw), uniform over the ring's area."""
         lo, hi = self.cfg.spawn_radius
         r = np.sqrt(rng.uniform(lo * lo, hi * hi))
@@ -138,10 +138,16 @@ class RouteTask:
     route, which advances once the base is within the waypoint's radius. Zone entries, ball
     touches and celebrations are the scoring events."""
 
-    def __init__(self, cfg: RouteTaskConfig, num_envs: int, arena, dt: float = 0.01):
+    def __init__(self, cfg: RouteTaskConfig, num_envs: int, arena, dt: float = 0.01,
+                 curriculum: CurriculumConfig | None = None):
+        """curriculum: its finish spawns (the celebration practised on the last platform); none by default."""
         from starter_kit.scoring.zones import course_zones
 
         self.cfg = cfg
+        cur = curriculum or CurriculumConfig()
+        self.finish_share, self.finish_radius = cur.finish_spawn_share, cur.finish_spawn_radius
+        self._finish_next = np.zeros(num_envs, bool)  # drawn at spawn, applied at reset
+        self.practising = np.zeros(num_envs, bool)  # this episode started on the last waypoint, route done
         self.num_envs = num_envs
         self.arena = arena
         self.zones = tuple(z for z in course_zones(arena) if z.section in cfg.sections or z.name == "platform_bingwu")
@@ -202,7 +208,15 @@ class RouteTask:
         covered = np.where(self.flags.done["route_done"][ids], total, done_before + along)
         return np.clip(covered / np.maximum(total, 1e-9), 0.0, 1.0)
 
-    def spawn(self, rng: np.random.Generator) -> tuple[float, float, float]:
+    def spawn(self, rng: np.random.Generator, world: int | None = None) -> tuple[float, float, float]:
+        """One spawn pose (x, y, yaw) on the start area; with finish spawns on, some on the last waypoint
+        (drawn only then, so the official spawn sequence stays)."""
+        if self.finish_share > 0 and world is not None:
+            self._finish_next[world] = rng.uniform() < self.finish_share
+            if self._finish_next[world]:
+                r, bearing = self.finish_radius * np.sqrt(rng.uniform()), rng.uniform(-np.pi, np.pi)
+                x, y = self.waypoints[-1]
+                return x + r * np.cos(bearing), y + r * np.sin(bearing), rng.uniform(-np.pi, np.pi)
         s = self.cfg.spawn
         return (rng.uniform(*s.x), rng.uniform(*s.y), s.yaw + rng.uniform(-s.yaw_spread, s.yaw_spread))
 
@@ -211,6 +225,14 @@ class RouteTask:
         self.flags.reset(ids)
         for t in self.trackers.values():
             t.reset(ids)
+        practise = ids[self._finish_next[ids]]
+        self.practising[ids] = False
+        self.practising[practise] = True
+        self._finish_next[ids] = False
+        self.index[practise] = len(self.waypoints) - 1
+        for name, done in self.flags.done.items():  # the route's zones and bonuses are not paid again
+            if not name.startswith("celebrate_"):
+                done[practise] = True
 
     def target(self) -> np.ndarray:
         return self.waypoints[self.index]
@@ -242,5 +264,5 @@ def make_task(cfg, num_envs: int, arena, dt: float = 0.01, curriculum: Curriculu
     if cfg.kind == "route":
         if getattr(arena.cfg, "kind", None) != "course":
             raise ValueError("a route task needs the course terrain (terrain.kind = 'course')")
-        return RouteTask(cfg, num_envs, arena, dt)
+        return RouteTask(cfg, num_envs, arena, dt, curriculum)
     raise ValueError(f"unknown task kind {cfg.kind!r}; known: centre, route")

@@ -256,3 +256,31 @@ def test_field_edges_are_no_steeper_than_the_field():
         assert h[0].max() == 0.0 and h[-1].max() == 0.0  # meets the platforms without a step
         assert np.percentile(edges, 90) <= np.percentile(inside, 90)
         assert edges.max() <= inside.max() + 5.0
+
+
+def test_finish_spawns_start_on_the_last_platform_with_the_route_done_and_celebrate_there():
+    """curriculum.finish_spawn_share: those episodes begin on the route's last waypoint, its zones and
+    bonuses already spent (no event but the celebration can fire), and a turn there celebrates; off,
+    the spawns are the official ones, drawn in the same sequence."""
+    env = make_env("vbot_navigation_section01", num_envs=6, seed=2, auto_reset=False,
+                   curriculum={"finish_spawn_share": 1.0, "finish_spawn_radius": 0.3})
+    last = env.cfg.task.waypoints[-1]
+    assert (np.hypot(env.qpos[:, 0] - last.x, env.qpos[:, 1] - last.y) <= 0.3).all()
+    assert (np.abs(env.qpos[:, 2] - 1.294 - env.cfg.task.spawn_height) < 0.01).all()
+    assert env.task.practising.all() and (env.task.index == len(env.cfg.task.waypoints) - 1).all()
+    assert (env.obs["policy"][:, 52] == 1).all()  # the reached flag: on the target
+    x, y, yaw = env.spawn_pose[0]
+    fired = set()
+    for k in range(500):  # world 0 carried round 1.5 turns in place in 4 s; the others stand
+        env.qpos[0, 0:3] = [x, y, 1.294 + CARRY]
+        env.qpos[0, 3:7] = yaw_quat(np.array(yaw + 2 * np.pi * 1.5 * min(k * env.dt / 4.0, 1.0)))
+        env.qvel[0, :6] = 0.0
+        r = env.step(np.zeros((6, 12)))
+        fired |= {name for name, hit in r.state.task_events.items() if hit.any()}
+    assert fired == {"celebrate_platform_2026", "route_done_now"}
+    official = make_env("vbot_navigation_section01", num_envs=6, seed=2)
+    none = make_env("vbot_navigation_section01", num_envs=6, seed=2, curriculum={"finish_spawn_share": 0.0})
+    np.testing.assert_array_equal(official.qpos[:, :3], none.qpos[:, :3])
+    assert not none.task.practising.any() and (official.qpos[:, 1] < -1.5).all()
+    with pytest.raises(EnvConfigError, match="finish_spawn_share is for course routes"):
+        make_env("vbot_navigation_section001", num_envs=1, curriculum={"finish_spawn_share": 0.5})
