@@ -134,12 +134,16 @@ stages:
         learning_rate: 1.0e-4
         schedule: adaptive
         noise_std: 0.2
-      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.4}}
+      # course-7's leg 0 gained nothing (MotrixSim 14.58 against the champion's 15.08 on the stage's 200
+      # episodes; bump-field falls 20 against 19) and no dog turned on the platform: legs 1-2 go back to
+      # half the worlds in each engine and start a quarter of their episodes on the platform, route done
+      # (curriculum.finish_spawn_share), where the paid turn can be tried often
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, curriculum: {finish_spawn_share: 0.25}}
         steps: 10000000
         learning_rate: 1.0e-4
         schedule: adaptive
         noise_std: 0.2
-      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.4}}
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, curriculum: {finish_spawn_share: 0.25}}
         steps: 10000000
         learning_rate: 1.0e-4
         schedule: adaptive
