@@ -207,7 +207,7 @@ class VBotEnv:
             return
         if self.levels is not None:  # before the physics resets: the world's next level's model
             ran = (self.episode_step[ids] > 0) & ~self._diverged_now[ids]  # a blown-up world's position means nothing
-            ran &= ~getattr(self.task, "practising", np.zeros(self.num_envs, bool))[ids]  # began at the finish
+            ran &= ~self.task.practising[ids]  # an episode begun at the finish says nothing of the level
             self.levels.episodes_end(ids, self.task.progress(ids, self.qpos[ids, :2], self.spawn_pose[ids, :2]), ran)
         self.physics.reset(ids)
         spawn = np.array([self.task.spawn(self.rngs[i], i) for i in ids])

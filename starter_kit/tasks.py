@@ -59,6 +59,7 @@ class CentreTask:
         self._target = np.tile(self._home, (num_envs, 1))
         self._radii = {"inner_fence": cfg.inner_fence_radius, "centre": cfg.centre_radius}
         self.flags = _OnceFlags(self.event_names, num_envs)
+        self.practising = np.zeros(num_envs, bool)  # every episode starts at the spawn (no finish spawns here)
         cur = curriculum or CurriculumConfig()
         self.facing_away = FacingAwaySpawns(cur) if cur.facing_away_share > 0 else None
         self.moves = (MovingTargets(cur.target_moves, num_envs, dt, self._home, cfg.centre_radius)

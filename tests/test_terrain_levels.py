@@ -130,3 +130,21 @@ def test_a_full_reset_moves_no_world_and_a_saved_curriculum_restores(stairs):
     assert env.arena.world_level.tolist() == [2, 2, 1, 1, 0, 0]
     assert env.physics.batch.models[0] is env.levels.models[2] and env.physics.batch.models[5] is env.levels.models[0]
     assert env.levels.rng.integers(0, 10**9, 3).tolist() == draws.tolist()  # the generator goes on where it was
+
+
+def test_an_episode_begun_at_the_finish_does_not_move_its_worlds_level():
+    """A finish spawn (curriculum.finish_spawn_share) starts with the route done: its progress says
+    nothing of the level, so its end moves nothing, where the same episode begun at the start would."""
+    env = make_env("vbot_navigation_stairs", num_envs=4, seed=3, terrain={"levels": LEVELS},
+                   curriculum={"finish_spawn_share": 1.0})
+    assert env.task.practising.all()
+    env.arena.world_level[:] = 1
+    for _ in range(5):
+        env.step(np.zeros((4, 12)))
+    env.reset_worlds(np.arange(4))
+    assert env.arena.world_level.tolist() == [1, 1, 1, 1]
+    env.task.practising[:] = False  # the same ends, had they begun at the spawn: full progress, all up
+    for _ in range(5):
+        env.step(np.zeros((4, 12)))
+    env.reset_worlds(np.arange(4))
+    assert env.arena.world_level.tolist() == [2, 2, 2, 2]
