@@ -268,6 +268,11 @@ class Plan(FrozenFinite):
             out["sim"] = {**out.get("sim", {}), "backend": stage.promotion.sim}
         return out
 
+    def engine_env_overrides(self, stage: Stage, sim: str) -> dict[str, Any]:
+        """The env of an engine screen: the stage's env overrides in engine `sim` at that engine's own
+        default timing (the stage's other sim settings are the judged engine's, not this one's)."""
+        return {**self.stage_env_overrides(stage), "sim": {"backend": sim}}
+
     def stage(self, name: str) -> Stage:
         for s in self.stages:
             if s.name == name:

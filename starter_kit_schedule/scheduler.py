@@ -24,7 +24,7 @@ from starter_kit_schedule.decisions import (NETWORK_KEYS, LostRun, average_membe
                                             distillation_copies_teacher, engine_screen_failure, lost_twin,
                                             meets_threshold, metric_value, reeval_candidates, screen_failure,
                                             stage_budget, trial_deadline, unclocked_s)
-from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Plan, PlanError, no_search_problem, plan_from_json
+from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Plan, PlanError, Screen, no_search_problem, plan_from_json
 from starter_kit_schedule.population import PopulationStage
 from starter_kit_schedule.trials import lr_at
 from starter_kit_schedule.trainer.config import PPOConfig
@@ -554,7 +554,7 @@ class Scheduler(PopulationStage):
             done = [e for e in ck.evaluations if e.kind == "screen" and e.metric == name]
             return (done[-1].metrics if done else None), Path(ck.path)
 
-    def _face_away_screen(self, checkpoint_id: int, cfg: StagePlan, screen) -> str | None:
+    def _face_away_screen(self, checkpoint_id: int, cfg: StagePlan, screen: Screen) -> str | None:
         """Face-away launches in the stage's judged engine."""
         from starter_kit_schedule.trainer.probe import run_probe
 
@@ -572,7 +572,7 @@ class Scheduler(PopulationStage):
                              f"{recorded['episodes']} failed")
         return screen_failure([(screen.kind, recorded["failures"], recorded["episodes"], screen.max_failure_rate)])
 
-    def _engine_screen(self, checkpoint_id: int, cfg: StagePlan, screen) -> str | None:
+    def _engine_screen(self, checkpoint_id: int, cfg: StagePlan, screen: Screen) -> str | None:
         """The stage's held-out evaluation in another engine, at that engine's default timing."""
         from starter_kit_schedule.trainer.evaluate import evaluate
 
@@ -580,17 +580,16 @@ class Scheduler(PopulationStage):
         recorded, path = self._recorded_screen(checkpoint_id, name)
         p = cfg.promotion
         if recorded is None:
-            overrides = {**self.plan.stage_env_overrides(cfg), "sim": {"backend": screen.sim}}
             result = evaluate(path, cfg.env_id, episodes=screen.episodes, seed=SCREEN_SEED_OFFSET + checkpoint_id,
-                              env_overrides=overrides)
+                              env_overrides=self.plan.engine_env_overrides(cfg, screen.sim))
             recorded = result.model_dump(mode="json")
             with self.store.session() as s:
                 repo.add_evaluation(s, checkpoint_id, "screen", cfg.env_id, result.seed, result.episodes, name,
                                     metric_value(recorded, p.metric), recorded)
-            self.report.line(f"  screened checkpoint {checkpoint_id} in {screen.sim}: {p.metric} "
-                             f"{metric_value(recorded, p.metric):.3g}, fall rate {recorded['fall_rate']:.2f}")
-        return engine_screen_failure(screen.sim, p.metric, metric_value(recorded, p.metric), recorded["fall_rate"],
-                                     p.threshold, p.max_fall_rate)
+        value, fall_rate = metric_value(recorded, p.metric), recorded["fall_rate"]
+        self.report.line(f"  screened checkpoint {checkpoint_id} in {screen.sim}: {p.metric} {value:.3g}, "
+                         f"fall rate {fall_rate:.2f}")
+        return engine_screen_failure(screen.sim, p.metric, value, fall_rate, p.threshold, p.max_fall_rate)
 
     def _end_stage(self, stage_id: int, status: StageStatus, reason: str) -> StageStatus:
         with self._clock_lock:
