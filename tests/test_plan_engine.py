@@ -97,3 +97,22 @@ def test_a_leg_learning_rate_refuses_a_second_way_to_set_it(extra):
     from starter_kit_schedule.plan import Leg
     with pytest.raises(ValidationError, match="learning_rate"):
         Leg(learning_rate=1e-4, **extra)
+
+
+def test_the_course_plan_climbs_the_right_hand_stairs_with_the_wider_clip_from_the_stairs_on():
+    """The stairs stage's evaluations walk its own route under its control law, and every later
+    stage keeps that law, so each warm start goes on under the actions it was trained with."""
+    from starter_kit.registry import env_config
+    from starter_kit_schedule.plan import load_plan
+
+    plan = load_plan(Path(__file__).parents[1] / "starter_kit_schedule" / "plans" / "course.yaml")
+    stairs = plan.stage("stairs")
+    judged = env_config(stairs.env_id, **plan.eval_env_overrides(stairs))
+    assert judged.control.action_clip == 2.0 and judged.sim.backend == "motrixsim"
+    assert {w.x for w in judged.task.waypoints[:-1]} == {2.0}  # the right half, x in [-1, 5]
+    names = [s.name for s in plan.stages]
+    later = names[names.index("stairs"):]
+    assert [env_config(plan.stage(n).env_id, **plan.stage_env_overrides(plan.stage(n))).control.action_clip
+            for n in later] == [2.0] * len(later)
+    assert env_config("vbot_navigation_section01", **plan.stage_env_overrides(plan.stage("section1"))
+                      ).control.action_clip == 1.0

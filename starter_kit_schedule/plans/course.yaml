@@ -157,7 +157,12 @@ stages:
     reeval_episodes: 200
     reeval_peak: true
 # The later stages warm-start from section 1's champion, trained with the spec's control law (the ±1
-# action clip): they keep it (a warm start that drops the clip changes what every action means). Their
+# action clip). From the stairs on they clip at ±2 instead: under ±1 every joint target stays within
+# ±0.25 rad of the default pose, where a foot's height below the base spans only 10.1 cm (MuJoCo forward
+# kinematics of the robot; 21.5 cm at ±2), and course-8's stairs plateaued at ~5 cm rises. The organisers'
+# kit does not clip at all (README, control law); an export carries the ±2 clip, so the policy means the
+# same in the kit. The section-1 champion's raw actions already pass ±1 in 74 % of its outputs on the
+# stairs (p95 4.2), so the warm start keeps its pattern at twice the stride and relearns it. Their
 # legs train half the worlds in each engine (section 1's legs 3-4 improved in both; its MotrixSim-only
 # legs lowered the MuJoCo score), on 1024 worlds (~12k steps/s here, 4x the 256-world throughput).
 # Their rewards keep section 1's scale (course_stairs_v1, course_s3_v2, course_long_v2: progress 10, approach 8,
@@ -166,6 +171,14 @@ stages:
   - name: stairs
     env_id: vbot_navigation_stairs
     difficulty: 1.0
+    # the right-hand flights (10 x 0.10 m up and down, against the left's 0.15 m; the route section 2's
+    # riverbed takes), straight up the middle of the right half (x in [-1, 5])
+    env_overrides:
+      control: {action_clip: 2.0}
+      task:
+        waypoints: [{name: right_stairs, x: 2.0, y: 12.2}, {name: right_landing, x: 2.0, y: 14.9},
+                    {name: deck, x: 2.0, y: 18.0}, {name: far_right_landing, x: 2.0, y: 21.0},
+                    {name: stairs_bottom, x: 2.0, y: 23.7}, {name: finish_bingwu, x: 0.0, y: 24.33}]
     # section 1's scale (course_s2_v1 pays a quarter of it: the warm-started critic would start 4x off)
     reward: course_stairs_v1
     # from course-6's section-1 champion where the campaign has none of its own (`--stage stairs`)
@@ -200,6 +213,7 @@ stages:
     env_id: vbot_navigation_section02
     difficulty: 1.0
     reward: course_stairs_v1
+    env_overrides: {control: {action_clip: 2.0}}  # the stairs champion's control law
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
@@ -225,6 +239,7 @@ stages:
     env_id: vbot_navigation_section03
     difficulty: 1.0
     reward: course_s3_v2
+    env_overrides: {control: {action_clip: 2.0}}  # the stairs champion's control law
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
@@ -250,6 +265,7 @@ stages:
     env_id: vbot_navigation_long_course
     difficulty: 1.0
     reward: course_long_v2
+    env_overrides: {control: {action_clip: 2.0}}  # the stairs champion's control law
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
