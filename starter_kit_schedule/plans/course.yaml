@@ -212,8 +212,18 @@ stages:
   - name: section2
     env_id: vbot_navigation_section02
     difficulty: 1.0
-    reward: course_stairs_v1
-    env_overrides: {control: {action_clip: 2.0}}  # the stairs champion's control law
+    # the stairs champion's route: the right-hand flights, then across the riverbed between its stones
+    # (the gaps at y 15.84 and 19.72 lie at x 0.86-3.0; stone 3 at (2.0, 17.83) is passed on its right):
+    # waves and stairs 10, right stairs then riverbed 5, riverbed crossed 5, descent 5, celebration 5
+    reward: course_s2_river_v1
+    env_overrides:
+      control: {action_clip: 2.0}  # the stairs champion's control law
+      task:
+        waypoints: [{name: waves, x: 2.0, y: 10.3}, {name: right_stairs, x: 2.0, y: 12.2},
+                    {name: right_landing, x: 2.0, y: 14.45}, {name: near_stone_gap, x: 1.93, y: 15.84},
+                    {name: riverbed_bottom, x: 3.3, y: 17.83}, {name: far_stone_gap, x: 1.93, y: 19.72},
+                    {name: far_right_landing, x: 2.0, y: 21.2}, {name: stairs_bottom, x: 2.0, y: 23.7},
+                    {name: finish_bingwu, x: 0.0, y: 24.33}]
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
