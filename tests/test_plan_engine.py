@@ -116,3 +116,14 @@ def test_the_course_plan_climbs_the_right_hand_stairs_with_the_wider_clip_from_t
             for n in later] == [2.0] * len(later)
     assert env_config("vbot_navigation_section01", **plan.stage_env_overrides(plan.stage("section1"))
                       ).control.action_clip == 1.0
+
+
+def test_the_long_course_follows_the_section_stages_routes_end_to_end():
+    """One policy for the whole course walks the route each section's stage trained on."""
+    from starter_kit.registry import env_config
+    from starter_kit_schedule.plan import load_plan
+
+    plan = load_plan(Path(__file__).parents[1] / "starter_kit_schedule" / "plans" / "course.yaml")
+    route = lambda name: [(w.name, w.x, w.y, w.radius) for w in env_config(  # noqa: E731
+        plan.stage(name).env_id, **plan.stage_env_overrides(plan.stage(name))).task.waypoints]
+    assert route("long") == route("section1") + route("section2") + route("section3")

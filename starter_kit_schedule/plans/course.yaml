@@ -275,7 +275,20 @@ stages:
     env_id: vbot_navigation_long_course
     difficulty: 1.0
     reward: course_long_v2
-    env_overrides: {control: {action_clip: 2.0}}  # the stairs champion's control law
+    env_overrides:
+      control: {action_clip: 2.0}  # the stairs champion's control law
+      task:  # section 1's route, section 2's stage's (right-hand stairs, riverbed), section 3's
+        waypoints: [{name: smiley_1, x: -3.0, y: 0.0, radius: 0.8}, {name: smiley_2, x: 0.0, y: 0.0, radius: 0.8},
+                    {name: smiley_3, x: 3.0, y: 0.0, radius: 0.8}, {name: packet_3, x: 3.0, y: 4.35, radius: 0.4},
+                    {name: packet_2, x: 0.0, y: 4.35, radius: 0.4}, {name: packet_1, x: -3.0, y: 4.35, radius: 0.4},
+                    {name: finish_2026, x: 0.0, y: 7.83},
+                    {name: waves, x: 2.0, y: 10.3}, {name: right_stairs, x: 2.0, y: 12.2},
+                    {name: right_landing, x: 2.0, y: 14.45}, {name: near_stone_gap, x: 1.93, y: 15.84},
+                    {name: riverbed_bottom, x: 3.3, y: 17.83}, {name: far_stone_gap, x: 1.93, y: 19.72},
+                    {name: far_right_landing, x: 2.0, y: 21.2}, {name: stairs_bottom, x: 2.0, y: 23.7},
+                    {name: finish_bingwu, x: 0.0, y: 24.33},
+                    {name: ball_zone, x: 0.0, y: 26.33}, {name: ramp_top, x: 0.0, y: 27.95},
+                    {name: rough_middle, x: 0.0, y: 29.3}, {name: finish_zhongguojie, x: 1.5, y: 32.5}]
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
