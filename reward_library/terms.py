@@ -342,17 +342,36 @@ def zone_entries(s: StepState, events: tuple[str, ...]) -> np.ndarray:
 
 class SpinParams(Params):
     max_rate: float = Field(2.0, gt=0, description="yaw rate that earns the full reward, rad/s")
+    until_celebrated: bool = Field(False, description="stop paying once the celebration on the last platform "
+                                   "is done (a dog paid to spin on spins until it falls)")
+
+
+def _celebrated(s: StepState) -> np.ndarray:
+    return s.task_events.get("celebrated_at_finish", np.zeros(s.num_envs, bool))
 
 
 @term("task", params=SpinParams)
-def celebration_spin(s: StepState, max_rate: float) -> np.ndarray:
+def celebration_spin(s: StepState, max_rate: float, until_celebrated: bool) -> np.ndarray:
     """At the final target, |yaw rate| (capped): the turn in place that the celebration detector wants."""
     final = s.task_events.get("route_done_now", s.reached)
+    if until_celebrated:
+        final = final & ~_celebrated(s)
     return np.minimum(np.abs(s.yaw_rate), max_rate) / max_rate * final * (s.projected_gravity[:, 2] < -0.9)
 
 
-class StillParams(Params):
+class SigmaParams(Params):
     sigma: float = Field(0.1, gt=0, description="(m/s)² + (rad/s)²")
+
+
+@term("task", params=SigmaParams)
+def still_after_celebration(s: StepState, sigma: float) -> np.ndarray:
+    """Once celebrated on the last platform: exp(−(|v_xy|² + yaw rate²)/σ), upright. Why: course-9's
+    stairs dogs that celebrated kept turning (paid per step) and fell on the platform."""
+    motion = _sq(s.lin_vel_world[:, :2]) + s.yaw_rate**2
+    return np.exp(-motion / sigma) * _celebrated(s) * (s.projected_gravity[:, 2] < -0.9)
+
+
+class StillParams(SigmaParams):
     include_yaw: bool = Field(True, description="false: turning in place (a celebration) is still standing")
 
 

@@ -158,7 +158,10 @@ class RouteTask:
         self.radii = np.array([w.radius for w in cfg.waypoints])
         self.index = np.zeros(num_envs, int)
         self.event_names = (tuple(z.name for z in self.zones) + tuple(f"celebrate_{z.name}" for z in self.celebration_zones)
-                            + ("ball_touch", "route_done", "route_done_now", "waypoint"))
+                            + ("ball_touch", "route_done", "route_done_now", "waypoint", "celebrated_at_finish"))
+        # the celebration platform under the route's last waypoint: where a celebration ends the route
+        self._finish_celebration = next((f"celebrate_{z.name}" for z in self.celebration_zones
+                                         if z.contains(self.waypoints[-1])), None)
         self.flags = _OnceFlags(self.event_names, num_envs)
         self._check_on_course()
         window = int(round(cfg.celebration_window_s / dt))
@@ -256,6 +259,9 @@ class RouteTask:
         events["route_done"] = self.flags.fire("route_done", at_end)
         events["route_done_now"] = at_end  # not once-only: "is on the final waypoint now"
         events["waypoint"] = advanced  # not once-only: every waypoint reached
+        # not once-only: "has celebrated on the last platform this episode" (its turn is done; stand now)
+        events["celebrated_at_finish"] = (self.flags.done[self._finish_celebration].copy() if self._finish_celebration
+                                          else np.zeros(self.num_envs, bool))
         return events, advanced
 
 

@@ -277,7 +277,9 @@ def test_finish_spawns_start_on_the_last_platform_with_the_route_done_and_celebr
         env.qvel[0, :6] = 0.0
         r = env.step(np.zeros((6, 12)))
         fired |= {name for name, hit in r.state.task_events.items() if hit.any()}
-    assert fired == {"celebrate_platform_2026", "route_done_now"}
+    assert fired == {"celebrate_platform_2026", "route_done_now", "celebrated_at_finish"}
+    # the celebration is latched for the rest of the episode, for the world that turned only
+    np.testing.assert_array_equal(r.state.task_events["celebrated_at_finish"], [True] + [False] * 5)
     official = make_env("vbot_navigation_section01", num_envs=6, seed=2)
     none = make_env("vbot_navigation_section01", num_envs=6, seed=2, curriculum={"finish_spawn_share": 0.0})
     np.testing.assert_array_equal(official.qpos[:, :3], none.qpos[:, :3])

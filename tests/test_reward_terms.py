@@ -181,3 +181,15 @@ def test_penalty_terms_are_never_negative():
                  "pose_at_target", "stagnation", "yaw_rate_excess", "tilt_excess", "arrival_speed_excess",
                  "drift_after_arrival", "feet_off_ground_after_arrival", "body_rates_after_arrival"):
         assert (term(name, s) >= 0).all(), name
+
+
+def test_the_celebration_turn_is_paid_until_it_is_done_and_then_the_stand():
+    # Three upright dogs on the last waypoint turn at 1.5 rad/s: the first has celebrated already, the
+    # second not; the third stands still after its celebration.
+    events = {"route_done_now": np.array([True, True, True]),
+              "celebrated_at_finish": np.array([True, False, True])}
+    s = state(n=3, yaw_rate=np.array([1.5, 1.5, 0.0]), task_events=events)
+    np.testing.assert_allclose(term("celebration_spin", s, max_rate=1.5, until_celebrated=True), [0.0, 1.0, 0.0])
+    np.testing.assert_allclose(term("celebration_spin", s, max_rate=1.5), [1.0, 1.0, 0.0])  # the old rule
+    np.testing.assert_allclose(term("still_after_celebration", s, sigma=0.1), [np.exp(-1.5**2 / 0.1), 0.0, 1.0])
+    assert not term("still_after_celebration", state(n=3, yaw_rate=np.zeros(3))).any()  # no latch, no pay

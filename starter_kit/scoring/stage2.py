@@ -138,7 +138,7 @@ SCORED = frozenset({"smiley_1", "smiley_2", "smiley_3", "packet_1", "packet_2", 
                     "far_right_landing", *(f"stone_{k}" for k in range(1, 6)), "under_bridge_1", "under_bridge_2",
                     "platform_bingwu", "random_terrain", "platform_zhongguojie", "ball_touch",
                     *(f"celebrate_{p}" for p in END_PLATFORM.values()), *VOIDING})
-LOGGED = frozenset({"ball_zone", "route_done", "route_done_now", "waypoint"})
+LOGGED = frozenset({"ball_zone", "route_done", "route_done_now", "waypoint", "celebrated_at_finish"})
 
 
 def _belongs(kind: str, section: int) -> bool:

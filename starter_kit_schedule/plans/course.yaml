@@ -165,7 +165,7 @@ stages:
 # stairs (p95 4.2), so the warm start keeps its pattern at twice the stride and relearns it. Their
 # legs train half the worlds in each engine (section 1's legs 3-4 improved in both; its MotrixSim-only
 # legs lowered the MuJoCo score), on 1024 worlds (~12k steps/s here, 4x the 256-world throughput).
-# Their rewards keep section 1's scale (course_stairs_v1, course_s3_v2, course_long_v2: progress 10, approach 8,
+# Their rewards keep section 1's scale (course_stairs_v1 and v2, course_s2_river_v1, course_s3_v3, course_long_v3: progress 10, approach 8,
 # a fall -50, the celebration paid): the course_*_v1 variants paid a quarter of it, so a warm-started critic
 # would start 4x off and a fall would cost little. Each champion must also hold in MuJoCo (the engine screen).
   - name: stairs
@@ -194,13 +194,19 @@ stages:
     # course-8's trial climbed the levels slowly (mean level 1.9 -> 2.5 of 9 over its first 7 M steps, the
     # route finished in ~40 % of its training episodes, 0 % at difficulty 1.0): two more legs on the levels
     # (MuJoCo; each restarts its worlds on levels 0-4) before the legs at the official difficulty
+    # course-9's trial (±2 clip) celebrated in 20-29 % of its training episodes and then kept turning until
+    # it fell on the platform (course_stairs_v1 pays every step of turning there): legs 1-3 pay the turn
+    # until the celebration is done and a still stand after it (course_stairs_v2)
     legs:
       - steps: 20000000
       - steps: 20000000
+        reward: course_stairs_v2
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
+        reward: course_stairs_v2
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
+        reward: course_stairs_v2
     promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 4, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.2
@@ -248,7 +254,7 @@ stages:
   - name: section3
     env_id: vbot_navigation_section03
     difficulty: 1.0
-    reward: course_s3_v2
+    reward: course_s3_v3
     env_overrides: {control: {action_clip: 2.0}}  # the stairs champion's control law
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
@@ -274,7 +280,7 @@ stages:
   - name: long
     env_id: vbot_navigation_long_course
     difficulty: 1.0
-    reward: course_long_v2
+    reward: course_long_v3
     env_overrides:
       control: {action_clip: 2.0}  # the stairs champion's control law
       task:  # section 1's route, section 2's stage's (right-hand stairs, riverbed), section 3's

@@ -1,6 +1,6 @@
 name: course_s2_river_v1
-based_on: course_stairs_v1
-content_hash: 7681d657dcb61e41
+based_on: course_stairs_v2
+content_hash: 102cc8fb9d9aefc3
 status: candidate
 hypothesis: 'Section 2''s stage takes the stairs champion''s route (the right-hand flights, 0.10 m rises)
   and crosses the riverbed between the stones: the zone entries that pay are that route''s (right stairs,
@@ -87,6 +87,7 @@ terms:
     weight: 3.0
     params:
       max_rate: 1.5
+      until_celebrated: true
   foot_clearance:
     weight: -1.0
     params:
@@ -107,4 +108,8 @@ terms:
     params:
       events:
       - celebrate_platform_bingwu
+  still_after_celebration:
+    weight: 3.0
+    params:
+      sigma: 0.1
 phases: []
