@@ -37,6 +37,12 @@ def plan_changes(old: Any, new: Any, at: str = "") -> list[str]:
     return [] if old == new else [at]
 
 
+def has_started(t) -> bool:
+    """Whether a trial's worker ever ran: one queued when a stop came (course-9's leg 1) did nothing
+    that an amendment could make start over; the resume re-plans its round (`Scheduler.recover`)."""
+    return t.started_at is not None or bool(t.iteration) or bool(t.checkpoints)
+
+
 def started_stage_problem(change: str, index: int, name: str, legs_run: set[int]) -> str | None:
     """Why `change` (a dotted key) may not touch started stage `index`, else None."""
     parts = change.split(".")
@@ -69,12 +75,12 @@ def amend_plan(store: Store, campaign_id: str, plan: Plan, source: str) -> list[
             if st.status in (StageStatus.PROMOTED, StageStatus.STOPPED, StageStatus.SKIPPED):
                 continue
             if st.trials:
-                legs_run = {t.params[LEG_KEY] for t in st.trials if LEG_KEY in t.params}
+                legs_run = {t.params[LEG_KEY] for t in st.trials if LEG_KEY in t.params and has_started(t)}
                 for change in changes:
                     if (why := started_stage_problem(change, st.index, st.name, legs_run)) is not None:
                         raise CampaignError(f"--plan {source}: {why}")
             for t in st.trials:
-                if t.status in TERMINAL and t.kind != TrialKind.LOST:
+                if t.status in TERMINAL and t.kind != TrialKind.LOST or not has_started(t):
                     continue
                 if trial_train_config(s, t, plan).config_hash() != trial_train_config(s, t, old).config_hash():
                     raise CampaignError(f"--plan {source}: it changes the training of trial {t.id} (stage {st.name}, "

@@ -617,6 +617,42 @@ def test_resume_with_an_amended_plan_goes_on_under_it_and_refuses_to_restart_a_t
         assert kinds.count("plan_amended") == 1 and "plateaued" in kinds[kinds.index("plan_amended"):]
 
 
+def test_a_leg_queued_but_never_started_when_the_stop_came_may_still_be_amended(tmp_path):
+    """A stop between queuing a leg's trial and starting its worker (course-9's leg 1): that leg has not
+    run, so an amendment may change it, and the resume runs it under the amended plan; a leg that has
+    run stays as it was."""
+    import signal as sig
+
+    from starter_kit_schedule.amend import amend_plan
+    from starter_kit_schedule.scheduler import CampaignError, CampaignInterrupted
+
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, _retraining_plan(2, (Leg(steps=512), Leg(steps=512))), "full", 0.2, "queued",
+                    tmp_path / "runs")
+
+    def leg_1_queued():
+        with store.session() as s:
+            return sig.SIGTERM if any(t.params.get("leg") == 1 for st in repo.campaign(s, "queued").stages
+                                      for t in st.trials) else None
+
+    with pytest.raises(CampaignInterrupted):
+        Scheduler(store, "queued", stop=leg_1_queued).run()
+    with store.session() as s:
+        (queued,) = [t for t in repo.campaign(s, "queued").stages[1].trials if t.params.get("leg") == 1]
+        assert queued.status == TrialStatus.QUEUED and queued.started_at is None
+    changed = _retraining_plan(2, (Leg(steps=512), Leg(steps=512, reward="course_nav_v1")))
+    with pytest.raises(CampaignError, match="has run that leg"):
+        amend_plan(store, "queued", _retraining_plan(2, (Leg(steps=256), Leg(steps=512))), "bad.yaml")
+    assert amend_plan(store, "queued", changed, "new.yaml") == ["stages.1.legs.1.reward"]
+    Scheduler(store, "queued").recover()
+    assert Scheduler(store, "queued").run() == "stopped"
+    with store.session() as s:
+        legs = [(t.params["leg"], t.kind, t.reward_variant) for t in repo.campaign(s, "queued").stages[1].trials
+                if "leg" in t.params]
+    stage_reward = _retraining_plan(2).stages[1].reward
+    assert legs == [(0, "retrain", stage_reward), (1, "lost", stage_reward), (1, "retrain", "course_nav_v1")]
+
+
 def test_resume_with_a_plan_of_other_stages_exits_2_and_keeps_the_stored_plan(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
     db = f"sqlite:///{tmp_path / 'automl.db'}"
