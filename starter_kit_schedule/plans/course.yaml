@@ -196,20 +196,22 @@ stages:
     # (MuJoCo; each restarts its worlds on levels 0-4) before the legs at the official difficulty
     # course-9's trial (±2 clip) celebrated in 20-29 % of its training episodes and then kept turning until
     # it fell on the platform (course_stairs_v1 pays every step of turning there): legs 1-4 pay the turn
-    # until the celebration is done and a still stand after it (course_stairs_v2)
+    # until the celebration is done and a still stand after it (course_stairs_v2); leg 1 still fell after
+    # finishing (24 of 35 finishers at difficulty 0, turning ~1 rad/s): legs 2-4 stand still at the end and
+    # do not celebrate (course_stairs_v3)
     legs:
       - steps: 20000000
       - steps: 20000000
         reward: course_stairs_v2
       # leg 0 raised the mean level 1.7 -> 4.4+ and was still rising (~0.15 a million steps): one more on the levels
       - steps: 20000000
-        reward: course_stairs_v2
+        reward: course_stairs_v3
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
-        reward: course_stairs_v2
+        reward: course_stairs_v3
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
-        reward: course_stairs_v2
+        reward: course_stairs_v3
     promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 5, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.4  # the levels take hours here (course-9: ~1.4 h for the trial and leg 0)

@@ -1,11 +1,12 @@
 name: course_s2_river_v1
-based_on: course_stairs_v2
-content_hash: 102cc8fb9d9aefc3
+based_on: course_stairs_v3
+content_hash: 028a0253ef26ccdd
 status: candidate
 hypothesis: 'Section 2''s stage takes the stairs champion''s route (the right-hand flights, 0.10 m rises)
   and crosses the riverbed between the stones: the zone entries that pay are that route''s (right stairs,
   riverbed, far right landing), not the bridge''s.'
-notes: Section 2 by the right-hand stairs and the riverbed, on section 1's scale.
+notes: Section 2 by the right-hand stairs and the riverbed, on section 1's scale, standing still at the
+  end (as course_stairs_v3).
 tags:
 - flat
 - navigation
@@ -33,10 +34,10 @@ terms:
     params:
       sigma: 0.05
   stand_still:
-    weight: 1.0
+    weight: 2.0
     params:
       sigma: 0.1
-      include_yaw: false
+      include_yaw: true
   pose_at_target:
     weight: -0.2
   orientation:
@@ -83,11 +84,6 @@ terms:
     term: task_event
     params:
       event: route_done
-  celebration_spin:
-    weight: 3.0
-    params:
-      max_rate: 1.5
-      until_celebrated: true
   foot_clearance:
     weight: -1.0
     params:
@@ -102,14 +98,4 @@ terms:
       - riverbed
       - far_right_landing
       - platform_bingwu
-  celebrate:
-    weight: 10.0
-    term: zone_entries
-    params:
-      events:
-      - celebrate_platform_bingwu
-  still_after_celebration:
-    weight: 3.0
-    params:
-      sigma: 0.1
 phases: []
