@@ -203,9 +203,16 @@ stages:
       - steps: 20000000
       - steps: 20000000
         reward: course_stairs_v2
-      # leg 0 raised the mean level 1.7 -> 4.4+ and was still rising (~0.15 a million steps): one more on the levels
+      # leg 0 raised the mean level 1.7 -> 4.8 and was still rising: one more on the levels. Leg 1 re-climbed
+      # from the start levels (0-4) at the same pace (a world moves one level an episode) and worlds that fell
+      # on the flight stayed on their level (progress 0.27-0.38 there, above demote_progress 0.2): this leg's
+      # worlds start on levels 0-6, move down when they fail below the middle of the flight (0.33) and
+      # move twice as often (20 s episodes; a dog that climbs reaches the 0.5 that promotes in ~10 s)
       - steps: 20000000
         reward: course_stairs_v3
+        train_overrides:
+          termination: {episode_seconds: 20.0}
+          terrain: {levels: {start_max_level: 6, demote_progress: 0.33}}
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
         reward: course_stairs_v3
