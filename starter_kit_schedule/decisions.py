@@ -90,6 +90,13 @@ class Decision:
     reason: str
 
 
+def champion_rank(score: float, fall_rate: float | None, env_steps: int) -> tuple[float, float, int]:
+    """Sort key of a re-evaluated candidate (higher wins): its metric, then fewer falls, then more
+    training. Why: course-9's stairs legs all finished 0 % at the official difficulty, and the first
+    candidate evaluated (the trial) won every tie, so each leg went on from the trial, not the last leg."""
+    return score, -(fall_rate if fall_rate is not None else 1.0), env_steps
+
+
 def meets_threshold(champion_score: float | None, champion_fall_rate: float | None, threshold: float,
                     max_fall_rate: float) -> bool:
     return champion_score is not None and champion_score >= threshold and (champion_fall_rate or 0.0) <= max_fall_rate

@@ -20,8 +20,8 @@ from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
 from starter_kit_schedule.db.store import Session, Store
 from starter_kit_schedule.executors import Launch, LocalExecutor
 from starter_kit_schedule.warm_workers import kill_group
-from starter_kit_schedule.decisions import (NETWORK_KEYS, LostRun, average_members, continuation, decide_promotion,
-                                            distillation_copies_teacher, engine_screen_failure, lost_twin,
+from starter_kit_schedule.decisions import (NETWORK_KEYS, LostRun, average_members, champion_rank, continuation,
+                                            decide_promotion, distillation_copies_teacher, engine_screen_failure, lost_twin,
                                             meets_threshold, metric_value, reeval_candidates, screen_failure,
                                             stage_budget, trial_deadline, unclocked_s)
 from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Plan, PlanError, Screen, no_search_problem, plan_from_json
@@ -498,23 +498,24 @@ class Scheduler(PopulationStage):
                     ids += [a] if (a := self._average_of(s, t, cfg.reeval_average)) is not None else []
                 for ck_id in ids:
                     ck = repo.checkpoint(s, ck_id)
-                    reeval = [e.score for e in ck.evaluations if e.kind == "reeval"]
-                    candidates.append((t.id, ck.id, ck.path, reeval[-1] if reeval else None))
-        best, best_score = None, -float("inf")
+                    reeval = [(e.score, e.metrics.get("fall_rate")) for e in ck.evaluations if e.kind == "reeval"]
+                    candidates.append((t.id, ck.id, ck.path, ck.env_steps or 0, *(reeval[-1] if reeval else (None, None))))
+        best, best_rank = None, None
         overrides = self.plan.eval_env_overrides(cfg)  # in the engine the promotion rule names
-        for trial_id, ck_id, path, value in candidates:
+        for trial_id, ck_id, path, steps, value, fall in candidates:
             if value is None:  # not re-evaluated yet (a resumed campaign keeps the earlier result)
                 result = evaluate(Path(path), cfg.env_id, episodes=cfg.reeval_episodes,
                                   seed=reeval_seed(stage_id), env_overrides=overrides)
                 data = result.model_dump(mode="json")
-                value = metric_value(data, cfg.promotion.metric)
+                value, fall = metric_value(data, cfg.promotion.metric), data["fall_rate"]
                 with self.store.session() as s:
                     repo.add_evaluation(s, ck_id, "reeval", cfg.env_id, result.seed, result.episodes,
                                         cfg.promotion.metric, value, data)
                 self.report.line(f"  re-evaluated trial {trial_id} (checkpoint {ck_id}): {cfg.promotion.metric} "
                                  f"{value:.3g}")
-            if value > best_score:
-                best, best_score = ck_id, value
+            rank = champion_rank(value, fall, steps)
+            if best_rank is None or rank > best_rank:
+                best, best_rank = ck_id, rank
         if best is not None:
             with self.store.session() as s:
                 s.get(Stage, stage_id).champion_checkpoint_id = best

@@ -110,3 +110,16 @@ def test_plateaued_reads_the_running_mean_against_its_best():
     assert not plateaued([0.27, 0.0, 0.8, 4.4, 5.6, 1.73, 3.87, 4.0, 2.67], 5)
     assert plateaued([0.0, 0.0, 0.0], 1) and not plateaued([0.0, 0.0], 1)  # a flat line: its first is its best
     assert not plateaued([1.0, 9.0, 9.0], 1)  # the newest mean is the best
+
+
+def test_a_tie_on_the_metric_goes_to_fewer_falls_then_to_more_training():
+    """course-9's stairs legs all finished 0 % at the official difficulty: the leg that fell least
+    (85.5 % against the trial's 92 %) is the champion, not the first candidate evaluated."""
+    from starter_kit_schedule.decisions import champion_rank
+
+    trial, leg0, leg1 = champion_rank(0.0, 0.92, 20_000_000), champion_rank(0.0, 0.94, 40_000_000), \
+        champion_rank(0.0, 0.855, 40_000_000)
+    assert max([trial, leg0, leg1]) == leg1
+    assert champion_rank(0.1, 0.99, 1) > leg1  # the metric first
+    assert champion_rank(0.0, 0.5, 2) > champion_rank(0.0, 0.5, 1)  # then the longer trained
+    assert champion_rank(0.0, None, 1) < champion_rank(0.0, 0.99, 1)  # no fall figure: ranked as all fell
