@@ -213,9 +213,13 @@ stages:
         train_overrides:
           termination: {episode_seconds: 20.0}
           terrain: {levels: {start_max_level: 6, demote_progress: 0.33}}
-      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
-        steps: 10000000
+      # legs 0-2 moved the mean level by ~2 each from their start levels and stood near 4.6 of 9 (finished 0 %
+      # at difficulty 1.0): one long leg on leg 2's levels before the official difficulty
+      - steps: 60000000
         reward: course_stairs_v3
+        train_overrides:
+          termination: {episode_seconds: 20.0}
+          terrain: {levels: {start_max_level: 6, demote_progress: 0.33}}
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
         reward: course_stairs_v3
