@@ -238,12 +238,16 @@ def action_rate(s: StepState) -> np.ndarray:
     return _sq(s.filtered_action - s.prev_filtered_action)
 
 
-@term("effort")
-def action_excess(s: StepState) -> np.ndarray:
-    """Σ (|raw action| − 1)² beyond the control law's ±1 clip. Why: a policy mean far outside ±1
-    acts like ±1, so Gaussian noise there explores nothing, and its drift still counts as KL,
-    which drives rsl-rl's adaptive learning rate to its floor. This keeps means where noise acts."""
-    return _sq(np.maximum(np.abs(s.action) - 1.0, 0.0))
+class ExcessParams(Params):
+    limit: float = Field(1.0, gt=0, description="the env's action clip (control.action_clip)")
+
+
+@term("effort", params=ExcessParams)
+def action_excess(s: StepState, limit: float) -> np.ndarray:
+    """Σ (|raw action| − limit)² beyond the control law's clip. Why: a policy mean far outside the
+    clip acts like the clip, so Gaussian noise there explores nothing, and its drift still counts as
+    KL, which drives rsl-rl's adaptive learning rate to its floor. This keeps means where noise acts."""
+    return _sq(np.maximum(np.abs(s.action) - limit, 0.0))
 
 
 # ------------------------------------------------------------------ gait

@@ -111,6 +111,8 @@ def test_effort_terms():
     raw = np.zeros((2, 12))
     raw[0, :3] = [1.5, -3.0, 0.9]  # only what lies beyond the ±1 clip costs
     np.testing.assert_allclose(term("action_excess", state(action=raw)), [0.25 + 4.0, 0.0])
+    # under a ±2 clip (the stairs' control law) only -3.0 lies beyond it
+    np.testing.assert_allclose(term("action_excess", state(action=raw), limit=2.0), [1.0, 0.0])
 
 
 def test_feet_air_time_pays_swings_while_walking_only():

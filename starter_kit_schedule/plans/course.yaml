@@ -220,10 +220,19 @@ stages:
         train_overrides:
           termination: {episode_seconds: 20.0}
           terrain: {levels: {start_max_level: 6, demote_progress: 0.33}}
+      # leg 2's raw actions lay past the ±2 clip on 8 of 12 joints (median, 30 MuJoCo dogs at difficulty
+      # 0.45): noise explores nothing there and no world reached the top level. Leg 4 charges that excess
+      # (course_stairs_v4) and restarts the action std at 0.25
+      - steps: 40000000
+        reward: course_stairs_v4
+        noise_std: 0.25
+        train_overrides:
+          termination: {episode_seconds: 20.0}
+          terrain: {levels: {start_max_level: 6, demote_progress: 0.33}}
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
-        reward: course_stairs_v3
-    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 5, sim: motrixsim,
+        reward: course_stairs_v4
+    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 6, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.4  # the levels take hours here (course-9: ~1.4 h for the trial and leg 0)
     eval_episodes: 30
