@@ -285,7 +285,8 @@ def _first_error(err: ValidationError, source: str, prefix: str = "", known: tup
     where an unknown one was written."""
     e = first_error(err)
     key = ".".join(p for p in (prefix, e.key) if p)
-    got = e.got() if key and e.type != "extra_forbidden" else ""
+    # cut: a stage-wide check's value is the whole stage, which would bury the one line
+    got = e.got(limit=120) if key and e.type != "extra_forbidden" else ""
     hint = f"; known: {', '.join(known)}" if e.type == "extra_forbidden" and known else ""
     return PlanError(f"{source}: key {key!r}: {e.msg}{got}{hint}")
 

@@ -139,6 +139,12 @@ def test_bad_plans_name_the_key(tmp_path):
     bad.write_text(text.replace("threshold: 0.0, patience: 0}", "threshold: 0.0, patience: 0, screens: [{kind: engine}]}", 1))
     with pytest.raises(PlanError, match=r"stages.0.promotion.screens.0.*names the engine it runs in"):
         load_plan(bad)
+    # a check over the whole stage names it without burying the line in the stage's every value
+    course = (ROOT / "starter_kit_schedule" / "plans" / "course.yaml").read_text()
+    bad.write_text(course.replace("patience: 6, sim: motrixsim", "patience: 2, sim: motrixsim", 1))
+    with pytest.raises(PlanError, match=r"stages.2.*promotion.patience 2: a leg past the patience never runs") as err:
+        load_plan(bad)
+    assert len(str(err.value)) < 400
 
 
 def test_a_failing_stage_stops_with_a_clear_message(tmp_path):
