@@ -152,6 +152,9 @@ class Leg(FrozenFinite):
                                                           "retrains on from it (None: the stage's warm-start rule's)")
     noise_std: float | None = Field(None, gt=0, description="reset the champion's action std once, at this leg's "
                                     "start: a converged std explores little (course-6's leg 6: 0.12 -> 0.2)")
+    keep_levels: bool = Field(False, description="start this leg's worlds on the terrain levels its champion's "
+                              "run ended on, not on levels 0..start_max_level (course-9's legs each re-climbed "
+                              "from their start levels)")
 
     @model_validator(mode="after")
     def _one_start(self) -> "Leg":
@@ -390,9 +393,13 @@ def check_train_configs(plan: Plan, source: str) -> None:
         points = _search_points(s)
         for j, leg in enumerate(s.legs):  # its env, its PPO keys, then its round: the champion continued
             try:
-                env_config(s.env_id, **merge_overrides(merge_overrides(env, s.train_overrides), leg.train_overrides))
+                leg_env = env_config(s.env_id, **merge_overrides(merge_overrides(env, s.train_overrides),
+                                                                 leg.train_overrides))
             except EnvConfigError as err:
                 raise PlanError(f"{at}.legs.{j}.train_overrides': {err}") from None
+            if leg.keep_levels and getattr(leg_env.terrain, "levels", None) is None:
+                raise PlanError(f"{at}.legs.{j}.keep_levels': the leg trains without terrain levels "
+                                f"(train_overrides.terrain.levels): there are none to keep")
             try:
                 PPOConfig.model_validate({**plan.ppo, **leg.ppo})
             except ValidationError as err:

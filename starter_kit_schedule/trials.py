@@ -43,8 +43,10 @@ def train_config(plan: Plan, stage: Stage, params: dict[str, Any], seed: int, st
         if own_round and leg.learning_rate is not None:
             base, multiplier = leg.learning_rate, 1.0
         schedule = leg.schedule if retrain and leg and leg.schedule else rule.schedule
-        leg_noise = {"noise_std": leg.noise_std} if own_round and leg.noise_std else {}
-        fresh_reward = leg_noise if retrain else {"critic_warmup_iterations": rule.critic_warmup_iterations,
+        leg_starts = {"noise_std": leg.noise_std} if own_round and leg.noise_std else {}
+        if retrain and leg is not None and leg.keep_levels:  # its retrains on go on where the levels were too
+            leg_starts["keep_levels"] = True
+        fresh_reward = leg_starts if retrain else {"critic_warmup_iterations": rule.critic_warmup_iterations,
                                            "noise_std": rule.noise_std,  # a retrain continues its own run
                                            "refit_normalizer_steps": rule.refit_normalizer_steps}
         warm = WarmStart(checkpoint=warm_checkpoint, learning_rate=base * multiplier, schedule=schedule,

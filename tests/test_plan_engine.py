@@ -49,6 +49,25 @@ def test_a_leg_resets_the_action_std_in_its_own_round_only(tmp_path):
     assert train_config(plan, st, {ON_LEG_KEY: 1}, **common).warm_start.noise_std is None  # goes on, no reset
 
 
+def test_a_leg_can_keep_its_champions_terrain_levels_and_a_leg_without_levels_may_not(tmp_path):
+    from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Leg, PlanError, check_train_configs
+    from starter_kit_schedule.trials import train_config
+    levels = {"terrain": {"levels": {"count": 3}}}
+    st = stage(legs=(Leg(steps=500), Leg(steps=500, keep_levels=True)), promotion=Promotion(patience=2),
+               train_overrides=levels)
+    plan = Plan(name="p", stages=(st,))
+    common = dict(seed=0, steps=500, run_dir=tmp_path, deadline_s=None, warm_checkpoint=tmp_path / "c.pt",
+                  warm_base_lr=1e-5, retrain=True)
+    assert train_config(plan, st, {LEG_KEY: 1}, **common).warm_start.keep_levels
+    assert train_config(plan, st, {ON_LEG_KEY: 1}, **common).warm_start.keep_levels  # its retrains on too
+    assert not train_config(plan, st, {LEG_KEY: 0}, **common).warm_start.keep_levels
+    check_train_configs(plan, "p")
+    flat = st.model_copy(update={"legs": (Leg(steps=500), Leg(steps=500, keep_levels=True,
+                                                              train_overrides={"terrain": {"levels": None}}))})
+    with pytest.raises(PlanError, match=r"stages.0.legs.1.keep_levels'.*without terrain levels"):
+        check_train_configs(Plan(name="p", stages=(flat,)), "p")
+
+
 @pytest.mark.parametrize("name", sorted(p.stem for p in (Path(__file__).parents[1] / "starter_kit_schedule" /
                                                           "plans").glob("*.yaml")))
 def test_every_shipped_plan_passes_the_checks_a_campaign_runs(name):

@@ -283,3 +283,33 @@ def test_critic_warmup_trains_only_the_critic_then_the_actor_and_noise_is_reset(
     assert all(p.requires_grad for p in trainer.alg.actor.parameters())
     trainer.learn()  # iteration 3: the actor follows
     assert not all(torch.equal(trainer.alg.actor.state_dict()[k], v) for k, v in actor0.items())
+
+
+def test_a_warm_start_can_keep_the_terrain_levels_its_checkpoint_ended_on(tmp_path):
+    """A continuation leg goes on where its champion's worlds were on the levels (course-9's legs each
+    re-climbed from levels 0-6); without keep_levels the worlds start on the env's start levels."""
+    levels = {"count": 3, "min_difficulty": 0.0, "start_max_level": 2}
+    stairs = dict(env_id="vbot_navigation_stairs", env_overrides={"terrain": {"levels": levels}})
+    source = train(tiny(tmp_path, "source", iterations=1, **stairs))
+    _, state = load_checkpoint(source.checkpoint)
+    saved = json.loads(state["rng_json"])["terrain_levels"]["world_level"]
+    assert len(set(saved)) > 1  # spread over the levels: a copy is told from a fresh start
+    low = dict(env_id="vbot_navigation_stairs",
+               env_overrides={"terrain": {"levels": {**levels, "start_max_level": 0}}})
+
+    def warm(name, keep, **kw):
+        ws = WarmStart(checkpoint=source.checkpoint, learning_rate=1e-4, keep_levels=keep)
+        return Trainer(tiny(tmp_path, name, iterations=1, warm_start=ws, **{**low, **kw}))
+
+    assert warm("fresh", False).env.arena.world_level.tolist() == [0] * len(saved)
+    kept = warm("kept", True).env
+    assert kept.arena.world_level.tolist() == saved
+    landing = np.tile((2.0, 14.9), (len(saved), 1))  # and each world stands on its own level's course
+    heights = kept.arena.surface_height(landing, worlds=np.arange(len(saved)))
+    assert np.argsort(heights, kind="stable").tolist() == np.argsort(saved, kind="stable").tolist()
+    fewer = warm("fewer", True, num_envs=4).env.arena.world_level.tolist()
+    assert len(fewer) == 4 and set(fewer) <= set(saved)
+    plain = train(tiny(tmp_path, "plain", iterations=1, env_id="vbot_navigation_stairs"))
+    with pytest.raises(CheckpointError, match="saved by a run without terrain levels"):
+        Trainer(tiny(tmp_path, "none", iterations=1, **low,
+                     warm_start=WarmStart(checkpoint=plain.checkpoint, learning_rate=1e-4, keep_levels=True)))

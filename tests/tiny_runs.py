@@ -9,7 +9,7 @@ TINY_ENVS = 8
 
 def tiny(tmp_path, name="run", iterations=2, **kw):
     """`iterations` PPO iterations of TINY_ENVS worlds, saving every iteration, in run folder tmp_path/name."""
-    ppo = kw.pop("ppo", TINY_PPO)
-    return TrainConfig(num_envs=TINY_ENVS, total_steps=TINY_ENVS * ppo.num_steps_per_env * iterations, ppo=ppo,
+    ppo, envs = kw.pop("ppo", TINY_PPO), kw.pop("num_envs", TINY_ENVS)
+    return TrainConfig(num_envs=envs, total_steps=envs * ppo.num_steps_per_env * iterations, ppo=ppo,
                        run_dir=tmp_path / name, save_every=kw.pop("save_every", 1), callback_every=1,
                        torch_threads=1, **kw)

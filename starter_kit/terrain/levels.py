@@ -134,6 +134,17 @@ class LevelCurriculum:
         """What a resumed run needs to go on where this one was: each world's level and the generator."""
         return {"world_level": self.arena.world_level.tolist(), "rng": self.rng.bit_generator.state}
 
+    def start_on(self, saved_levels: np.ndarray) -> None:
+        """Put the worlds on the levels another run's worlds ended on (`state()["world_level"]`): the same
+        worlds if their count matches, else draws from that run's level distribution."""
+        saved = np.asarray(saved_levels, dtype=np.int64)
+        if saved.size == 0 or saved.min() < 0 or saved.max() >= self.cfg.count:
+            raise ValueError(f"saved terrain levels span {saved.min() if saved.size else '-'}.."
+                             f"{saved.max() if saved.size else '-'}; this env has levels 0..{self.cfg.count - 1}")
+        n = len(self.arena.world_level)
+        self.arena.world_level[:] = saved if len(saved) == n else self.rng.choice(saved, n)
+        self.physics.use_models(np.arange(n), [self.models[k] for k in self.arena.world_level])
+
     def restore(self, state: dict) -> None:
         self.arena.world_level[:] = state["world_level"]
         self.rng.bit_generator.state = state["rng"]

@@ -222,10 +222,11 @@ stages:
           terrain: {levels: {start_max_level: 6, demote_progress: 0.33}}
       # leg 2's raw actions lay past the ±2 clip on 8 of 12 joints (median, 30 MuJoCo dogs at difficulty
       # 0.45): noise explores nothing there and no world reached the top level. Leg 4 charges that excess
-      # (course_stairs_v4) and restarts the action std at 0.25
+      # (course_stairs_v4) and restarts the action std at 0.25, its worlds on the levels leg 3 ended on
       - steps: 40000000
         reward: course_stairs_v4
         noise_std: 0.25
+        keep_levels: true
         train_overrides:
           termination: {episode_seconds: 20.0}
           terrain: {levels: {start_max_level: 6, demote_progress: 0.33}}

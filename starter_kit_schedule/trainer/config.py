@@ -25,7 +25,7 @@ CONFIG_SCHEMA = 1
 UNHASHED = frozenset({"run_dir", "deadline_s", "stop_at_steps"})  # where and how long, not what is trained
 LATER_UNSET = {"distill": None}  # added after schema 1: hashed once set
 WARM_START_LATER_UNSET = {"critic_warmup_iterations": 0, "noise_std": None,  # warm_start's, likewise
-                          "symmetrize": False, "refit_normalizer_steps": 0}
+                          "symmetrize": False, "refit_normalizer_steps": 0, "keep_levels": False}
 # rsl-rl's resolve_nn_activation names (checked against it in tests): a misspelt one used to pass
 # validation and fail in the worker, or in eval, long after the config was accepted
 ACTIVATIONS = ("elu", "selu", "relu", "crelu", "lrelu", "tanh", "sigmoid", "softplus", "gelu", "swish", "mish",
@@ -90,6 +90,9 @@ class WarmStart(FrozenFinite):
                                         "policy here, folded into the first layers so the networks compute the "
                                         "same function (a flat-ground walker's height-scan spread, 0.03 m, made "
                                         "0.1-0.28 m bumps reach its network as 3-9 standard deviations); 0: keep")
+    keep_levels: bool = Field(False, description="start each world on the terrain level the checkpoint's run had "
+                              "it on (same level count; another world count draws from its distribution), "
+                              "not on levels 0..start_max_level: a continuation goes on where the levels were")
 
 
 class Distill(FrozenFinite):

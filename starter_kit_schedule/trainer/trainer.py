@@ -214,10 +214,25 @@ class Trainer:
             self._freeze_normalizers()
         if ws.noise_std is not None:
             self._set_action_std(ws.noise_std)
+        if ws.keep_levels:
+            self._keep_levels(state, ws.checkpoint)
         self.warm_start_lr = self.learning_rate
         chain = lineage(ws.checkpoint, source)
         self.lineage, self.lineage_gap = chain.legs, chain.gap
         self.warm_start_control_changes = control_law_changes(meta, self.env.cfg.control)
+
+    def _keep_levels(self, state: dict, path: Path) -> None:
+        """Start the worlds on the levels the checkpoint's run had them on, then fresh episodes there."""
+        saved = json.loads(state.get("rng_json", "{}")).get("terrain_levels")
+        if self.env.levels is None:
+            raise CheckpointError(f"warm_start.keep_levels: env {self.cfg.env_id} trains without terrain levels here")
+        if saved is None:
+            raise CheckpointError(f"warm_start.keep_levels: {path} was saved by a run without terrain levels")
+        try:
+            self.env.levels.start_on(saved["world_level"])
+        except ValueError as err:
+            raise CheckpointError(f"warm_start.keep_levels: {path}: {err}") from None
+        self.env.reset()  # every world spawns on its kept level's course
 
     def _load_teacher(self, fresh: bool) -> None:
         path = self.cfg.distill.teacher
