@@ -236,6 +236,9 @@ stages:
     promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 6, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.4  # the levels take hours here (course-9: ~1.4 h for the trial and leg 0)
+    # course-9's leg 3 scored 0 in all of its 7 evaluations over 34 M steps while its mean level crept 5.0 -> 5.6
+    # (no world on the top level): a leg ends after 4 evaluations (~15 M steps) without a better finish rate
+    plateau_patience: 4
     eval_episodes: 30
     eval_every: 150
     top_k: 1
