@@ -5,6 +5,7 @@ No I/O here: the scheduler reads rows, calls these, and records what they return
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from datetime import datetime
 from typing import Literal, Sequence
@@ -90,11 +91,34 @@ class Decision:
     reason: str
 
 
-def champion_rank(score: float, fall_rate: float | None, env_steps: int) -> tuple[float, float, int]:
-    """Sort key of a re-evaluated candidate (higher wins): its metric, then fewer falls, then more
-    training. Why: course-9's stairs legs all finished 0 % at the official difficulty, and the first
-    candidate evaluated (the trial) won every tie, so each leg went on from the trial, not the last leg."""
-    return score, -(fall_rate if fall_rate is not None else 1.0), env_steps
+@dataclass(frozen=True)
+class Candidate:
+    """A re-evaluated checkpoint: its metric, its fall rate (None: unknown, counted as all fell) over
+    `episodes` held-out episodes, and the env steps it trained."""
+    score: float
+    fall_rate: float | None
+    episodes: int
+    env_steps: int
+
+
+def champion_index(candidates: Sequence[Candidate], z: float = 2.0) -> int:
+    """The champion among re-evaluated candidates: the best metric; on a tie, the fewest falls, where
+    fall rates within `z` standard errors of the fewest count as the same; among those, the most trained.
+    Why: course-9's stairs legs all finished 0 % at the official difficulty. The first candidate won
+    every tie, so each leg went on from the trial; then a 1-point difference in falls over 200 episodes
+    (84.5 against 85.5 %, noise) sent a leg back past 34 M steps of the one before it."""
+    if not candidates:
+        raise ValueError("no candidates to name a champion from")
+    best = max(c.score for c in candidates)
+    tied = [i for i, c in enumerate(candidates) if c.score == best]
+    fall = [1.0 if candidates[i].fall_rate is None else candidates[i].fall_rate for i in range(len(candidates))]
+    low = min(tied, key=lambda i: fall[i])
+
+    def same_falls(i: int) -> bool:
+        var = sum(f * (1 - f) / max(candidates[k].episodes, 1) for k, f in ((i, fall[i]), (low, fall[low])))
+        return fall[i] - fall[low] <= z * math.sqrt(var)
+
+    return max((i for i in tied if same_falls(i)), key=lambda i: (candidates[i].env_steps, -fall[i], -i))
 
 
 def meets_threshold(champion_score: float | None, champion_fall_rate: float | None, threshold: float,

@@ -20,7 +20,7 @@ from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
 from starter_kit_schedule.db.store import Session, Store
 from starter_kit_schedule.executors import Launch, LocalExecutor
 from starter_kit_schedule.warm_workers import kill_group
-from starter_kit_schedule.decisions import (NETWORK_KEYS, LostRun, average_members, champion_rank, continuation,
+from starter_kit_schedule.decisions import (NETWORK_KEYS, LostRun, average_members, Candidate, champion_index, continuation,
                                             decide_promotion, distillation_copies_teacher, engine_screen_failure, lost_twin,
                                             meets_threshold, metric_value, reeval_candidates, screen_failure,
                                             stage_budget, trial_deadline, unclocked_s)
@@ -498,24 +498,25 @@ class Scheduler(PopulationStage):
                     ids += [a] if (a := self._average_of(s, t, cfg.reeval_average)) is not None else []
                 for ck_id in ids:
                     ck = repo.checkpoint(s, ck_id)
-                    reeval = [(e.score, e.metrics.get("fall_rate")) for e in ck.evaluations if e.kind == "reeval"]
-                    candidates.append((t.id, ck.id, ck.path, ck.env_steps or 0, *(reeval[-1] if reeval else (None, None))))
-        best, best_rank = None, None
+                    reeval = [(e.score, e.metrics.get("fall_rate"), e.episodes) for e in ck.evaluations
+                              if e.kind == "reeval"]
+                    candidates.append((t.id, ck.id, ck.path, ck.env_steps or 0,
+                                       *(reeval[-1] if reeval else (None, None, 0))))
+        judged: list[tuple[int, Candidate]] = []
         overrides = self.plan.eval_env_overrides(cfg)  # in the engine the promotion rule names
-        for trial_id, ck_id, path, steps, value, fall in candidates:
+        for trial_id, ck_id, path, steps, value, fall, episodes in candidates:
             if value is None:  # not re-evaluated yet (a resumed campaign keeps the earlier result)
                 result = evaluate(Path(path), cfg.env_id, episodes=cfg.reeval_episodes,
                                   seed=reeval_seed(stage_id), env_overrides=overrides)
                 data = result.model_dump(mode="json")
-                value, fall = metric_value(data, cfg.promotion.metric), data["fall_rate"]
+                value, fall, episodes = metric_value(data, cfg.promotion.metric), data["fall_rate"], result.episodes
                 with self.store.session() as s:
                     repo.add_evaluation(s, ck_id, "reeval", cfg.env_id, result.seed, result.episodes,
                                         cfg.promotion.metric, value, data)
                 self.report.line(f"  re-evaluated trial {trial_id} (checkpoint {ck_id}): {cfg.promotion.metric} "
                                  f"{value:.3g}")
-            rank = champion_rank(value, fall, steps)
-            if best_rank is None or rank > best_rank:
-                best, best_rank = ck_id, rank
+            judged.append((ck_id, Candidate(value, fall, episodes, steps)))
+        best = judged[champion_index([c for _, c in judged])][0] if judged else None
         if best is not None:
             with self.store.session() as s:
                 s.get(Stage, stage_id).champion_checkpoint_id = best

@@ -112,14 +112,21 @@ def test_plateaued_reads_the_running_mean_against_its_best():
     assert not plateaued([1.0, 9.0, 9.0], 1)  # the newest mean is the best
 
 
-def test_a_tie_on_the_metric_goes_to_fewer_falls_then_to_more_training():
-    """course-9's stairs legs all finished 0 % at the official difficulty: the leg that fell least
-    (85.5 % against the trial's 92 %) is the champion, not the first candidate evaluated."""
-    from starter_kit_schedule.decisions import champion_rank
+def test_a_tie_on_the_metric_goes_to_clearly_fewer_falls_then_to_more_training():
+    """course-9's stairs legs all finished 0 % at the official difficulty: the leg that fell clearly least
+    (85.5 % against the trial's 92 %, 200 episodes each) is the champion, not the first candidate
+    evaluated; but 84.5 against 85.5 % is noise, and there the longer-trained leg goes on."""
+    from starter_kit_schedule.decisions import Candidate, champion_index
 
-    trial, leg0, leg1 = champion_rank(0.0, 0.92, 20_000_000), champion_rank(0.0, 0.94, 40_000_000), \
-        champion_rank(0.0, 0.855, 40_000_000)
-    assert max([trial, leg0, leg1]) == leg1
-    assert champion_rank(0.1, 0.99, 1) > leg1  # the metric first
-    assert champion_rank(0.0, 0.5, 2) > champion_rank(0.0, 0.5, 1)  # then the longer trained
-    assert champion_rank(0.0, None, 1) < champion_rank(0.0, 0.99, 1)  # no fall figure: ranked as all fell
+    def pick(*cands):
+        return champion_index([Candidate(*c) for c in cands])
+
+    trial, leg0, leg1 = (0.0, 0.92, 200, 20_000_000), (0.0, 0.94, 200, 40_000_000), (0.0, 0.855, 200, 40_000_000)
+    assert pick(trial, leg0, leg1) == 2
+    leg2, leg3 = (0.0, 0.845, 200, 60_000_000), (0.0, 0.855, 200, 94_000_000)
+    assert pick(trial, leg2, leg3) == 2  # within noise of the fewest falls: the most trained
+    assert pick(leg3, (0.0, 0.70, 200, 1)) == 1  # 15 points fewer falls: clearly fewer
+    assert pick(leg1, (0.1, 0.99, 200, 1)) == 1  # the metric first
+    assert pick((0.0, 0.5, 200, 1), (0.0, 0.5, 200, 2)) == 1  # then the longer trained
+    assert pick((0.0, None, 200, 5), (0.0, 0.2, 200, 1)) == 1  # no fall figure: counted as all fell
+    assert pick((0.0, 0.0, 200, 1), (0.0, 0.0, 200, 1)) == 0  # a full tie: the first
