@@ -230,10 +230,19 @@ stages:
         train_overrides:
           termination: {episode_seconds: 20.0}
           terrain: {levels: {start_max_level: 6, demote_progress: 0.33}}
+      # leg 4 climbed the levels 3x as fast as leg 3 (mean level +0.29 per 100 iterations against +0.09 from the same
+      # 5.0; the first worlds on the top level at 6.3) while every evaluation at difficulty 1.0 still finished 0 %:
+      # leg 5 goes on on its levels
+      - steps: 40000000
+        reward: course_stairs_v4
+        keep_levels: true
+        train_overrides:
+          termination: {episode_seconds: 20.0}
+          terrain: {levels: {start_max_level: 6, demote_progress: 0.33}}
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
         reward: course_stairs_v4
-    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 6, sim: motrixsim,
+    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 7, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.4  # the levels take hours here (course-9: ~1.4 h for the trial and leg 0)
     # course-9's leg 3 scored 0 in all of its 7 evaluations over 34 M steps while its mean level crept 5.0 -> 5.6
