@@ -219,6 +219,16 @@ class LostRun:
     run_dir: str
 
 
+def round_start(champion: int | None, lost: Sequence[tuple[int, int | None, int]]) -> int | None:
+    """The checkpoint a continuation round starts from: the champion, unless the round already ran and
+    was lost (a stop, a crash) — then the start of its lost trial that trained most (`lost`: trial id,
+    its warm-start checkpoint, env steps run), so that it goes on from that trial's checkpoint. Why: a
+    changed champion rule between sessions re-decided course-9's stairs champion, and the leg it had
+    been running for 36 min started over from the new one."""
+    ran = [r for r in lost if r[2] > 0 and r[1] is not None]
+    return max(ran, key=lambda r: (r[2], r[0]))[1] if ran else champion
+
+
 def lost_twin(params: dict, steps: int, warm_checkpoint_id: int | None, lost: Sequence[LostRun],
               taken: set[str]) -> LostRun | None:
     """The lost trial whose work a new trial redoes — the same parameters, steps and starting

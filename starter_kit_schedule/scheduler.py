@@ -20,10 +20,11 @@ from starter_kit_schedule.db.models import Campaign, Stage, Trial, utcnow
 from starter_kit_schedule.db.store import Session, Store
 from starter_kit_schedule.executors import Launch, LocalExecutor
 from starter_kit_schedule.warm_workers import kill_group
-from starter_kit_schedule.decisions import (NETWORK_KEYS, LostRun, average_members, Candidate, champion_index, continuation,
-                                            decide_promotion, distillation_copies_teacher, engine_screen_failure, lost_twin,
-                                            meets_threshold, metric_value, reeval_candidates, screen_failure,
-                                            stage_budget, trial_deadline, unclocked_s)
+from starter_kit_schedule.decisions import (NETWORK_KEYS, Candidate, LostRun, average_members, champion_index,
+                                            continuation, decide_promotion, distillation_copies_teacher,
+                                            engine_screen_failure, lost_twin, meets_threshold, metric_value,
+                                            reeval_candidates, round_start, screen_failure, stage_budget,
+                                            trial_deadline, unclocked_s)
 from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Plan, PlanError, Screen, no_search_problem, plan_from_json
 from starter_kit_schedule.population import PopulationStage
 from starter_kit_schedule.trials import lr_at
@@ -436,6 +437,10 @@ class Scheduler(PopulationStage):
                 st = s.get(Stage, stage_id)
                 leg = continuation(cfg, rounds)
                 st.rounds = rounds + 1
+                if leg is not None:  # a leg lost while it ran goes on from where it started, whatever the champion now
+                    champion = round_start(champion, [
+                        (t.id, t.warm_start_checkpoint_id, t.env_steps or 0) for t in repo.stage_trials(s, stage_id)
+                        if t.kind == TrialKind.LOST and t.params.get(LEG_KEY) == rounds])
                 best = repo.checkpoint(s, champion).trial
                 # twice the best's steps; an external champion's steps are its whole history, not a trial's
                 steps_more = 2 * (cfg.steps_per_trial if best.kind == TrialKind.EXTERNAL else best.steps)

@@ -130,3 +130,13 @@ def test_a_tie_on_the_metric_goes_to_clearly_fewer_falls_then_to_more_training()
     assert pick((0.0, 0.5, 200, 1), (0.0, 0.5, 200, 2)) == 1  # then the longer trained
     assert pick((0.0, None, 200, 5), (0.0, 0.2, 200, 1)) == 1  # no fall figure: counted as all fell
     assert pick((0.0, 0.0, 200, 1), (0.0, 0.0, 200, 1)) == 0  # a full tie: the first
+
+
+def test_a_leg_lost_while_it_ran_starts_where_it_started_not_from_a_new_champion():
+    """course-9's leg 4 ran 36 min from checkpoint 124; a changed champion rule then named 134, and the
+    resumed leg started over from there. A lost round goes on from the start of its most-trained trial."""
+    from starter_kit_schedule.decisions import round_start
+
+    assert round_start(134, []) == 134  # a round not run yet: the champion
+    assert round_start(134, [(58, 124, 17_700_000), (59, 134, 900_000)]) == 124  # the one that trained most
+    assert round_start(134, [(60, 124, 0)]) == 134  # queued and lost before it ran: decided afresh
