@@ -159,3 +159,23 @@ def _restart_worker_node(address: str) -> None:
 def test_four_writers_on_postgres_lose_nothing(pg, tmp_path):
     run = concurrent_writers(pg, tmp_path, writers=4, seconds=8.0)
     assert run.commits > 100 and run.lock_errors == 0 and run.lost_rows == 0, run.problems
+
+
+def test_a_campaign_archived_from_sqlite_restores_onto_postgres_and_takes_new_rows(pg, tmp_path, monkeypatch):
+    from helpers import recorded_campaign
+    from starter_kit_schedule.db.models import Trial
+
+    monkeypatch.chdir(tmp_path)
+    recorded_campaign(tmp_path)
+    res = CliRunner().invoke(app, ["archive", "rec", "--to", "arch", "--db", f"sqlite:///{tmp_path / 'db.sqlite'}"])
+    assert res.exit_code == 0, res.output
+    res = CliRunner().invoke(app, ["restore", "arch", "--db", pg])
+    assert res.exit_code == 0, res.output
+    store = Store(pg)
+    with store.session() as s:
+        flat = repo.stage(s, "rec", "flat")
+        kept = [t.id for t in flat.trials]
+        t = Trial(stage_id=flat.id, params={}, reward_variant="flat_nav_v3", seed=0, steps=1)
+        s.add(t)
+        s.flush()  # the server's id sequence was moved past the restored ids
+        assert t.id > max(kept) and repo.add_checkpoint(s, t.id, "x.pt", 0, 0, "periodic", {}).id > 11

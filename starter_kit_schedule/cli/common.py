@@ -89,6 +89,7 @@ def bad_input_errors() -> tuple[type[Exception], ...]:
     from starter_kit.physics import PhysicsError
     from starter_kit.registry import EnvConfigError, UnknownEnvError
     from starter_kit.threads import CpuConfigError
+    from starter_kit_schedule.archive import ArchiveError
     from starter_kit_schedule.db.store import StoreError
     from starter_kit_schedule.export import ExportError
     from starter_kit_schedule.plan import PlanError
@@ -96,7 +97,7 @@ def bad_input_errors() -> tuple[type[Exception], ...]:
     from starter_kit_schedule.trainer.checkpoint import CheckpointError
 
     return (UserError, UnknownEnvError, EnvConfigError, RewardConfigError, YamlFileError, CheckpointError, PlanError,
-            CampaignError, StoreError, PhysicsError, CpuConfigError, ExportError, FileNotFoundError)
+            CampaignError, StoreError, PhysicsError, CpuConfigError, ExportError, ArchiveError, FileNotFoundError)
 
 
 def one_line(err: BaseException) -> str:

@@ -1,0 +1,43 @@
+"""`automl archive CAMPAIGN --to DIR` and `automl restore DIR`: a campaign carried to another machine."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Optional
+
+import typer
+
+from starter_kit_schedule.cli.campaign import DB_HELP, _store
+from starter_kit_schedule.cli.common import app, console, user_errors
+
+
+@app.command()
+@user_errors
+def archive(campaign: str = typer.Argument(..., help="the campaign to pack"),
+            to: Optional[Path] = typer.Option(None, help="the archive folder (default: archives/CAMPAIGN); an "
+                                                         "earlier archive of the same campaign there is replaced"),
+            db: Optional[str] = typer.Option(None, help=DB_HELP)) -> None:
+    """Pack a campaign's rows and the checkpoints it needs into a folder that outlives runs/ (commit it, copy it)."""
+    from starter_kit_schedule.archive import archive_campaign
+
+    dest = to if to is not None else Path("archives") / campaign
+    manifest = archive_campaign(_store(db, readonly=True, campaign=campaign), campaign, dest)
+    size = sum(f["bytes"] for f in manifest["files"]) / 1e6
+    console.print(f"archived {campaign} to {dest}: {len(manifest['files'])} files ({size:.1f} MB), "
+                  f"{manifest['checkpoints']['carried']} of {manifest['checkpoints']['recorded']} checkpoints; "
+                  f"`automl restore {dest}` brings it back")
+
+
+@app.command()
+@user_errors
+def restore(src: Path = typer.Argument(..., help="an archive folder written by `automl archive`"),
+            db: Optional[str] = typer.Option(None, help=DB_HELP)) -> None:
+    """Put an archived campaign back (rows and files) so that `automl resume` and `automl status` see it."""
+    from starter_kit_schedule.archive import read_manifest, restore_campaign
+
+    read_manifest(src)  # a folder that is not an archive is refused before any database is opened
+    done = restore_campaign(src, _store(db, create=True))
+    console.print(f"restored {done['campaign']}: {done['files']} files written ({done['already_there']} already there)"
+                  f"; `automl resume {done['campaign']}` goes on")
+    for path in done["missing"]:
+        console.print(f"warning: checkpoint {path} is recorded but not on this machine (outside the archive)")
