@@ -103,14 +103,18 @@ def archive_campaign(store: Store, campaign_id: str, dest: Path) -> dict:
     dest.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", dir=dest.parent))
     try:
-        entries = []
-        for i, p in enumerate(files):
-            rel = Path(os.path.relpath(p.resolve(), root.resolve()))
-            target = tmp / FILES / rel
-            target.parent.mkdir(parents=True, exist_ok=True)
-            shutil.copy2(p, target)
-            entries.append({"path": str(p), "archived": str(Path(FILES) / rel), "sha256": _sha256(target),
-                            "bytes": target.stat().st_size})
+        entries, stored = [], {}  # sha256 → where it is archived: latest.pt is often a checkpoint's twin
+        for p in files:
+            rel = Path(FILES) / os.path.relpath(p.resolve(), root.resolve())
+            digest = _sha256(p)
+            if digest not in stored:
+                (tmp / rel).parent.mkdir(parents=True, exist_ok=True)
+                shutil.copy2(p, tmp / rel)
+                if _sha256(tmp / rel) != digest:  # written to while it was copied: not a consistent file
+                    raise ArchiveError(f"{p} changed while it was archived; run `automl archive` again")
+                stored[digest] = rel
+            entries.append({"path": str(p), "archived": str(stored[digest]), "sha256": digest,
+                            "bytes": p.stat().st_size})
         out = Store(f"sqlite:///{(tmp / DATABASE).resolve()}")
         try:
             with out.session() as s:

@@ -22,7 +22,7 @@ def archive(campaign: str = typer.Argument(..., help="the campaign to pack"),
 
     dest = to if to is not None else Path("archives") / campaign
     manifest = archive_campaign(_store(db, readonly=True, campaign=campaign), campaign, dest)
-    size = sum(f["bytes"] for f in manifest["files"]) / 1e6
+    size = sum({f["archived"]: f["bytes"] for f in manifest["files"]}.values()) / 1e6
     console.print(f"archived {campaign} to {dest}: {len(manifest['files'])} files ({size:.1f} MB), "
                   f"{manifest['checkpoints']['carried']} of {manifest['checkpoints']['recorded']} checkpoints; "
                   f"`automl restore {dest}` brings it back")
