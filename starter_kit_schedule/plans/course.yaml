@@ -1,5 +1,5 @@
 # The course curriculum judged in MotrixSim (issue 35): section 1 from scratch, each later section from
-# the previous stage's champion, trained in MuJoCo on terrain levels up to the official difficulty
+# the previous stage's champion (the stairs from scratch), trained in MuJoCo on terrain levels up to the official difficulty
 # (MotrixSim steps one model for all worlds, so levels train in MuJoCo), then legs at the official
 # difficulty with half the worlds in MotrixSim at the judges' timing. Every held-out evaluation,
 # promotion included, runs in MotrixSim at difficulty 1.0 with the official scorer. The control law is
@@ -156,8 +156,8 @@ stages:
     top_k: 1
     reeval_episodes: 200
     reeval_peak: true
-# The later stages warm-start from section 1's champion, trained with the spec's control law (the ±1
-# action clip). From the stairs on they clip at ±2 instead: under ±1 every joint target stays within
+# The stairs learn from scratch (course-10, below); the stages after them warm-start from the previous
+# champion. From the stairs on they clip at ±2 instead of the spec's ±1: under ±1 every joint target stays within
 # ±0.25 rad of the default pose, where a foot's height below the base spans only 10.1 cm (MuJoCo forward
 # kinematics of the robot; 21.5 cm at ±2), and course-8's stairs plateaued at ~5 cm rises. The organisers'
 # kit does not clip at all (README, control law); an export carries the ±2 clip, so the policy means the
@@ -179,75 +179,37 @@ stages:
         waypoints: [{name: right_stairs, x: 2.0, y: 12.2}, {name: right_landing, x: 2.0, y: 14.9},
                     {name: deck, x: 2.0, y: 18.0}, {name: far_right_landing, x: 2.0, y: 21.0},
                     {name: stairs_bottom, x: 2.0, y: 23.7}, {name: finish_bingwu, x: 0.0, y: 24.33}]
-    # section 1's scale (course_s2_v1 pays a quarter of it: the warm-started critic would start 4x off)
-    reward: course_stairs_v1
-    # from course-6's section-1 champion where the campaign has none of its own (`--stage stairs`)
-    initial_checkpoint: starter_kit_schedule/pretrained/course_section1.pt
+    # From scratch (course-10), as section 1 learned (course-6). course-8 and course-9 warm-started section 1's
+    # champion (trained at the ±1 clip) under the stairs' ±2: its raw actions lay past the clip on 8 of 12
+    # joints (noise there explores nothing), the dogs sagged at the first riser (the belly on the 10 cm step in
+    # 28 of 40 falls at difficulty 1.0), and 130 M steps over six legs took the worlds to level 6.3 of 9 with 0 %
+    # finished at 1.0. A policy that learns at the ±2 clip with the excess charged (course_stairs_v4) from the
+    # flat level up has nothing to unlearn. 20 s episodes (a world moves one level an episode), demoted below
+    # the middle of the flight (0.33; course-9's legs 2-5).
+    reward: course_stairs_v4
+    warm_start: null
     train_overrides:
-      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
-    warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
+      termination: {episode_seconds: 20.0}
+      terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 1, promote_progress: 0.5, demote_progress: 0.33}}
     search:
-      learning_rate: {kind: fixed, value: 1.0e-4}
-    steps_per_trial: 20000000
+      learning_rate: {kind: fixed, value: 1.0e-3}
+    # one long trial that spans sessions (`automl resume`; `automl archive` after each so that no machine
+    # change loses it): course-6's section 1 needed ~80 M steps to reach level 7.7 of 9 from scratch
+    steps_per_trial: 150000000
     num_envs: 1024
     trials: 1
-    # course-8's trial climbed the levels slowly (mean level 1.9 -> 2.5 of 9 over its first 7 M steps, the
-    # route finished in ~40 % of its training episodes, 0 % at difficulty 1.0): two more legs on the levels
-    # (MuJoCo; each restarts its worlds on levels 0-4) before the legs at the official difficulty
-    # course-9's trial (±2 clip) celebrated in 20-29 % of its training episodes and then kept turning until
-    # it fell on the platform (course_stairs_v1 pays every step of turning there): legs 1-4 pay the turn
-    # until the celebration is done and a still stand after it (course_stairs_v2); leg 1 still fell after
-    # finishing (24 of 35 finishers at difficulty 0, turning ~1 rad/s): legs 2-4 stand still at the end and
-    # do not celebrate (course_stairs_v3)
     legs:
-      - steps: 20000000
-      - steps: 20000000
-        reward: course_stairs_v2
-      # leg 0 raised the mean level 1.7 -> 4.8 and was still rising: one more on the levels. Leg 1 re-climbed
-      # from the start levels (0-4) at the same pace (a world moves one level an episode) and worlds that fell
-      # on the flight stayed on their level (progress 0.27-0.38 there, above demote_progress 0.2): this leg's
-      # worlds start on levels 0-6, move down when they fail below the middle of the flight (0.33) and
-      # move twice as often (20 s episodes; a dog that climbs reaches the 0.5 that promotes in ~10 s)
-      - steps: 20000000
-        reward: course_stairs_v3
-        train_overrides:
-          termination: {episode_seconds: 20.0}
-          terrain: {levels: {start_max_level: 6, demote_progress: 0.33}}
-      # legs 0-2 moved the mean level by ~2 each from their start levels and stood near 4.6 of 9 (finished 0 %
-      # at difficulty 1.0): one long leg on leg 2's levels before the official difficulty
-      - steps: 60000000
-        reward: course_stairs_v3
-        train_overrides:
-          termination: {episode_seconds: 20.0}
-          terrain: {levels: {start_max_level: 6, demote_progress: 0.33}}
-      # leg 2's raw actions lay past the ±2 clip on 8 of 12 joints (median, 30 MuJoCo dogs at difficulty
-      # 0.45): noise explores nothing there and no world reached the top level. Leg 4 charges that excess
-      # (course_stairs_v4) and restarts the action std at 0.25, its worlds on the levels leg 3 ended on
+      # on the levels from where the trial ended, then both engines at the official difficulty
       - steps: 40000000
-        reward: course_stairs_v4
-        noise_std: 0.25
         keep_levels: true
-        train_overrides:
-          termination: {episode_seconds: 20.0}
-          terrain: {levels: {start_max_level: 6, demote_progress: 0.33}}
-      # leg 4 climbed the levels 3x as fast as leg 3 (mean level +0.29 per 100 iterations against +0.09 from the same
-      # 5.0; the first worlds on the top level at 6.3) while every evaluation at difficulty 1.0 still finished 0 %:
-      # leg 5 goes on on its levels
-      - steps: 40000000
-        reward: course_stairs_v4
-        keep_levels: true
-        train_overrides:
-          termination: {episode_seconds: 20.0}
-          terrain: {levels: {start_max_level: 6, demote_progress: 0.33}}
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
-        reward: course_stairs_v4
-    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 7, sim: motrixsim,
+    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 3, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
-    budget_share: 0.4  # the levels take hours here (course-9: ~1.4 h for the trial and leg 0)
-    # course-9's leg 3 scored 0 in all of its 7 evaluations over 34 M steps while its mean level crept 5.0 -> 5.6
-    # (no world on the top level): a leg ends after 4 evaluations (~15 M steps) without a better finish rate
-    plateau_patience: 4
+    budget_share: 0.4
+    # no plateau rule: a policy learning from nothing finishes 0 % at difficulty 1.0 for tens of millions of
+    # steps (course-6's section 1 scored 0-0.8 / 20 in MotrixSim over its first 30 M), and "not better than 0"
+    # would end it there
     eval_episodes: 30
     eval_every: 150
     top_k: 1
