@@ -91,9 +91,13 @@ def archive_campaign(store: Store, campaign_id: str, dest: Path) -> dict:
     if broken := transfer.outside_references(rows):
         raise ArchiveError(f"campaign {campaign_id!r} points at checkpoints of other campaigns: {', '.join(broken)}")
     _check_replaceable(dest, campaign_id)
-    carried = carried_checkpoints(rows)
     root = Path(rows["campaigns"][0]["run_root"])
+    if not root.is_dir():  # its paths are recorded relative to where it ran: elsewhere every file looks gone
+        raise ArchiveError(f"campaign {campaign_id!r}: its run folder {root} is not here ({Path.cwd()}); "
+                           "run `automl archive` from the folder the campaign ran in")
+    carried = carried_checkpoints(rows)
     files = _archive_files(rows, carried)
+    missing = sorted(ck["path"] for ck in rows["checkpoints"] if ck["id"] in carried and not Path(ck["path"]).is_file())
     present = set(files)
     for ck in rows["checkpoints"]:  # not carried: gone for whoever restores it, as a gc'd file is
         if _inside(Path(ck["path"]), root) and Path(ck["path"]) not in present:
@@ -124,7 +128,8 @@ def archive_campaign(store: Store, campaign_id: str, dest: Path) -> dict:
         manifest = {"campaign": campaign_id, "archived_at": datetime.now(timezone.utc).isoformat(),
                     "source": store.shown, "run_root": str(root), "files": entries,
                     "checkpoints": {"carried": len([c for c in rows["checkpoints"] if not c["deleted"]]),
-                                    "recorded": len(rows["checkpoints"])}}
+                                    "recorded": len(rows["checkpoints"])},
+                    "missing": missing}
         (tmp / MANIFEST).write_text(json.dumps(manifest, indent=2))
         _swap_in(tmp, dest)
     except BaseException:

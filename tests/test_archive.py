@@ -147,3 +147,6 @@ def test_a_tampered_archive_and_a_foreign_folder_are_refused(tmp_path, monkeypat
     assert [p.name for p in other.iterdir()] == ["plan.txt"]
     res = CliRunner().invoke(app, ["archive", "nope", "--to", "x", "--db", f"sqlite:///{tmp_path / 'db.sqlite'}"])
     assert res.exit_code == 2 and "unknown campaign 'nope'" in res.stderr and not Path("x").exists()
+    monkeypatch.chdir(other)  # its run folder gone from here: refused, not archived empty
+    res = CliRunner().invoke(app, ["archive", "rec", "--to", "y", "--db", f"sqlite:///{tmp_path / 'db.sqlite'}"])
+    assert res.exit_code == 2 and "is not here" in res.stderr and not Path("y").exists()

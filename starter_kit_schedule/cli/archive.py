@@ -26,6 +26,8 @@ def archive(campaign: str = typer.Argument(..., help="the campaign to pack"),
     console.print(f"archived {campaign} to {dest}: {len(manifest['files'])} files ({size:.1f} MB), "
                   f"{manifest['checkpoints']['carried']} of {manifest['checkpoints']['recorded']} checkpoints; "
                   f"`automl restore {dest}` brings it back")
+    for path in manifest["missing"]:
+        console.print(f"warning: checkpoint {path} is recorded and needed but its file is gone (not archived)")
 
 
 @app.command()
