@@ -90,7 +90,7 @@ def archive_campaign(store: Store, campaign_id: str, dest: Path) -> dict:
         raise ArchiveError(f"unknown campaign {campaign_id!r} (database {store.shown})")
     if broken := transfer.outside_references(rows):
         raise ArchiveError(f"campaign {campaign_id!r} points at checkpoints of other campaigns: {', '.join(broken)}")
-    _check_replaceable(dest, campaign_id)
+    check_replaceable(dest, campaign_id)
     root = Path(rows["campaigns"][0]["run_root"])
     if not root.is_dir():  # its paths are recorded relative to where it ran: elsewhere every file looks gone
         raise ArchiveError(f"campaign {campaign_id!r}: its run folder {root} is not here ({Path.cwd()}); "
@@ -138,20 +138,20 @@ def archive_campaign(store: Store, campaign_id: str, dest: Path) -> dict:
     return manifest
 
 
-def _check_replaceable(dest: Path, campaign_id: str) -> None:
+def check_replaceable(dest: Path, campaign_id: str) -> None:
     if not dest.exists():
         return
     if not dest.is_dir():
-        raise ArchiveError(f"--to {dest}: a file is there, not an archive folder")
+        raise ArchiveError(f"archive folder {dest}: a file is there, not a folder")
     try:
         held = json.loads((dest / MANIFEST).read_text())["campaign"]
     except (OSError, ValueError, KeyError, TypeError):
         if any(dest.iterdir()):
-            raise ArchiveError(f"--to {dest}: the folder holds something other than a campaign archive "
+            raise ArchiveError(f"archive folder {dest}: holds something other than a campaign archive "
                                f"(no readable {MANIFEST}); choose another") from None
         return
     if held != campaign_id:
-        raise ArchiveError(f"--to {dest}: holds the archive of campaign {held!r}, not {campaign_id!r}")
+        raise ArchiveError(f"archive folder {dest}: holds the archive of campaign {held!r}, not {campaign_id!r}")
 
 
 def _swap_in(tmp: Path, dest: Path) -> None:

@@ -237,6 +237,10 @@ class Execution(FrozenFinite):
     gpus_per_trial: float = Field(0.0, ge=0, description="ray: GPUs a trial asks for (where the cluster has them)")
     ray_address: str | None = Field(None, description="ray: the cluster to join (e.g. 10.0.0.1:6379); None: "
                                     "RAY_ADDRESS, else a local one")
+    archive_to: str | None = Field(None, description="a folder the orchestrator keeps an `automl archive` of the "
+                                   "campaign in (`--archive-to`): renewed as checkpoints come, when a trial ends "
+                                   "and when the campaign stops")
+    archive_every_s: float = Field(600.0, ge=0, description="while trials run, renew the archive at most this often")
 
 
 class Plan(FrozenFinite):

@@ -171,6 +171,16 @@ def set_budget(store: Store, campaign_id: str, budget_hours: float) -> None:
                        f"({camp.spent_s / 3600:.2f} h spent)")
 
 
+def set_archive(store: Store, campaign_id: str, dest: Path) -> None:
+    """Keep the campaign's archive in dest from now on (`automl resume --archive-to`)."""
+    with store.session() as s:
+        camp = repo.campaign(s, campaign_id)
+        plan = plan_from_json(camp.plan)
+        camp.plan = plan.model_copy(update={"execution": plan.execution.model_copy(
+            update={"archive_to": str(dest)})}).model_dump(mode="json")
+        repo.add_event(s, campaign_id, "archive_set", f"the campaign's archive is kept in {dest}")
+
+
 def record_external(s, stage_id: int, path: Path):
     """A checkpoint from outside the campaign (the shipped walker, a --warm-from or pinned file) as a
     completed "external" trial of the stage with its final checkpoint; its params carry the LR its
@@ -255,6 +265,7 @@ class Scheduler(PopulationStage):
             self.plan = plan_from_json(camp.plan)
             self.run_root = Path(camp.run_root)
         self._ray_address, self._executor = ray_address, None
+        self._archived: tuple[float, int | None] = (float("-inf"), None)  # when, and the newest checkpoint then
 
     @property
     def executor(self):
@@ -262,6 +273,28 @@ class Scheduler(PopulationStage):
         if self._executor is None:
             self._executor = make_executor(self.plan.execution, self._ray_address)
         return self._executor
+
+    def _archive(self, force: bool = False) -> None:
+        """Renew the campaign's archive (the plan's execution.archive_to, if any): while trials run at
+        most every archive_every_s and only once a checkpoint has come; always when forced (a trial
+        ended, the campaign stops). A failed archive is an event, never the campaign's end."""
+        from starter_kit_schedule.archive import ArchiveError, archive_campaign
+
+        dest = self.plan.execution.archive_to
+        if dest is None:
+            return
+        now, (then, newest) = time.monotonic(), self._archived
+        if not force and now - then < self.plan.execution.archive_every_s:
+            return
+        with self.store.session() as s:
+            latest = repo.last_checkpoint_id(s, self.campaign_id)
+        if not force and latest == newest:
+            return
+        try:
+            archive_campaign(self.store, self.campaign_id, Path(dest))
+        except (ArchiveError, OSError) as err:
+            self._event("archive_failed", f"the archive in {dest} was not renewed: {err}", level="warning")
+        self._archived = (now, latest)
 
     # ------------------------------------------------------------ the campaign
 
@@ -295,12 +328,14 @@ class Scheduler(PopulationStage):
                 camp.status = CampaignStatus.INTERRUPTED
                 camp.message = f"{stop}; `automl resume {self.campaign_id}` goes on"
             self._event("campaign_interrupted", f"{stop}: the running trial was ended and re-queued", level="warning")
+            self._archive(force=True)
             raise
         with self.store.session() as s:
             camp = repo.campaign(s, self.campaign_id)
             camp.status = status
             if self._budget_left(s) <= 0 and status == CampaignStatus.STOPPED:
                 camp.message = "budget used up"
+        self._archive(force=True)
         self.report.line(f"campaign {self.campaign_id}: {status}")
         return status
 
@@ -689,6 +724,7 @@ class Scheduler(PopulationStage):
             return True
         w.reported = info.pop("reported")  # only once the transaction that told the pruner is committed
         self.report.trial(info)
+        self._archive()
         return False
 
     def _look_at(self, s: Session, w: _Watch) -> dict | None:
@@ -731,6 +767,7 @@ class Scheduler(PopulationStage):
                 t.error = t.error or f"worker exited with code {code} without finishing the trial"
             status, score = t.status, t.score
         self._charge(w.stage_id)
+        self._archive(force=True)
         if w.study is not None and w.number is not None:
             w.study.tell(w.number, status, score)
         self.report.line(f"  trial {w.trial_id}: {status}" + (f", score {score:.3g}" if score is not None else "")

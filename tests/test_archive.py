@@ -19,45 +19,48 @@ from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.warm_workers import kill_group
 
 
-def _kill_mid_trial(store, proc, name: str) -> int:
-    """Kill the orchestrator and its worker (a machine gone) once a trial has saved two checkpoints;
-    returns that trial's id."""
+def _kill_once_archived(store, proc, name: str, archive: Path) -> int:
+    """Kill the orchestrator and its worker (a machine gone) once the campaign's archive holds the resume
+    point of a running trial that has saved two checkpoints; returns that trial's id."""
     deadline = time.time() + 120
     while time.time() < deadline:
         with store.session() as s:
             camp = repo.campaign(s, name)
-            running = [t for st in camp.stages for t in st.trials if t.status == "running"] if camp else []
-            if running and len(running[0].checkpoints) >= 2:
-                trial_id, pid = running[0].id, running[0].pid
-                break
+            running = [t for st in camp.stages for t in st.trials if t.status == "running" and len(t.checkpoints) >= 2
+                       ] if camp else []
+        try:
+            packed = [f["path"] for f in json.loads((archive / "manifest.json").read_text())["files"]]
+        except (OSError, ValueError):
+            packed = []
+        for t in running:
+            if f"{t.run_dir}/checkpoints/latest.pt" in packed:
+                os.killpg(proc.pid, signal.SIGKILL)
+                proc.wait()
+                kill_group(t.pid)
+                return t.id
         time.sleep(0.1)
-    else:
-        proc.kill()
-        pytest.fail("no trial saved two checkpoints")
-    os.killpg(proc.pid, signal.SIGKILL)
-    proc.wait()
-    kill_group(pid)
-    return trial_id
+    proc.kill()
+    pytest.fail("the archive never held a running trial's resume point")
 
 
-def test_a_campaign_killed_on_one_machine_is_restored_on_another_and_goes_on(tmp_path, monkeypatch):
-    first, second = tmp_path / "machine_a", tmp_path / "machine_b"
+def test_a_campaign_killed_on_one_machine_is_restored_from_its_archive_on_another_and_goes_on(tmp_path, monkeypatch):
+    first, second, archive = tmp_path / "machine_a", tmp_path / "machine_b", tmp_path / "archive"
     first.mkdir(), second.mkdir()
     monkeypatch.chdir(first)
     db = "sqlite:///runs/automl.db"  # relative, as the default is: the paths recorded are the run folder's
     Path("runs").mkdir()
     store = Store(db)
-    proc = subprocess.Popen(campaign_cmd(db, "c1", plan=long_smoke(tmp_path)), start_new_session=True,
+    plan = long_smoke(tmp_path)
+    plan.write_text(plan.read_text() + "execution: {archive_every_s: 0}\n")  # renewed at each new checkpoint
+    proc = subprocess.Popen(campaign_cmd(db, "c1", "--archive-to", str(archive), plan=plan), start_new_session=True,
                             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    killed = _kill_mid_trial(store, proc, "c1")
-    res = CliRunner().invoke(app, ["archive", "c1", "--to", str(tmp_path / "archive"), "--db", db])
-    assert res.exit_code == 0, res.output
-    res = CliRunner().invoke(app, ["archive", "c1", "--to", str(tmp_path / "archive"), "--db", db])
-    assert res.exit_code == 0, res.output  # an archive of the same campaign is replaced
+    killed = _kill_once_archived(store, proc, "c1", archive)
+    res = CliRunner().invoke(app, ["archive", "c1", "--to", str(archive), "--db", db])
+    assert res.exit_code == 0, res.output  # by hand too: an archive of the same campaign is replaced
     store.dispose()
     shutil.rmtree(first)  # the machine and its runs/ are gone
     monkeypatch.chdir(second)
-    res = CliRunner().invoke(app, ["restore", str(tmp_path / "archive")])
+    res = CliRunner().invoke(app, ["restore", str(archive)])
     assert res.exit_code == 0, res.output
     res = CliRunner().invoke(app, ["resume", "c1"])
     assert res.exit_code == 0, res.output
@@ -72,6 +75,9 @@ def test_a_campaign_killed_on_one_machine_is_restored_on_another_and_goes_on(tmp
         assert heir and heir[0].status == "completed"
         iterations = [c.iteration for c in heir[0].checkpoints]  # the lost run's, then its own: none saved twice
         assert len(iterations) > 2 and iterations == sorted(set(iterations))
+    assert json.loads((archive / "manifest.json").read_text())["campaign"] == "c1"  # kept there on this machine too
+    with Store(f"sqlite:///{archive / 'campaign.db'}", readonly=True).session() as s:
+        assert repo.campaign(s, "c1").status == "completed"
 
 
 def _rows(checkpoints, evaluations=(), champion=None, warm=None):

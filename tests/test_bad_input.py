@@ -247,6 +247,15 @@ def _rows():
                                        "--db", good], "nope.pt")
     row("checkpoints-unknown-campaign", ["checkpoints", "ghost", "--db", good], "ghost")
     row("checkpoints-gc-unknown-campaign", ["checkpoints", "ghost", "--gc", "--db", good], "ghost")
+    row("archive-unknown-campaign", ["archive", "ghost", "--to", "{tmp}/arch", "--db", good], "ghost")
+    row("archive-to-a-file", ["archive", "c1", "--to", "{world}/a_file.txt", "--db", good], "a_file.txt")
+    row("archive-to-a-foreign-folder", ["archive", "c1", "--to", "{world}/rank_empty", "--db", good], "rank_empty",
+        "something other than a campaign archive")
+    row("archive-run-folder-not-here", ["archive", "c1", "--to", "{tmp}/arch", "--db", good], "c1", "is not here")
+    row("restore-not-an-archive", ["restore", "{world}/rank_empty", "--db", "sqlite:///{tmp}/new.db"], "rank_empty",
+        "not a campaign archive")
+    row("restore-missing-folder", ["restore", "{tmp}/gone", "--db", "sqlite:///{tmp}/new.db"], "gone")
+    row("resume-archive-to-a-file", ["resume", "c1", "--db", good, "--archive-to", "{world}/a_file.txt"], "a_file.txt")
 
     # starting a campaign: nothing is opened or written until plan and flags are checked
     new = "sqlite:///{tmp}/new.db"
@@ -472,6 +481,7 @@ def _rows():
     row("start-parallel-0", [*start, "--parallel", "0"], "--parallel 0", "greater than or equal to 1")
     row("start-unknown-executor", [*start, "--executor", "slurm"], "--executor 'slurm'", "'local' or 'ray'")
     row("start-cpus-per-trial-0", [*start, "--cpus-per-trial", "0"], "--cpus-per-trial 0")
+    row("start-archive-to-a-file", [*start, "--archive-to", "{world}/a_file.txt"], "a_file.txt")
     row("bench-share-unknown-case", ["bench", "share", "--case", "crowded"], "--case", "crowded")
     row("bench-cluster-unknown-case", ["bench", "cluster", "--case", "three"], "--case", "three", "ray-two")
     row("bench-cluster-case-needs-ray", ["bench", "cluster", "--case", "ray-two"], "ray-two", "--ray-address")

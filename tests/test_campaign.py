@@ -141,8 +141,10 @@ def test_bad_plans_name_the_key(tmp_path):
         load_plan(bad)
     # a check over the whole stage names it without burying the line in the stage's every value
     course = (ROOT / "starter_kit_schedule" / "plans" / "course.yaml").read_text()
-    bad.write_text(course.replace("patience: 6, sim: motrixsim", "patience: 2, sim: motrixsim", 1))
-    with pytest.raises(PlanError, match=r"stages.2.*promotion.patience 2: a leg past the patience never runs") as err:
+    stairs = "metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 3,"
+    assert stairs in course
+    bad.write_text(course.replace(stairs, stairs.replace("patience: 3", "patience: 1")))
+    with pytest.raises(PlanError, match=r"stages.2.*promotion.patience 1: a leg past the patience never runs") as err:
         load_plan(bad)
     assert len(str(err.value)) < 400
 

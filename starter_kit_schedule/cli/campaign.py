@@ -61,7 +61,7 @@ def start_campaign(mode: str, plan: str, budget_hours: float, hp_trials: Optiona
                    env: Optional[str], campaign: Optional[str], db: Optional[str], warm_from: Optional[Path],
                    checkpoint: Optional[Path], episodes: int, seed: Optional[int], executor: Optional[str] = None,
                    parallel: Optional[int] = None, ray_address: Optional[str] = None,
-                   cpus_per_trial: Optional[int] = None) -> None:
+                   cpus_per_trial: Optional[int] = None, archive_to: Optional[Path] = None) -> None:
     """`automl --mode ...`: check the plan and every flag, then open the database, write, and run."""
     from starter_kit_schedule.plan import load_plan
     from starter_kit_schedule.scheduler import check_campaign_input, create_campaign
@@ -84,7 +84,8 @@ def start_campaign(mode: str, plan: str, budget_hours: float, hp_trials: Optiona
             raise UserError(f"--seed must be at least 0, got {seed}")
         updates["seed"] = seed
     execution = {k: v for k, v in (("executor", executor), ("parallel", parallel), ("ray_address", ray_address),
-                                   ("cpus_per_trial", cpus_per_trial)) if v is not None}
+                                   ("cpus_per_trial", cpus_per_trial),
+                                   ("archive_to", None if archive_to is None else str(archive_to))) if v is not None}
     if execution:
         from pydantic import ValidationError
 
@@ -111,6 +112,8 @@ def start_campaign(mode: str, plan: str, budget_hours: float, hp_trials: Optiona
         stage = matches[0]
     campaign = campaign or f"{p.name}-{time.strftime('%Y%m%d-%H%M%S')}"
     check_campaign_input(p, mode, budget_hours, campaign, stage, warm_from)
+    if archive_to is not None:
+        _check_archive_to(archive_to, campaign)
     store = _store(db, create=True)
     create_campaign(store, p, mode, budget_hours, campaign, Path("runs/campaigns") / campaign, stage, warm_from)
     console.print(f"campaign {campaign} (database {store.shown}); `automl status {campaign}` to follow it")
@@ -139,6 +142,8 @@ def root(
                                                          "else a local one)"),
     cpus_per_trial: Optional[int] = typer.Option(None, help="cores each trial owns (default: local: this box's / "
                                                             "--parallel; ray: 1)"),
+    archive_to: Optional[Path] = typer.Option(None, help="keep an `automl archive` of the campaign in this folder, "
+                                                        "renewed as it runs (see `automl archive`)"),
 ) -> None:
     """MotrixArena S1: simulate, train, evaluate and run AutoML campaigns.
 
@@ -152,7 +157,7 @@ def root(
     user_errors(start_campaign)(mode=mode, plan=plan, budget_hours=budget_hours, hp_trials=hp_trials, stage=stage,
                                 env=env, campaign=campaign, db=db, warm_from=warm_from, checkpoint=checkpoint,
                                 episodes=episodes, seed=seed, executor=executor, parallel=parallel,
-                                ray_address=ray_address, cpus_per_trial=cpus_per_trial)
+                                ray_address=ray_address, cpus_per_trial=cpus_per_trial, archive_to=archive_to)
 
 
 @app.command()
@@ -164,12 +169,14 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
            budget_hours: Optional[float] = typer.Option(None, help="a new whole budget (what it spent included; "
                                                         "default: the one it has)"),
            plan: Optional[str] = typer.Option(None, help="go on under this amended plan (name or YAML file; the same "
-                                              "stages, and no change to the training a trial goes on with)")) -> None:
+                                              "stages, and no change to the training a trial goes on with)"),
+           archive_to: Optional[Path] = typer.Option(None, help="from now on keep the campaign's archive in this "
+                                                                "folder (see `automl archive`)")) -> None:
     """Continue a campaign from the database alone: its stored plan (or an amended one), budget clock and trials."""
     from starter_kit_schedule.db import repo
     from starter_kit_schedule.amend import amend_plan
     from starter_kit_schedule.plan import load_plan
-    from starter_kit_schedule.scheduler import Scheduler, check_new_budget, set_budget
+    from starter_kit_schedule.scheduler import Scheduler, check_new_budget, set_archive, set_budget
 
     store = _store(db, campaign=campaign, none="no campaign to resume")
     with store.session() as s:
@@ -183,13 +190,25 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
     amended = load_plan(plan) if plan is not None else None  # every input checked before anything is written
     if budget_hours is not None:
         check_new_budget(budget_hours, spent_s, campaign)
+    if archive_to is not None:
+        _check_archive_to(archive_to, campaign)
     if amended is not None and (changes := amend_plan(store, campaign, amended, plan)):
         console.print(f"plan amended from {plan}: {', '.join(changes)}")
     if budget_hours is not None:
         set_budget(store, campaign, budget_hours)
+    if archive_to is not None:
+        set_archive(store, campaign, archive_to)
     n = Scheduler(store, campaign, _reporter()).recover()
     console.print(f"resuming {campaign}" + (f"; {n} interrupted trial(s) re-queued" if n else ""))
     _run_campaign(store, campaign, ray_address)
+
+
+def _check_archive_to(dest: Path, campaign: str) -> None:
+    """--archive-to is refused before anything is written where an archive could not go (a file, another
+    campaign's archive, a folder of other things)."""
+    from starter_kit_schedule.archive import check_replaceable
+
+    check_replaceable(dest, campaign)
 
 
 def _check_ray() -> None:

@@ -59,6 +59,12 @@ def campaign_checkpoints(s: Session, campaign_id: str) -> list[Checkpoint]:
     return list(s.scalars(q))
 
 
+def last_checkpoint_id(s: Session, campaign_id: str) -> int | None:
+    q = (select(Checkpoint.id).join(Trial, Checkpoint.trial_id == Trial.id).join(Stage, Trial.stage_id == Stage.id)
+         .where(Stage.campaign_id == campaign_id).order_by(Checkpoint.id.desc()).limit(1))
+    return s.scalars(q).first()
+
+
 def final_checkpoint(s: Session, trial_id: int) -> Checkpoint | None:
     q = select(Checkpoint).where(Checkpoint.trial_id == trial_id, Checkpoint.kind == "final").order_by(Checkpoint.id.desc())
     return s.scalars(q).first()
