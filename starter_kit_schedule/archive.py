@@ -107,18 +107,7 @@ def archive_campaign(store: Store, campaign_id: str, dest: Path) -> dict:
     dest.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.", dir=dest.parent))
     try:
-        entries, stored = [], {}  # sha256 → where it is archived: latest.pt is often a checkpoint's twin
-        for p in files:
-            rel = Path(FILES) / os.path.relpath(p.resolve(), root.resolve())
-            digest = _sha256(p)
-            if digest not in stored:
-                (tmp / rel).parent.mkdir(parents=True, exist_ok=True)
-                shutil.copy2(p, tmp / rel)
-                if _sha256(tmp / rel) != digest:  # written to while it was copied: not a consistent file
-                    raise ArchiveError(f"{p} changed while it was archived; run `automl archive` again")
-                stored[digest] = rel
-            entries.append({"path": str(p), "archived": str(stored[digest]), "sha256": digest,
-                            "bytes": p.stat().st_size})
+        entries = _pack(files, root, tmp)
         out = Store(f"sqlite:///{(tmp / DATABASE).resolve()}")
         try:
             with out.session() as s:
@@ -136,6 +125,24 @@ def archive_campaign(store: Store, campaign_id: str, dest: Path) -> dict:
         shutil.rmtree(tmp, ignore_errors=True)
         raise
     return manifest
+
+
+def _pack(files: list[Path], root: Path, tmp: Path) -> list[dict]:
+    """Copy files into tmp/files/ (paths relative to the run folder), each content once: latest.pt is often
+    a checkpoint's twin. Returns the manifest's entries."""
+    entries, stored = [], {}  # sha256 → where it is archived
+    for p in files:
+        rel = Path(FILES) / os.path.relpath(p.resolve(), root.resolve())
+        digest = _sha256(p)
+        if digest not in stored:
+            (tmp / rel).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(p, tmp / rel)
+            if _sha256(tmp / rel) != digest:  # replaced while it was copied: not one consistent file
+                raise ArchiveError(f"{p} changed while it was archived; run `automl archive` again")
+            stored[digest] = rel
+        entries.append({"path": str(p), "archived": str(stored[digest]), "sha256": digest,
+                        "bytes": (tmp / stored[digest]).stat().st_size})
+    return entries
 
 
 def check_replaceable(dest: Path, campaign_id: str) -> None:
