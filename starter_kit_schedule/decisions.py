@@ -101,6 +101,13 @@ class Candidate:
     env_steps: int
 
 
+def trained_steps(env_steps: int, meta: dict) -> int:
+    """Env steps behind a checkpoint: its own run's and those of every leg its lineage records. Why: a
+    run counts its steps from 0, so a 1 M-step leg that went on from a 20 M-step trial looked less trained
+    than the trial, won no tie against it, and the next leg started from the trial again."""
+    return env_steps + sum(int(leg.get("env_steps") or 0) for leg in meta.get("lineage") or ())
+
+
 def champion_index(candidates: Sequence[Candidate], z: float = 2.0) -> int:
     """The champion among re-evaluated candidates: the best metric; on a tie, the fewest falls, where
     fall rates within `z` standard errors of the fewest count as the same; among those, the most trained.

@@ -24,7 +24,7 @@ from starter_kit_schedule.decisions import (NETWORK_KEYS, Candidate, LostRun, av
                                             continuation, decide_promotion, distillation_copies_teacher,
                                             engine_screen_failure, lost_twin, meets_threshold, metric_value,
                                             reeval_candidates, round_start, screen_failure, stage_budget,
-                                            trial_deadline, unclocked_s)
+                                            trained_steps, trial_deadline, unclocked_s)
 from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, Plan, PlanError, Screen, no_search_problem, plan_from_json
 from starter_kit_schedule.population import PopulationStage
 from starter_kit_schedule.trials import lr_at
@@ -540,7 +540,7 @@ class Scheduler(PopulationStage):
                     ck = repo.checkpoint(s, ck_id)
                     reeval = [(e.score, e.metrics.get("fall_rate"), e.episodes) for e in ck.evaluations
                               if e.kind == "reeval"]
-                    candidates.append((t.id, ck.id, ck.path, ck.env_steps or 0,
+                    candidates.append((t.id, ck.id, ck.path, trained_steps(ck.env_steps or 0, ck.meta or {}),
                                        *(reeval[-1] if reeval else (None, None, 0))))
         judged: list[tuple[int, Candidate]] = []
         overrides = self.plan.eval_env_overrides(cfg)  # in the engine the promotion rule names

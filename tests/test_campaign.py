@@ -394,6 +394,39 @@ def test_reeval_peak_lets_a_trials_best_intermediate_checkpoint_be_champion(tmp_
     assert reevals == {cks[100]: [], cks[200]: [0.95], cks[300]: [0.7]}
 
 
+def test_a_tie_goes_to_the_leg_that_went_on_from_the_trial_its_lineage_counted(tmp_path, monkeypatch):
+    """Every candidate finishes 0 % (the stairs at difficulty 1.0): the leg whose 1,024 steps went on from the
+    trial's 2,048 is the more trained, though its own run counted fewer."""
+    from starter_kit_schedule.db.models import Trial
+    from starter_kit_schedule.trainer import evaluate as evaluate_mod
+
+    plan = walker_stage_plan(initial_checkpoint=None, warm_start=None)
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "stage", 0.1, "tie", tmp_path / "runs")
+    with store.session() as s:
+        st = repo.campaign(s, "tie").stages[0]
+        cks = []
+        for kind, steps, lineage in (("search", 2048, []), ("retrain", 1024, [{"env_steps": 2048}])):
+            t = Trial(stage_id=st.id, kind=kind, params={}, reward_variant="flat_nav_v4", seed=1, steps=steps,
+                      status="completed", score=0.0)
+            s.add(t)
+            s.flush()
+            cks.append(repo.add_checkpoint(s, t.id, f"ck_{kind}.pt", 8, steps, "final", {"lineage": lineage}).id)
+        stage_id = st.id
+
+    class Result:
+        seed, episodes = 0, 200
+
+        def __init__(self, path):
+            pass
+
+        def model_dump(self, mode):
+            return {"reach_centre_rate": 0.0, "official": None, "course": None, "fall_rate": 0.5}
+
+    monkeypatch.setattr(evaluate_mod, "evaluate", lambda path, *a, **k: Result(path))
+    assert Scheduler(store, "tie")._name_champion(stage_id, plan.stages[0]) == cks[1]
+
+
 def _retraining_plan(patience: int, legs=(), **bumps_updates):
     """The smoke plan, one trial a stage, whose second stage never promotes: it retrains `patience` times."""
     plan = load_plan("smoke")

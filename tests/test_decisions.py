@@ -4,7 +4,7 @@ import pytest
 
 from starter_kit_schedule.decisions import (
     checkpoint_rank_key, decide_promotion, engine_screen_failure, metric_value, pick_checkpoints, screen_failure, stage_budget, trial_deadline,
-    trial_score,
+    trained_steps, trial_score,
 )
 
 
@@ -140,3 +140,8 @@ def test_a_leg_lost_while_it_ran_starts_where_it_started_not_from_a_new_champion
     assert round_start(134, []) == 134  # a round not run yet: the champion
     assert round_start(134, [(58, 124, 17_700_000), (59, 134, 900_000)]) == 124  # the one that trained most
     assert round_start(134, [(60, 124, 0)]) == 134  # queued and lost before it ran: decided afresh
+
+
+def test_a_checkpoints_training_counts_the_legs_its_lineage_records():
+    assert trained_steps(1024, {"lineage": [{"env_steps": 2048}, {"env_steps": 512}]}) == 3584
+    assert trained_steps(1024, {}) == trained_steps(1024, {"lineage": []}) == 1024
