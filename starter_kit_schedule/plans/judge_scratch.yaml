@@ -29,7 +29,8 @@ stages:
     num_envs: 256
     trials: 1
     promotion: {metric: official_mean, threshold: 19.9, max_fall_rate: 0.0, patience: 1, sim: motrixsim,
-                screens: [{kind: face_away, episodes: 100, max_failure_rate: 0.0}]}
+                screens: [{kind: face_away, episodes: 100, max_failure_rate: 0.0},
+                          {kind: engine, sim: mujoco, episodes: 1000}]}  # the issue's bar holds in MuJoCo too
     budget_share: 1.0
     eval_episodes: 50
     eval_every: 200
