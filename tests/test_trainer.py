@@ -255,6 +255,40 @@ def test_symmetry_augmentation_trains_on_every_batch_and_its_mirror(tmp_path):
     assert plain.alg.symmetry is None
 
 
+def test_the_logged_mirror_loss_is_rsl_rls_without_a_second_actor_forward(tmp_path):
+    from rsl_rl.extensions import Symmetry
+
+    from starter_kit_schedule.trainer.trainer import MirrorLossFromTheUpdate
+
+    ppo = PPOConfig(**{**TINY_PPO.model_dump(), "symmetry_augmentation": True})
+    cfg = tiny(tmp_path, ppo=ppo, env_overrides={"observation": {"height_scan": True}})
+    trainer = Trainer(cfg)
+    ext, pairs, forwards = trainer.alg.symmetry, [], []
+    assert isinstance(ext, MirrorLossFromTheUpdate)
+    actor_forward = trainer.alg.actor.forward
+
+    def counted(*a, **k):
+        forwards.append(1)
+        return actor_forward(*a, **k)
+
+    def both(actor, batch, n):
+        forwards.clear()
+        ours = MirrorLossFromTheUpdate.compute_loss(ext, actor, batch, n)
+        ran = len(forwards)
+        theirs = Symmetry.compute_loss(ext, actor, batch, n)  # rsl-rl's: the actor once more over the batch
+        pairs.append((ours.item(), theirs.item(), ran, len(forwards) - ran))
+        return ours
+
+    trainer.alg.actor.forward = counted
+    ext.compute_loss = both
+    trainer.learn()
+    assert len(pairs) == 2 * 2  # iterations × mini-batches
+    for ours, theirs, ours_ran, theirs_ran in pairs:
+        assert ours == pytest.approx(theirs, rel=1e-5, abs=1e-9) and ours_ran == 0 and theirs_ran == 1
+    assert Trainer(tiny(tmp_path, "rsl"), rsl_mirror_log=True).alg.symmetry is None  # no augmentation, no extension
+    assert type(Trainer(tiny(tmp_path, "rsl2", ppo=ppo), rsl_mirror_log=True).alg.symmetry) is Symmetry
+
+
 @pytest.mark.parametrize("path", sorted((Path(__file__).parents[1] / "starter_kit_schedule" / "configs").glob("*.yaml")),
                          ids=lambda p: p.stem)
 def test_shipped_train_configs_load_with_their_env_and_reward(path):

@@ -156,6 +156,8 @@ def bench_train(
     env: list[str] = typer.Option(["vbot_navigation_section001"], help="env ids, each measured in turn"),
     levels: int = typer.Option(0, min=0, help="course envs in MuJoCo: train on this many terrain levels "
                                "(0: none), the worlds spread over all of them"),
+    symmetry: bool = typer.Option(False, "--symmetry", help="train with the symmetry augmentation, its mirror loss "
+                                  "logged by rsl-rl (a second actor forward) and from the update's means, side by side"),
 ) -> None:
     """End-to-end PPO training steps/s beside env-only and raw physics steps/s, same run."""
     import starter_kit
@@ -172,18 +174,23 @@ def bench_train(
         raise UserError(f"--levels: {flat[0]} has no course terrain to level; pick course envs")
     table = Table(title=f"training throughput (default PPO, {iterations} iterations of 24 steps per env"
                         + (f", {levels} terrain levels in MuJoCo" if levels else "") + ")")
-    for col in ("env", "engine", "worlds", "training steps/s", f"× {sim[0]}", "env-only steps/s",
-                "raw physics steps/s", "time in env", "time in update"):
+    variants = [("rsl-rl's", True), ("the update's", False)] if symmetry else [("", False)]
+    first_col = f"× {sim[0]}" + (", rsl-rl's mirror log" if symmetry else "")
+    for col in ("env", "engine", *(("mirror loss logged from",) if symmetry else ()), "worlds", "training steps/s",
+                first_col, "env-only steps/s", "raw physics steps/s", "time in env", "time in update"):
         table.add_column(col, justify="right")
     figure = lambda v: "—" if v is None else f"{v:,.0f}"  # noqa: E731
     for env_id in env:
         first: dict[int, float] = {}
         for n in ns:
             for engine in sim:
-                r = training_throughput(n, iterations, env_id=env_id, backend=engine,
-                                        levels=levels if engine == "mujoco" else 0)
-                first.setdefault(n, r.train_steps_per_s)
-                table.add_row(env_id.removeprefix("vbot_navigation_"), engine, str(n), f"{r.train_steps_per_s:,.0f}",
-                              f"{r.train_steps_per_s / first[n]:.2f}", figure(r.env_steps_per_s),
-                              figure(r.physics_steps_per_s), f"{r.env_share:.0%}", f"{r.update_share:.0%}")
+                for k, (log, rsl) in enumerate(variants):
+                    r = training_throughput(n, iterations, env_id=env_id, backend=engine,
+                                            levels=levels if engine == "mujoco" else 0, symmetry=symmetry,
+                                            rsl_mirror_log=rsl, env_only=k == 0)
+                    first.setdefault(n, r.train_steps_per_s)
+                    table.add_row(env_id.removeprefix("vbot_navigation_"), engine, *((log,) if symmetry else ()),
+                                  str(n), f"{r.train_steps_per_s:,.0f}", f"{r.train_steps_per_s / first[n]:.2f}",
+                                  figure(r.env_steps_per_s), figure(r.physics_steps_per_s), f"{r.env_share:.0%}",
+                                  f"{r.update_share:.0%}")
     console.print(table)

@@ -20,6 +20,7 @@ from typing import Callable, Literal
 import numpy as np
 import torch
 from rsl_rl.algorithms import PPO
+from rsl_rl.extensions import Symmetry
 from rsl_rl.models import MLPModel
 from tensordict import TensorDict
 from torch.utils.tensorboard import SummaryWriter
@@ -129,10 +130,33 @@ def seed_everything(seed: int) -> None:
     torch.manual_seed(seed)
 
 
+class MirrorLossFromTheUpdate(Symmetry):
+    """rsl-rl's symmetry extension whose logged mirror loss (detached: augmentation trains, the loss only
+    reports) is read from the action means of the update's own forward pass over the augmented batch,
+    not from a second forward of the actor over it: the same number for one forward less per mini-batch
+    (12 % of judge-scratch-1's MotrixSim iterations, py-spy). With the mirror loss trained, rsl-rl's own."""
+
+    @classmethod
+    def replacing(cls, ext: Symmetry) -> "MirrorLossFromTheUpdate":
+        new = cls.__new__(cls)
+        new.__dict__.update(ext.__dict__)
+        return new
+
+    def compute_loss(self, actor: MLPModel, batch, original_batch_size: int) -> torch.Tensor:
+        if self.use_mirror_loss or not self.use_data_augmentation:
+            return super().compute_loss(actor, batch, original_batch_size)
+        with torch.no_grad():
+            means = actor.output_distribution_params[0]  # PPO.update's forward over this very batch
+            _, mirrored = self.data_augmentation_func(env=self.env, obs=None, actions=means[:original_batch_size])
+            return torch.nn.functional.mse_loss(means[original_batch_size:], mirrored[original_batch_size:])
+
+
 class Trainer:
     """One training run in one run folder. Use `train()` unless you need the pieces."""
 
-    def __init__(self, cfg: TrainConfig, resume: bool = False):
+    def __init__(self, cfg: TrainConfig, resume: bool = False, *, rsl_mirror_log: bool = False):
+        """rsl_mirror_log: keep rsl-rl's own mirror-loss log (a second actor forward; `automl bench train
+        --symmetry` measures the difference)."""
         self.cfg = cfg
         self.run_dir = Path(cfg.run_dir)
         torch.set_num_threads(min(cfg.torch_threads, owned_cpus()))  # never more threads than cores owned
@@ -147,6 +171,8 @@ class Trainer:
         with contextlib.redirect_stdout(io.StringIO()):  # rsl-rl prints the models
             self.alg: PPO = PPO.construct_algorithm(self.venv.get_observations(), self.venv,
                                                    rsl_train_cfg(cfg.ppo, self.obs_groups, augment), "cpu")
+        if self.alg.symmetry is not None and not rsl_mirror_log:
+            self.alg.symmetry = MirrorLossFromTheUpdate.replacing(self.alg.symmetry)
         self.iteration = 0
         self.env_steps = 0
         self.checkpoints: list[Path] = []
@@ -589,6 +615,7 @@ def load_policy(path: Path) -> tuple[CheckpointMeta, Callable[[dict[str, np.ndar
     return meta, _numpy_policy(rebuild(meta, state, "actor", path))
 
 
-def train(cfg: TrainConfig, callback: Callback | None = None, resume: bool = False) -> TrainResult:
+def train(cfg: TrainConfig, callback: Callback | None = None, resume: bool = False, *,
+          rsl_mirror_log: bool = False) -> TrainResult:
     """Train from scratch, warm-started (cfg.warm_start) or resumed (resume=True, same run_dir)."""
-    return Trainer(cfg, resume=resume).learn(callback)
+    return Trainer(cfg, resume=resume, rsl_mirror_log=rsl_mirror_log).learn(callback)
