@@ -167,6 +167,7 @@ def test_a_campaign_archived_from_sqlite_restores_onto_postgres_and_takes_new_ro
 
     monkeypatch.chdir(tmp_path)
     recorded_campaign(tmp_path)
+    (tmp_path / "runs").mkdir()  # its run folder (the recorded checkpoints have no files there: rows alone)
     res = CliRunner().invoke(app, ["archive", "rec", "--to", "arch", "--db", f"sqlite:///{tmp_path / 'db.sqlite'}"])
     assert res.exit_code == 0, res.output
     res = CliRunner().invoke(app, ["restore", "arch", "--db", pg])
