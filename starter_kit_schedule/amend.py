@@ -31,7 +31,7 @@ def plan_changes(old: Any, new: Any, at: str = "") -> list[str]:
 
     if isinstance(old, dict) and isinstance(new, dict):
         return [c for k in sorted(old.keys() | new.keys(), key=str) for c in plan_changes(old.get(k), new.get(k), key(k))]
-    if isinstance(old, list) and isinstance(new, list) and old and new and isinstance(old[0], dict):
+    if isinstance(old, list) and isinstance(new, list) and (old or new) and isinstance((old or new)[0], dict):
         return [c for k in range(max(len(old), len(new)))
                 for c in plan_changes(old[k] if k < len(old) else None, new[k] if k < len(new) else None, key(k))]
     return [] if old == new else [at]
@@ -68,6 +68,9 @@ def amend_plan(store: Store, campaign_id: str, plan: Plan, source: str) -> list[
         if before != after:
             raise CampaignError(f"--plan {source}: its stages are {', '.join(after)}; campaign {campaign_id!r}'s are "
                                 f"{', '.join(before)} (an amendment changes stages, it does not add, drop or reorder them)")
+        if plan.execution.archive_to is None and old.execution.archive_to is not None:  # set by --archive-to, not a file
+            plan = plan.model_copy(update={"execution": plan.execution.model_copy(
+                update={"archive_to": old.execution.archive_to})})
         changes = plan_changes(old.model_dump(mode="json"), plan.model_dump(mode="json"))  # keys added since: defaults
         if not changes:
             return []

@@ -727,6 +727,32 @@ def test_an_amendment_names_only_what_it_changes_in_a_plan_stored_before_a_key_e
         assert plan_from_json(repo.campaign(s, "old").plan).stages[1].plateau_patience == 3
 
 
+def test_a_started_stage_without_legs_may_be_given_its_first_leg(tmp_path):
+    """judge-scratch-1's trial had run when its misses showed what a leg should train on: the stage had no
+    legs, and adding one was refused as a leg it had run ("leg ?")."""
+    from datetime import datetime, timezone
+
+    from starter_kit_schedule.amend import amend_plan
+    from starter_kit_schedule.db.models import Trial
+
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    plan = _retraining_plan(1)
+    create_campaign(store, plan, "full", 0.2, "first", tmp_path / "runs")
+    with store.session() as s:
+        bumps = repo.campaign(s, "first").stages[1]
+        bumps.status = "running"
+        s.add(Trial(stage_id=bumps.id, kind="search", params={}, reward_variant="course_s1_v1", seed=1, steps=1024,
+                    status="completed", started_at=datetime.now(timezone.utc), iteration=8, score=0.0))
+        camp = repo.campaign(s, "first")
+        camp.plan = {**camp.plan, "execution": {**camp.plan["execution"], "archive_to": "archives/first"}}
+    leg = Leg(steps=512, train_overrides={"termination": {"episode_seconds": 2.0}})
+    changes = amend_plan(store, "first", _retraining_plan(1, (leg,)), "new.yaml")
+    assert changes == ["stages.1.legs.0"]  # the archive kept by `--archive-to` stays: a plan file does not name one
+    with store.session() as s:
+        stored = plan_from_json(repo.campaign(s, "first").plan)
+        assert stored.stages[1].legs == (leg,) and stored.execution.archive_to == "archives/first"
+
+
 def test_a_full_campaign_can_start_the_curriculum_at_a_later_stage(tmp_path):
     """`--mode full --stage X` runs X and every stage after it (the earlier ones are skipped), and a
     stage that warm-starts needs a champion to stand in for the skipped one's."""

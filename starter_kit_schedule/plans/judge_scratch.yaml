@@ -26,6 +26,15 @@ stages:
     search:
       learning_rate: {kind: fixed, value: 1.0e-3}
     steps_per_trial: 60000000
+    # judge-scratch-1 reached 16-18.5 / 20 by 6 M steps and stayed there to 16 M: the trial ends once four
+    # evaluations have not beaten its best running mean, and the leg below goes on
+    plateau_patience: 4
+    # its misses were dogs spawned facing the centre that never took a step (7 of 50 at 16 M steps, MotrixSim):
+    # half its training spawns face away, so a straight-ahead launch was a tenth of what it trained on. The leg
+    # trains on the official uniform spawns
+    legs:
+      - train_overrides: {curriculum: {facing_away_share: 0.0}}
+        steps: 20000000
     num_envs: 256
     trials: 1
     promotion: {metric: official_mean, threshold: 19.9, max_fall_rate: 0.0, patience: 1, sim: motrixsim,
