@@ -7,8 +7,7 @@ from typing import Optional
 
 import typer
 
-from starter_kit_schedule.cli.campaign import DB_HELP, _store
-from starter_kit_schedule.cli.common import app, console, user_errors
+from starter_kit_schedule.cli.common import DB_HELP, app, console, open_store, user_errors
 
 
 @app.command()
@@ -21,7 +20,7 @@ def archive(campaign: str = typer.Argument(..., help="the campaign to pack"),
     from starter_kit_schedule.archive import archive_campaign
 
     dest = to if to is not None else Path("archives") / campaign
-    manifest = archive_campaign(_store(db, readonly=True, campaign=campaign), campaign, dest)
+    manifest = archive_campaign(open_store(db, readonly=True, campaign=campaign), campaign, dest)
     size = sum({f["archived"]: f["bytes"] for f in manifest["files"]}.values()) / 1e6
     console.print(f"archived {campaign} to {dest}: {len(manifest['files'])} files ({size:.1f} MB), "
                   f"{manifest['checkpoints']['carried']} of {manifest['checkpoints']['recorded']} checkpoints; "
@@ -38,7 +37,7 @@ def restore(src: Path = typer.Argument(..., help="an archive folder written by `
     from starter_kit_schedule.archive import read_manifest, restore_campaign
 
     read_manifest(src)  # a folder that is not an archive is refused before any database is opened
-    done = restore_campaign(src, _store(db, create=True))
+    done = restore_campaign(src, open_store(db, create=True))
     console.print(f"restored {done['campaign']}: {done['files']} files written ({done['already_there']} already there)"
                   f"; `automl resume {done['campaign']}` goes on")
     for path in done["missing"]:

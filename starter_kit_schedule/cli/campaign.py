@@ -11,23 +11,8 @@ from typing import Optional
 import typer
 from rich.table import Table
 
-from starter_kit_schedule.cli.common import UserError, app, console, fmt_levels, fmt_seconds, stop_on_signals, user_errors
-
-DB_HELP = "campaign database URL (default: sqlite:///runs/automl.db, or $MOTRIX_DB)"
-
-
-def _store(db: Optional[str], readonly: bool = False, create: bool = False, campaign: Optional[str] = None,
-           none: str = "no campaign"):
-    """The campaign database, opened only once the rest of the input is checked: read-only for
-    commands that only look; only starting a campaign may create it. Where there is no database
-    file, the campaign asked for (or `none`) is what the message leads with."""
-    from starter_kit_schedule.db.store import NoDatabase, Store
-
-    try:
-        return Store(db, readonly=readonly, create=create)
-    except NoDatabase as err:
-        raise NoDatabase(f"{f'unknown campaign {campaign!r}' if campaign else none}: {err}") from None
-
+from starter_kit_schedule.cli.common import (DB_HELP, UserError, app, console, fmt_levels, fmt_seconds, open_store,
+                                             stop_on_signals, user_errors)
 
 def _stored_plan(store, camp):
     """A campaign's plan snapshot, checked as a plan file would be (a corrupt one is bad input)."""
@@ -114,7 +99,7 @@ def start_campaign(mode: str, plan: str, budget_hours: float, hp_trials: Optiona
     check_campaign_input(p, mode, budget_hours, campaign, stage, warm_from)
     if archive_to is not None:
         _check_archive_to(archive_to, campaign)
-    store = _store(db, create=True)
+    store = open_store(db, create=True)
     create_campaign(store, p, mode, budget_hours, campaign, Path("runs/campaigns") / campaign, stage, warm_from)
     console.print(f"campaign {campaign} (database {store.shown}); `automl status {campaign}` to follow it")
     _run_campaign(store, campaign)
@@ -178,7 +163,7 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
     from starter_kit_schedule.plan import load_plan
     from starter_kit_schedule.scheduler import Scheduler, check_new_budget, set_archive, set_budget
 
-    store = _store(db, campaign=campaign, none="no campaign to resume")
+    store = open_store(db, campaign=campaign, none="no campaign to resume")
     with store.session() as s:
         camp = repo.campaign(s, campaign) if campaign else repo.latest_campaign(s)
         if camp is None:
@@ -270,7 +255,7 @@ def status(campaign: Optional[str] = typer.Argument(None, help="default: the new
     """The campaign report: stages and champions, trials, budget spent/left, warnings."""
     from starter_kit_schedule.status import report
 
-    store = _store(db, readonly=True, campaign=campaign, none="no campaigns")
+    store = open_store(db, readonly=True, campaign=campaign, none="no campaigns")
     try:
         r = report(store, campaign)
     except LookupError as err:
@@ -318,7 +303,7 @@ def promote(campaign: str, stage: str = typer.Option(..., help="stage name"),
 
     if (trial is None) == (checkpoint is None):
         raise UserError("give exactly one of --trial N or --checkpoint PATH")
-    store = _store(db, campaign=campaign)
+    store = open_store(db, campaign=campaign)
     _check_pin(store, campaign, stage, trial, checkpoint)
     result = pin_champion(store, campaign, stage, trial, checkpoint)
     console.print(result)
@@ -361,7 +346,7 @@ def checkpoints(campaign: str, db: Optional[str] = typer.Option(None, help=DB_HE
     """List a campaign's checkpoints with their evaluations; --gc frees disk."""
     from starter_kit_schedule.manual import collect_garbage, list_checkpoints
 
-    store = _store(db, readonly=not gc, campaign=campaign)
+    store = open_store(db, readonly=not gc, campaign=campaign)
     rows = list_checkpoints(store, campaign)
     if gc:
         freed, kept = collect_garbage(store, campaign)
@@ -384,7 +369,7 @@ app.add_typer(db_app, name="db")
 @user_errors
 def db_upgrade(db: Optional[str] = typer.Option(None, help=DB_HELP)) -> None:
     """Bring an existing campaign database to this code's schema (read-only commands never do)."""
-    store = _store(db, none="no database to upgrade")  # checked as every command checks it, then upgraded
+    store = open_store(db, none="no database to upgrade")  # checked as every command checks it, then upgraded
     was, now = store.opened_at, store.revision()
     console.print(f"{store.shown}: schema revision {was} → {now}" if was != now
                   else f"{store.shown}: already at schema revision {now}")
@@ -404,7 +389,7 @@ def submit(campaign: str = typer.Argument(..., help="the campaign whose champion
     Everything is checked first; the folder appears only when all of it is written."""
     from starter_kit_schedule.submission import SubmissionError, build_pack, check_submission
 
-    store = _store(db, readonly=True, campaign=campaign)
+    store = open_store(db, readonly=True, campaign=campaign)
     try:
         plan = check_submission(store, campaign, out, video_seconds)
     except SubmissionError as err:

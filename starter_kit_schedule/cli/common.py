@@ -185,3 +185,19 @@ def stop_on_signals(answer: str = "stopping at the next callback, saving a check
     finally:
         for sig, handler in previous.items():
             signal.signal(sig, handler)
+
+
+DB_HELP = "campaign database URL (default: sqlite:///runs/automl.db, or $MOTRIX_DB)"
+
+
+def open_store(db: str | None, readonly: bool = False, create: bool = False, campaign: str | None = None,
+               none: str = "no campaign"):
+    """The campaign database, opened only once the rest of the input is checked: read-only for
+    commands that only look; only starting a campaign may create it. Where there is no database
+    file, the campaign asked for (or `none`) is what the message leads with."""
+    from starter_kit_schedule.db.store import NoDatabase, Store
+
+    try:
+        return Store(db, readonly=readonly, create=create)
+    except NoDatabase as err:
+        raise NoDatabase(f"{f'unknown campaign {campaign!r}' if campaign else none}: {err}") from None
