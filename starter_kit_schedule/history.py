@@ -34,13 +34,17 @@ def finished_trials(s, stage) -> list[Past]:
 
 def seed_params(s, stage, plan_stage) -> list[dict[str, Any]]:
     """What the stage tries first: the previous stage's champion's parameters, then the plan's seed
-    configs, each restricted to the parameters this stage searches."""
+    configs, each restricted to the parameters this stage searches and moved inside their ranges."""
     prev = next((x for x in stage.campaign.stages if x.index == stage.index - 1), None)
     first = []
     if prev is not None and prev.champion_checkpoint_id is not None:
         first.append(repo.checkpoint(s, prev.champion_checkpoint_id).trial.params)
-    usable = lambda p: {k: v for k, v in p.items()  # noqa: E731
-                        if k in plan_stage.search and plan_stage.search[k].kind != "fixed"}
+
+    def usable(params: dict[str, Any]) -> dict[str, Any]:  # this stage's searched ones, inside its ranges
+        inside = {k: plan_stage.search[k].inside(v) for k, v in params.items()
+                  if k in plan_stage.search and plan_stage.search[k].kind != "fixed"}
+        return {k: v for k, v in inside.items() if v is not None}
+
     return [u for u in (usable(p) for p in [*first, *plan_stage.seed_params]) if u]
 
 

@@ -45,6 +45,17 @@ class Param(FrozenFinite):
             raise ValueError("a fixed parameter needs a value")
         return self
 
+    def inside(self, value: Any) -> Any:
+        """value moved into this dimension's range (None: not a value it can take). Why: a stage
+        seeds its search with the previous champion's parameters, which another range may not hold
+        (a walker saved at its schedule's 1e-5 floor, a search from 5e-5), and Optuna would run it."""
+        if self.kind == "categorical":
+            return value if value in self.choices else None
+        if self.kind in ("float", "int") and isinstance(value, (int, float)) and not isinstance(value, bool):
+            inside = min(max(value, self.low), self.high)
+            return int(round(inside)) if self.kind == "int" else float(inside)
+        return None
+
 
 # What a search parameter may set: PPO settings, and reward weights as "reward.<term>".
 SEARCHABLE = {"learning_rate", "entropy_coef", "num_learning_epochs", "num_mini_batches", "gamma", "lam",
@@ -388,6 +399,11 @@ def check_train_configs(plan: Plan, source: str) -> None:
             if unknown := [k for k in params if k not in s.search]:
                 raise PlanError(f"{at}.seed_params.{j}.{unknown[0]}': not a search parameter of the stage; "
                                 f"searched: {', '.join(s.search) or '(none)'}")
+            for k, v in params.items():
+                dim = s.search[k]
+                if dim.kind != "fixed" and dim.inside(v) != v:
+                    allowed = f"one of {list(dim.choices)}" if dim.kind == "categorical" else f"{dim.low} … {dim.high}"
+                    raise PlanError(f"{at}.seed_params.{j}.{k}': {v!r} is outside its search ({allowed})")
         env = plan.stage_env_overrides(s)
         for key, overrides in (("env_overrides", env), ("train_overrides", merge_overrides(env, s.train_overrides))):
             try:

@@ -49,6 +49,7 @@ PLANS = {  # file name → text (bytes where the case is the encoding)
     "plan_search_weight.yaml": _smoke("reward.progress: {kind: float, low: 1.0, high: 3.0}",
                                       "reward.progress: {kind: categorical, choices: [1.0, lots]}"),
     "plan_seed_params.yaml": _smoke("trials: 2\n", "trials: 2\n    seed_params: [{entropy_coef: 0.1}]\n"),
+    "plan_seed_range.yaml": _smoke("trials: 2\n", "trials: 2\n    seed_params: [{learning_rate: 0.5}]\n"),
     "plan_nan.yaml": _smoke("budget_share: 0.5", "budget_share: .nan"),
     "plan_inf.yaml": _smoke("threshold: 0.0", "threshold: .inf"),
     "plan_env_id.yaml": _smoke("env_id: vbot_navigation_section01\n", "env_id: vbot_navigation_moon\n"),
@@ -268,6 +269,7 @@ def _rows():
                    "plan_dup_nested.yaml": ["duplicate key 'trials'"], "plan_non_utf8.yaml": ["UTF-8"],
                    "plan_search_range.yaml": ["learning_rate", "-1.0"],
                    "plan_search_weight.yaml": ["reward.progress", "lots"], "plan_seed_params.yaml": ["entropy_coef"],
+                   "plan_seed_range.yaml": ["seed_params.0.learning_rate", "0.5", "0.0001 … 0.001"],
                    "plan_nan.yaml": ["budget_share"], "plan_inf.yaml": ["threshold"],
                    "plan_env_id.yaml": ["vbot_navigation_moon"], "plan_variant.yaml": ["nope_v9"],
                    "plan_list.yaml": ["expected a mapping"], "plan_malformed.yaml": ["malformed YAML"]}[name]

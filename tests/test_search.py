@@ -75,3 +75,20 @@ def test_importances_and_figures_need_two_complete_trials_of_a_searched_paramete
     three = one + [Past({"learning_rate": v}, TrialStatus.COMPLETED, v * 1e3) for v in (4e-4, 8e-4)]
     assert search.param_importances(SPACE, three) == pytest.approx({"learning_rate": 1.0})
     assert set(search.study_figures(SPACE, three)) >= {"history"}
+
+
+def test_the_previous_champions_parameters_seed_the_search_inside_its_ranges(monkeypatch):
+    """quick's waves stage searched 5e-5 … 3e-4 and its first trial ran at 1e-5, the flat champion's
+    saved LR: a seed outside a range is moved to its edge, a choice the stage does not offer dropped."""
+    from starter_kit_schedule import history
+
+    champion = NS(trial=NS(params={"learning_rate": 1e-5, "num_learning_epochs": 5, "gamma": 0.99}))
+    monkeypatch.setattr(history.repo, "checkpoint", lambda s, i: {7: champion}[i])
+    space = {**SPACE, "num_learning_epochs": Param(kind="categorical", choices=(4, 8))}
+    stage = NS(index=1, campaign=NS(stages=[NS(index=0, champion_checkpoint_id=7)]))
+    cfg = NS(search=space, seed_params=({"learning_rate": 5e-4, "num_learning_epochs": 8},))
+    assert history.seed_params(None, stage, cfg) == [{"learning_rate": 1e-4},
+                                                     {"learning_rate": 5e-4, "num_learning_epochs": 8}]
+    assert Param(kind="float", low=1e-4, high=1e-3).inside(2e-3) == 1e-3
+    assert Param(kind="int", low=2, high=6).inside(7.0) == 6
+    assert Param(kind="categorical", choices=("a", "b")).inside("c") is None
