@@ -14,7 +14,7 @@ from typing import Any
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.plan import LEG_KEY, Plan, plan_from_json
-from starter_kit_schedule.scheduler import CampaignError
+from starter_kit_schedule.campaign_setup import CampaignError
 from starter_kit_schedule.states import TERMINAL, StageStatus, TrialKind
 
 

@@ -8,7 +8,8 @@ from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.decisions import metric_value
 from starter_kit_schedule.plan import plan_from_json
-from starter_kit_schedule.scheduler import CampaignError, record_external, reeval_seed
+from starter_kit_schedule.campaign_setup import CampaignError, record_external
+from starter_kit_schedule.scheduler import reeval_seed
 from starter_kit_schedule.states import StageStatus, TrialKind
 
 

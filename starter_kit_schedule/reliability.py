@@ -254,7 +254,7 @@ def write_hard(db: str, name: str, seconds: float, ready=lambda: None) -> dict:
     transaction each, for `seconds` after ready() returns. Returns what it committed and how many
     lock errors it met."""
     from starter_kit_schedule.plan import load_plan
-    from starter_kit_schedule.scheduler import create_campaign
+    from starter_kit_schedule.campaign_setup import create_campaign
 
     store = Store(db, migrate=False)
     create_campaign(store, load_plan("smoke"), "full", 1.0, name, Path("runs") / name)

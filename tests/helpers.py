@@ -12,7 +12,7 @@ from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import Trial
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.plan import load_plan
-from starter_kit_schedule.scheduler import create_campaign
+from starter_kit_schedule.campaign_setup import create_campaign
 from starter_kit_schedule.states import StageStatus, TrialStatus
 
 FLAT = "vbot_navigation_section001"

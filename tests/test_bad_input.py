@@ -23,7 +23,7 @@ from reward_library.library import SHIPPED_DIR
 from starter_kit_schedule.cli import app
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.plan import load_plan
-from starter_kit_schedule.scheduler import create_campaign
+from starter_kit_schedule.campaign_setup import create_campaign
 
 ROOT = Path(__file__).resolve().parents[1]
 WALKER = ROOT / "starter_kit_schedule" / "pretrained" / "flat_walker.pt"

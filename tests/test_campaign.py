@@ -14,7 +14,8 @@ from starter_kit_schedule.cli import app
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.plan import Leg, Param, PlanError, Screen, load_plan, plan_from_json
-from starter_kit_schedule.scheduler import Scheduler, create_campaign
+from starter_kit_schedule.campaign_setup import create_campaign
+from starter_kit_schedule.scheduler import Scheduler
 from starter_kit_schedule.states import TrialStatus
 from starter_kit_schedule.trainer.config import PPOConfig
 from starter_kit_schedule.trainer.lineage import lineage
@@ -629,7 +630,7 @@ def test_resume_with_an_amended_plan_goes_on_under_it_and_refuses_to_restart_a_t
     plateau rule, which ends the resumed leg), recorded as an event; an amendment that would change
     the stopped trial's training, or the stages, is refused and writes nothing."""
     from starter_kit_schedule.amend import amend_plan
-    from starter_kit_schedule.scheduler import CampaignError
+    from starter_kit_schedule.campaign_setup import CampaignError
 
     leg = Leg(lr_multiplier=0.5, steps=8192)
 
@@ -665,7 +666,8 @@ def test_a_leg_queued_but_never_started_when_the_stop_came_may_still_be_amended(
     import signal as sig
 
     from starter_kit_schedule.amend import amend_plan
-    from starter_kit_schedule.scheduler import CampaignError, CampaignInterrupted
+    from starter_kit_schedule.campaign_setup import CampaignError
+    from starter_kit_schedule.scheduler import CampaignInterrupted
 
     store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
     create_campaign(store, _retraining_plan(2, (Leg(steps=512), Leg(steps=512))), "full", 0.2, "queued",
@@ -756,7 +758,7 @@ def test_a_started_stage_without_legs_may_be_given_its_first_leg(tmp_path):
 def test_a_full_campaign_can_start_the_curriculum_at_a_later_stage(tmp_path):
     """`--mode full --stage X` runs X and every stage after it (the earlier ones are skipped), and a
     stage that warm-starts needs a champion to stand in for the skipped one's."""
-    from starter_kit_schedule.scheduler import CampaignError, stages_to_run
+    from starter_kit_schedule.campaign_setup import CampaignError, stages_to_run
 
     plan = load_plan("default")
     names = [s.name for s in plan.stages]

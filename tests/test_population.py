@@ -9,7 +9,8 @@ from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.decisions import Member, population_next
 from starter_kit_schedule.plan import Population, load_plan
-from starter_kit_schedule.scheduler import CampaignInterrupted, Scheduler, create_campaign
+from starter_kit_schedule.campaign_setup import create_campaign
+from starter_kit_schedule.scheduler import CampaignInterrupted, Scheduler
 from starter_kit_schedule.states import TrialStatus
 
 LR = {"learning_rate": (1e-4, 1e-3, False)}

@@ -16,7 +16,8 @@ from starter_kit_schedule.db.models import Event, Trial
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.decisions import unclocked_s
 from starter_kit_schedule.plan import load_plan
-from starter_kit_schedule.scheduler import CHARGE_S, Scheduler, create_campaign, make_executor
+from starter_kit_schedule.campaign_setup import create_campaign
+from starter_kit_schedule.scheduler import CHARGE_S, Scheduler, make_executor
 
 KILLS = 3  # of the orchestrator, and as many of a worker
 SEED = 33  # of the kill moments: a failure is replayed by the same seed

@@ -8,7 +8,7 @@ import pytest
 
 from starter_kit_schedule.plan import load_plan
 from starter_kit_schedule.report import build
-from starter_kit_schedule.scheduler import create_campaign
+from starter_kit_schedule.campaign_setup import create_campaign
 
 from helpers import recorded_campaign
 

@@ -49,7 +49,7 @@ def start_campaign(mode: str, plan: str, budget_hours: float, hp_trials: Optiona
                    cpus_per_trial: Optional[int] = None, archive_to: Optional[Path] = None) -> None:
     """`automl --mode ...`: check the plan and every flag, then open the database, write, and run."""
     from starter_kit_schedule.plan import load_plan
-    from starter_kit_schedule.scheduler import check_campaign_input, create_campaign
+    from starter_kit_schedule.campaign_setup import check_campaign_input, create_campaign
 
     if mode == "eval":
         if checkpoint is None:
@@ -161,7 +161,8 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
     from starter_kit_schedule.db import repo
     from starter_kit_schedule.amend import amend_plan
     from starter_kit_schedule.plan import load_plan
-    from starter_kit_schedule.scheduler import Scheduler, check_new_budget, set_archive, set_budget
+    from starter_kit_schedule.campaign_setup import check_new_budget, set_archive, set_budget
+    from starter_kit_schedule.scheduler import Scheduler
 
     store = open_store(db, campaign=campaign, none="no campaign to resume")
     with store.session() as s:
@@ -313,7 +314,7 @@ def _check_pin(store, campaign: str, stage: str, trial: Optional[int], checkpoin
     """Everything promote would stop at, checked before the evaluation runs (minutes): campaign,
     stored plan, stage, trial, checkpoint and its fit. pin_champion writes only after it."""
     from starter_kit_schedule.db import repo
-    from starter_kit_schedule.scheduler import CampaignError
+    from starter_kit_schedule.campaign_setup import CampaignError
 
     with store.session() as s:
         camp = repo.campaign(s, campaign)

@@ -93,7 +93,7 @@ def bad_input_errors() -> tuple[type[Exception], ...]:
     from starter_kit_schedule.db.store import StoreError
     from starter_kit_schedule.export import ExportError
     from starter_kit_schedule.plan import PlanError
-    from starter_kit_schedule.scheduler import CampaignError
+    from starter_kit_schedule.campaign_setup import CampaignError
     from starter_kit_schedule.trainer.checkpoint import CheckpointError
 
     return (UserError, UnknownEnvError, EnvConfigError, RewardConfigError, YamlFileError, CheckpointError, PlanError,
