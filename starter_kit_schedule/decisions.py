@@ -53,6 +53,16 @@ def trial_deadline(stage_left_s: float, trials_left: int) -> float:
     return max(stage_left_s, 0.0) / max(trials_left, 1) * (1 - EVAL_OVERHEAD)
 
 
+def steps_at_deadline(steps_now: int, steps_at_start: int, elapsed_s: float, deadline_s: float) -> int | None:
+    """Where a running trial's steps will be when its deadline stops it, at its rate so far in this
+    run (None: too early to tell). Why: a long trial whose stage budget ends before its planned steps
+    stops there without a word (course-10's stairs: 150 M steps planned, ~6k steps/s, 4.2 h)."""
+    done = steps_now - steps_at_start
+    if elapsed_s < 60.0 or done <= 0:
+        return None
+    return int(steps_now + done / elapsed_s * max(deadline_s - elapsed_s, 0.0))
+
+
 @dataclass(frozen=True)
 class TrialScore:
     score: float  # final window: the mean of the last `window` evaluations

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from starter_kit_schedule.db import repo
+from starter_kit_schedule.decisions import steps_at_deadline
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.states import CampaignStatus, StageStatus, TrialKind, TrialStatus
 
@@ -50,6 +51,9 @@ def report(store: Store, campaign_id: str | None = None) -> dict:
                 if t.status == TrialStatus.RUNNING and repo.seconds_since(t.heartbeat_at) > STALE_HEARTBEAT_S:
                     warnings.append(f"trial {t.id} ({st.name}) is running but its heartbeat is "
                                     f"{repo.seconds_since(t.heartbeat_at):.0f} s old (stale worker?)")
+            for t in st.trials:
+                if why := _short_of_its_steps(t, camp.id):
+                    warnings.append(f"trial {t.id} ({st.name}) {why}")
         done = [t for t in trials_out if t["wall_s"]]
         per_trial = sum(t["wall_s"] for t in done) / len(done) if done else None
         remaining = sum(1 for st in camp.stages if st.status in (StageStatus.PENDING, StageStatus.RUNNING))
@@ -62,6 +66,25 @@ def report(store: Store, campaign_id: str | None = None) -> dict:
             "events": [{"at": e.at.isoformat(), "level": e.level, "kind": e.kind, "message": e.message}
                        for e in repo.events(s, camp.id)[-20:]],
         }
+
+
+SHORT_OF_STEPS = 0.95  # a projected end below this share of the planned steps is worth a warning
+
+
+def _short_of_its_steps(t, campaign_id: str) -> str | None:
+    """A running trial that its deadline will stop well before its planned steps, at its rate so far."""
+    if t.status != TrialStatus.RUNNING or not t.deadline_s or t.started_at is None or t.heartbeat_at is None:
+        return None
+    started = repo.as_utc(t.started_at)
+    elapsed = (repo.as_utc(t.heartbeat_at) - started).total_seconds()
+    resumed_at = max((c.env_steps for c in t.checkpoints if repo.as_utc(c.created_at) <= started), default=0)
+    projected = steps_at_deadline(t.env_steps or 0, resumed_at, elapsed, t.deadline_s)
+    if projected is None or projected >= SHORT_OF_STEPS * t.steps:
+        return None
+    rate = ((t.env_steps or 0) - resumed_at) / elapsed
+    return (f"will reach its deadline near {projected / 1e6:.1f} M of its {t.steps / 1e6:.1f} M steps "
+            f"({rate:,.0f} steps/s); to give it more, stop the campaign and `automl resume {campaign_id} "
+            f"--budget-hours H` (it goes on from its last checkpoint under a new deadline)")
 
 
 def trial_levels(trial) -> list[tuple[int, list[int]]]:

@@ -3,7 +3,7 @@
 import pytest
 
 from starter_kit_schedule.decisions import (
-    checkpoint_rank_key, decide_promotion, engine_screen_failure, metric_value, pick_checkpoints, screen_failure, stage_budget, trial_deadline,
+    checkpoint_rank_key, decide_promotion, engine_screen_failure, metric_value, pick_checkpoints, screen_failure, stage_budget, steps_at_deadline, trial_deadline,
     trained_steps, trial_score,
 )
 
@@ -14,6 +14,13 @@ def test_stage_budget_passes_unused_time_to_later_stages():
     assert stage_budget(100.0, 10.0, [1, 1, 2], 1) == pytest.approx(30.0)
     assert stage_budget(100.0, 150.0, [1, 1], 1) == 0.0
     assert trial_deadline(100.0, 4) == pytest.approx(25.0 * 0.85)
+
+
+def test_a_running_trials_steps_at_its_deadline_follow_its_rate_in_this_run():
+    assert steps_at_deadline(4_000_000, 1_000_000, 600.0, 1800.0) == 10_000_000  # 5k steps/s for 20 min more
+    assert steps_at_deadline(4_000_000, 1_000_000, 1900.0, 1800.0) == 4_000_000  # past it: where it is
+    assert steps_at_deadline(50_000, 0, 30.0, 1800.0) is None  # the first seconds say nothing yet
+    assert steps_at_deadline(1_000_000, 1_000_000, 600.0, 1800.0) is None
 
 
 def test_trial_score_uses_the_final_window_and_flags_peak_then_decline():

@@ -72,3 +72,30 @@ def test_a_course_champion_shows_where_its_points_are_won_and_lost(tmp_path):
                             5.2, {"fall_rate": 0.3, "course": course})
     page = build(store, "rec")
     assert "smiley 1 80%, packet 3 0%" in page and "bump field 7, ramp 1 2" in page
+
+
+def test_status_warns_when_a_running_trials_deadline_comes_before_its_planned_steps(tmp_path):
+    """course-10's stairs trial: 150 M steps planned, a deadline its rate reaches near 60 M. The rate
+    counts this run's steps only (a trial that went on from a lost run's checkpoint started there)."""
+    from datetime import datetime, timedelta, timezone
+
+    from starter_kit_schedule.db import repo
+    from starter_kit_schedule.db.models import Trial
+    from starter_kit_schedule.states import TrialStatus
+    from starter_kit_schedule.status import report
+
+    store = recorded_campaign(tmp_path)
+    now = datetime.now(timezone.utc)
+    with store.session() as s:
+        bumps = repo.campaign(s, "rec").stages[1]
+        for k, (steps, deadline_s) in enumerate(((150_000_000, 3 * 3600.0), (1_300_000, 3 * 3600.0))):
+            t = Trial(stage_id=bumps.id, params={"learning_rate": 1e-4}, reward_variant="course_s1_v1", seed=20 + k,
+                      steps=steps, status=TrialStatus.RUNNING, deadline_s=deadline_s, started_at=now - timedelta(hours=1),
+                      heartbeat_at=now, env_steps=1_000_000 + 3_600_000)
+            s.add(t)
+            s.flush()
+            ck = repo.add_checkpoint(s, t.id, str(tmp_path / f"lost_{k}.pt"), 40, 1_000_000, "periodic", {})
+            ck.created_at = now - timedelta(hours=2)  # the lost run's, before this one started: 1 M not counted
+    warned = [w for w in report(store, "rec")["warnings"] if "deadline" in w]
+    assert len(warned) == 1 and "near 11.8 M of its 150.0 M steps (1,000 steps/s)" in warned[0], warned
+    assert "automl resume rec --budget-hours H" in warned[0]
