@@ -19,7 +19,9 @@ install: $(BIN)/automl
 
 test: install
 	@command -v chromium >/dev/null || echo "note: install Debian chromium for the report test (apt-get install chromium chromium-driver)"
-	MUJOCO_GL=egl $(BIN)/pytest -q
+	# two workers (pytest-xdist) for the rest; the tests that time things or use the cluster run alone after
+	MUJOCO_GL=egl $(BIN)/pytest -q -n 2 -m "not slow and not serial and not cluster"
+	MUJOCO_GL=egl $(BIN)/pytest -q -m "not slow and (serial or cluster)"
 
 slow: install
 	MUJOCO_GL=egl $(BIN)/pytest -q -m slow

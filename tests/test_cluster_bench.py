@@ -5,6 +5,8 @@ import pytest
 
 from starter_kit_schedule.cluster_bench import BenchRow, cases, run_case, tail_seconds
 
+pytestmark = pytest.mark.serial  # wall-time accounting
+
 
 def test_the_unexplained_time_is_the_start_the_time_between_trials_and_the_finish():
     # two slots, four trials of 100 s: slot A runs 5-105 and 107-207, slot B 6-106 and 108-200 (a

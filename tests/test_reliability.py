@@ -19,6 +19,8 @@ from starter_kit_schedule.plan import load_plan
 from starter_kit_schedule.campaign_setup import create_campaign
 from starter_kit_schedule.scheduler import CHARGE_S, Scheduler, make_executor
 
+pytestmark = pytest.mark.serial  # kill moments and the budget clock, to the second
+
 KILLS = 3  # of the orchestrator, and as many of a worker
 SEED = 33  # of the kill moments: a failure is replayed by the same seed
 KILL_SPAN_S = 25.0  # the moments fall within this: the 4× smoke campaign of warm-forked workers runs longer quiet

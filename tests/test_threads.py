@@ -10,11 +10,14 @@ import pytest
 from starter_kit.threads import CpuConfigError, owned_cpus
 from starter_kit_schedule.trainer.share import Proc, run_case
 
+pytestmark = pytest.mark.serial  # thread pools and trainings side by side: alone on the machine
+
 PROBE = """
 import json, os, sys
 import starter_kit                      # sets the thread environment
 import torch                            # reads it at load
 from starter_kit import make_env
+
 env = make_env("vbot_navigation_section001", num_envs=2, seed=0)
 print(json.dumps({"omp": os.environ["OMP_NUM_THREADS"], "wait": os.environ["OMP_WAIT_POLICY"],
                   "torch": torch.get_num_threads(), "batch": env.physics.batch.nthread}))
