@@ -14,6 +14,7 @@ from rich.table import Table
 from starter_kit_schedule.cli.common import (DB_HELP, UserError, app, console, fmt_levels, fmt_seconds, open_store,
                                              stop_on_signals, user_errors)
 
+
 def _stored_plan(store, camp):
     """A campaign's plan snapshot, checked as a plan file would be (a corrupt one is bad input)."""
     from starter_kit_schedule.plan import check_plan, plan_from_json
