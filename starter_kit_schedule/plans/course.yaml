@@ -198,20 +198,28 @@ stages:
     steps_per_trial: 150000000
     num_envs: 1024
     trials: 1
+    # course-10's evaluations at iteration 1050 and 1200 (15 MotrixSim episodes each, 40 s as the judges run
+    # them) finished 5 and 7 of 15; 4 of the 12 falls at 1200 came on the platform at the finish, where a dog
+    # trained on 20 s episodes had never stood for long: the legs train the judges' 40 s
     legs:
       # on the levels from where the trial ended, then both engines at the official difficulty
-      - steps: 40000000
+      - train_overrides: {termination: {episode_seconds: 40.0}}
+        steps: 40000000
         keep_levels: true
-      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
+                          termination: {episode_seconds: 40.0}}
         steps: 10000000
     promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 3, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.4
-    # no plateau rule: a policy learning from nothing finishes 0 % at difficulty 1.0 for tens of millions of
-    # steps (course-6's section 1 scored 0-0.8 / 20 in MotrixSim over its first 30 M), and "not better than 0"
-    # would end it there
-    eval_episodes: 30
+    # no plateau rule at the start: a policy learning from nothing finishes 0 % at difficulty 1.0 for tens of
+    # millions of steps (course-6's section 1 scored 0-0.8 / 20 in MotrixSim over its first 30 M), and "not
+    # better than 0" would end it there. Amended once course-10's finishes began (iteration 1050): 30
+    # intermediate episodes (from 15) to tell checkpoints apart, and the trial ends once eight evaluations in
+    # a row (~30 M steps) have not beaten its best running mean
+    eval_episodes: 60
     eval_every: 150
+    plateau_patience: 8
     top_k: 1
     reeval_episodes: 200
     reeval_peak: true
