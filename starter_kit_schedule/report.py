@@ -23,7 +23,7 @@ from starter_kit_schedule.db import repo  # noqa: E402
 from starter_kit_schedule.db.store import Store  # noqa: E402
 from starter_kit_schedule.plan import plan_from_json  # noqa: E402
 from starter_kit_schedule.states import StageStatus, TrialKind, TrialStatus  # noqa: E402
-from starter_kit_schedule.status import mean_level  # noqa: E402
+from starter_kit_schedule.status import mean_level, shown_status  # noqa: E402
 from starter_kit_schedule.status import report as status_report  # noqa: E402
 
 STYLE = """
@@ -182,7 +182,7 @@ def build(store: Store, campaign_id: str | None, png_dir: Path | None = None,
         else:
             sec.append(_table(["trial", "kind", "status", "score", "peak", "env steps", "time", "effective LR",
                                "params", "error"], [[
-                t["id"], t["kind"], t["status"], _fmt(t["score"]), _fmt(t["peak"]) + (" ↘" if t["peak_then_decline"]
+                t["id"], t["kind"], shown_status(t), _fmt(t["score"]), _fmt(t["peak"]) + (" ↘" if t["peak_then_decline"]
                                                                                       else ""),
                 f"{(t['env_steps'] or 0):,}", "—" if not t["wall_s"] else f"{t['wall_s'] / 60:.1f} min",
                 _fmt(t["effective_lr"], ".2e"), html.escape(", ".join(f"{k}={v:.3g}" if isinstance(v, float) else

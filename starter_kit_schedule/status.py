@@ -34,6 +34,7 @@ def report(store: Store, campaign_id: str | None = None) -> dict:
                 "champion": None if champion is None else {"checkpoint": champion.path, "trial": champion.trial_id,
                                                            "env_steps": champion.env_steps, "evaluation": champ_eval},
             })
+            taker = went_on_as(st.trials)
             for t in st.trials:
                 trials_out.append({
                     "id": t.id, "stage": st.name, "kind": str(t.kind), "optuna": t.optuna_number,
@@ -41,7 +42,7 @@ def report(store: Store, campaign_id: str | None = None) -> dict:
                     "params": t.params, "reward": t.reward_id or t.reward_variant, "seed": t.seed,
                     "score": t.score, "peak": t.peak_score, "peak_then_decline": t.peak_then_decline,
                     "env_steps": t.env_steps, "steps": t.steps, "wall_s": t.wall_s, "effective_lr": t.effective_lr,
-                    "run_dir": t.run_dir, "error": t.error, "levels": trial_levels(t),
+                    "run_dir": t.run_dir, "error": t.error, "levels": trial_levels(t), "went_on_as": taker.get(t.id),
                 })
                 if t.status == TrialStatus.FAILED and t.kind != TrialKind.LOST:
                     warnings.append(f"trial {t.id} ({st.name}) failed: {t.error}")
@@ -85,6 +86,23 @@ def _short_of_its_steps(t, campaign_id: str) -> str | None:
     return (f"will reach its deadline near {projected / 1e6:.1f} M of its {t.steps / 1e6:.1f} M steps "
             f"({rate:,.0f} steps/s); to give it more, stop the campaign and `automl resume {campaign_id} "
             f"--budget-hours H` (it goes on from its last checkpoint under a new deadline)")
+
+
+def went_on_as(trials) -> dict[int, int]:
+    """Lost trial id -> the trial that went on in its run folder (the next one there; a long trial
+    stopped at each session's end is a chain of lost trials, one folder, one run)."""
+    out = {}
+    for t in trials:
+        if t.kind == TrialKind.LOST and t.run_dir:
+            later = [x.id for x in trials if x.id > t.id and x.run_dir == t.run_dir]
+            if later:
+                out[t.id] = min(later)
+    return out
+
+
+def shown_status(row: dict) -> str:
+    """A report row's trial status as the tables show it: a lost trial names the one that went on."""
+    return f"went on as {row['went_on_as']}" if row.get("went_on_as") else row["status"]
 
 
 def trial_levels(trial) -> list[tuple[int, list[int]]]:

@@ -17,6 +17,7 @@ from starter_kit_schedule.plan import Leg, Param, PlanError, Screen, load_plan, 
 from starter_kit_schedule.campaign_setup import create_campaign
 from starter_kit_schedule.scheduler import Scheduler
 from starter_kit_schedule.states import TrialStatus
+from starter_kit_schedule.status import report, shown_status
 from starter_kit_schedule.trainer.config import PPOConfig
 from starter_kit_schedule.trainer.lineage import lineage
 
@@ -606,6 +607,10 @@ def test_a_trial_stopped_midway_goes_on_from_its_last_checkpoint_on_resume(tmp_p
         assert len(repo.trial_evaluations(s, again.id, ("intermediate",))) == len(iterations) - 1
         assert any(f"goes on from lost trial {lost.id}" in e.message for e in repo.events(s, "goon")
                    if e.kind == "trial_resumed")
+        lost_id, again_id = lost.id, again.id
+    rows = {t["id"]: t for t in report(store, "goon")["trials"]}  # the status report names the continuation
+    assert rows[lost_id]["went_on_as"] == again_id and shown_status(rows[lost_id]) == f"went on as {again_id}"
+    assert rows[again_id]["went_on_as"] is None and shown_status(rows[again_id]) == "completed"
 
 
 def test_a_trial_whose_evaluations_plateau_ends_early_and_completes(tmp_path):

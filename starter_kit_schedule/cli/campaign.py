@@ -255,7 +255,7 @@ def status(campaign: Optional[str] = typer.Argument(None, help="default: the new
            png: Optional[Path] = typer.Option(None, help="also write the report's PNGs to this folder"),
            videos: bool = typer.Option(False, "--videos", help="render and embed a clip of each stage champion")) -> None:
     """The campaign report: stages and champions, trials, budget spent/left, warnings."""
-    from starter_kit_schedule.status import report
+    from starter_kit_schedule.status import report, shown_status
 
     store = open_store(db, readonly=True, campaign=campaign, none="no campaigns")
     try:
@@ -284,7 +284,7 @@ def status(campaign: Optional[str] = typer.Argument(None, help="default: the new
     for col in ("id", "stage", "kind", "status", "score", "peak", "steps", "time", "lr", "levels", "params"):
         tt.add_column(col)
     for t in r["trials"]:
-        tt.add_row(str(t["id"]), t["stage"], t["kind"], t["status"], "—" if t["score"] is None else f"{t['score']:.3g}",
+        tt.add_row(str(t["id"]), t["stage"], t["kind"], shown_status(t), "—" if t["score"] is None else f"{t['score']:.3g}",
                    "—" if t["peak"] is None else f"{t['peak']:.3g}" + (" ↘" if t["peak_then_decline"] else ""),
                    f"{(t['env_steps'] or 0):,}", fmt_seconds(t["wall_s"]),
                    "—" if t["effective_lr"] is None else f"{t['effective_lr']:.2e}", fmt_levels(t["levels"]),
