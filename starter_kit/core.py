@@ -153,6 +153,7 @@ class VBotEnv:
         self.arrived = np.zeros(n, bool)
         self.arrival_speed = np.full(n, np.nan)
         self.episode_step = np.zeros(n, np.int64)
+        self.shortened = np.zeros(n, bool)  # an episode begun part-way through its length (`stagger`)
         self.episode_return = z()
         self.term_sums: dict[str, np.ndarray] = {}
         self.event_steps = {name: np.full(n, -1, np.int64) for name in self.task.event_names}
@@ -200,6 +201,14 @@ class VBotEnv:
         self.reset_worlds(np.arange(self.num_envs))
         return self.obs
 
+    def stagger(self, steps: np.ndarray) -> None:
+        """Count every world's running episode as `steps` old (rsl-rl's init_at_random_ep_len), so that
+        the first time-outs spread over an episode length. Those shortened episodes move no world between
+        terrain levels: cut short, their progress would demote worlds that did nothing wrong (course-10's
+        mean level fell 7.8 -> 7.1 after each resume)."""
+        self.episode_step[:] = steps
+        self.shortened[:] = np.asarray(steps) > 0
+
     def reset_worlds(self, ids: np.ndarray) -> None:
         """New episodes in worlds ids: spawn pose from each world's generator, zero memory."""
         ids = np.asarray(ids, dtype=np.int64)
@@ -208,7 +217,9 @@ class VBotEnv:
         if self.levels is not None:  # before the physics resets: the world's next level's model
             ran = (self.episode_step[ids] > 0) & ~self._diverged_now[ids]  # a blown-up world's position means nothing
             ran &= ~self.task.practising[ids]  # an episode begun at the finish says nothing of the level
+            ran &= ~self.shortened[ids]
             self.levels.episodes_end(ids, self.task.progress(ids, self.qpos[ids, :2], self.spawn_pose[ids, :2]), ran)
+        self.shortened[ids] = False
         self.physics.reset(ids)
         spawn = np.array([self.task.spawn(self.rngs[i], i) for i in ids])
         self.events.reset(self._worlds(), ids)  # randomisation, dynamic obstacles

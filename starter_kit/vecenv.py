@@ -40,7 +40,7 @@ class RslVecEnv:
     @episode_length_buf.setter
     def episode_length_buf(self, value: torch.Tensor) -> None:
         # rsl-rl's init_at_random_ep_len spreads the first time-outs over an episode length
-        self.env.episode_step[:] = value.detach().cpu().numpy().astype(np.int64)
+        self.env.stagger(value.detach().cpu().numpy().astype(np.int64))
 
     def _obs(self) -> TensorDict:
         groups = {k: torch.from_numpy(v.copy()) for k, v in self.env.obs.items()}

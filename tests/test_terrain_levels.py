@@ -148,3 +148,23 @@ def test_an_episode_begun_at_the_finish_does_not_move_its_worlds_level():
         env.step(np.zeros((4, 12)))
     env.reset_worlds(np.arange(4))
     assert env.arena.world_level.tolist() == [2, 2, 2, 2]
+
+
+def test_an_episode_cut_short_by_the_staggered_start_does_not_move_its_worlds_level():
+    """A run's start spreads the first time-outs (`stagger`): those episodes end early with little
+    progress and must not demote their worlds; the episodes after them move levels again."""
+    from starter_kit.vecenv import RslVecEnv
+    import torch
+
+    env = make_env("vbot_navigation_stairs", num_envs=4, seed=3, terrain={"levels": LEVELS},
+                   termination={"episode_seconds": 0.1})  # 10 steps: a time-out with no progress demotes
+    venv = RslVecEnv(env)
+    env.arena.world_level[:] = 2
+    env.physics.use_models(np.arange(4), [env.levels.models[2]] * 4)
+    venv.episode_length_buf = torch.tensor([0, 3, 6, 9])  # world 0 runs a whole episode
+    for _ in range(10):
+        venv.step(torch.zeros(4, 12))
+    assert env.arena.world_level.tolist() == [1, 2, 2, 2]  # every world timed out once; only world 0 moved
+    for _ in range(10):
+        venv.step(torch.zeros(4, 12))
+    assert env.arena.world_level.tolist() == [0, 1, 1, 1]  # whole episodes since: each moved down
