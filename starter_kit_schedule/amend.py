@@ -20,7 +20,7 @@ from starter_kit_schedule.states import TERMINAL, StageStatus, TrialKind
 
 # what a stage that has started may change: how its trials are judged, ended and continued, never how
 # one trains (its legs too, those it has not run yet)
-AMENDABLE = frozenset({"plateau_patience", "promotion", "eval_episodes", "eval_every", "top_k", "reeval_episodes",
+AMENDABLE = frozenset({"plateau_patience", "trial_stop_steps", "promotion", "eval_episodes", "eval_every", "top_k", "reeval_episodes",
                        "reeval_peak", "reeval_average", "budget_share", "prune", "legs"})
 
 

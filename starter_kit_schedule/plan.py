@@ -212,6 +212,10 @@ class Stage(FrozenFinite):
     plateau_patience: int = Field(0, ge=0, description="end a trial early once its intermediate evaluations (a "
                                   "running mean of 2) have not beaten their best for this many; it then completes as "
                                   "usual (final evaluation, re-evaluation, legs). 0: every trial runs its steps")
+    trial_stop_steps: int | None = Field(None, gt=0, description="end each search trial once it has trained this "
+                                         "many env steps, short of steps_per_trial; it then completes as usual. "
+                                         "steps_per_trial is part of a trial's training (reward phases read it), "
+                                         "this is not: it may be amended into a running campaign")
     top_k: int = Field(2, ge=1, description="trials re-evaluated on fresh seeds before naming a champion")
     reeval_episodes: int = Field(100, ge=1)
     reeval_peak: bool = Field(False, description="also re-evaluate each top trial's checkpoint with the best "

@@ -79,6 +79,7 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
         t.status, t.pid, t.started_at, t.heartbeat_at = TrialStatus.RUNNING, pid, utcnow(), utcnow()
         env_overrides = plan.eval_env_overrides(stage)  # held-out evaluations: in the promotion rule's engine
         t_params = dict(t.params)
+        stop_steps = stage.trial_stop_steps if t.kind == TrialKind.SEARCH else None
     metric = stage.promotion.metric
     with store.session() as s:  # a run gone on from a lost trial's checkpoint keeps its earlier evaluations
         scores: list[float] = [e.score for e in repo.trial_evaluations(s, trial_id, ("intermediate",))]
@@ -118,6 +119,12 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
                     s, repo.trial(s, trial_id).stage.campaign_id, "plateaued",
                     f"trial {trial_id} ended at iteration {progress.iteration}: its evaluations have not improved "
                     f"for {stage.plateau_patience}"))
+                return True
+            if not stop and stop_steps is not None and progress.env_steps >= stop_steps:  # completes, as above
+                store.transact(lambda s: repo.add_event(
+                    s, repo.trial(s, trial_id).stage.campaign_id, "trial_stop_steps",
+                    f"trial {trial_id} ended at iteration {progress.iteration} ({progress.env_steps:,} env steps): "
+                    f"the stage's trial_stop_steps is {stop_steps:,}"))
                 return True
             return stop or (terminated is not None and terminated.is_set())
 

@@ -630,6 +630,21 @@ def test_a_trial_whose_evaluations_plateau_ends_early_and_completes(tmp_path):
         assert [t.kind for t in st.trials] == ["search", "retrain"]
 
 
+def test_trial_stop_steps_ends_a_search_trial_early_and_its_legs_run_their_own_steps(tmp_path):
+    """trial_stop_steps ends each search trial (completed: final evaluation, then the legs) once it has
+    trained that many env steps, short of steps_per_trial; a leg is a retrain and runs its own steps."""
+    store = _run_to_a_stop(tmp_path, _retraining_plan(1, (Leg(steps=512),), trial_stop_steps=256), "capped")
+    with store.session() as s:
+        st = repo.campaign(s, "capped").stages[1]
+        (search,) = [t for t in st.trials if t.kind == "search"]
+        (leg,) = [t for t in st.trials if t.kind == "retrain"]
+        assert search.status == TrialStatus.COMPLETED and 256 <= search.env_steps < search.steps == 1024
+        assert [e.kind for e in repo.trial_evaluations(s, search.id, ("final",))] == ["final"]
+        assert leg.status == TrialStatus.COMPLETED and leg.env_steps >= 512
+        assert any(e.message.startswith(f"trial {search.id} ended at iteration") for e in repo.events(s, "capped")
+                   if e.kind == "trial_stop_steps")
+
+
 def test_resume_with_an_amended_plan_goes_on_under_it_and_refuses_to_restart_a_trial(tmp_path, monkeypatch):
     """`automl resume --plan`: a campaign stopped in its leg goes on under the amended plan (here: the
     plateau rule, which ends the resumed leg), recorded as an event; an amendment that would change
@@ -652,6 +667,8 @@ def test_resume_with_an_amended_plan_goes_on_under_it_and_refuses_to_restart_a_t
             assert plan_from_json(repo.campaign(s, "amend").plan).stages[1].plateau_patience == 0
         assert amend_plan(store, "amend", _retraining_plan(1, (leg,), plateau_patience=1), "new.yaml") == [
             "stages.1.plateau_patience"]
+        assert amend_plan(store, "amend", _retraining_plan(1, (leg,), plateau_patience=1, trial_stop_steps=10**6),
+                          "newer.yaml") == ["stages.1.trial_stop_steps"]  # how long a trial runs, not how it trains
 
     store = _stop_in_the_leg_then_resume(tmp_path, monkeypatch, "amend", 8192, lambda t: (t.iteration or 0) > 4, amend)
     with store.session() as s:
@@ -661,7 +678,7 @@ def test_resume_with_an_amended_plan_goes_on_under_it_and_refuses_to_restart_a_t
         assert again.run_dir == lost.run_dir and again.status == TrialStatus.COMPLETED  # went on, then plateaued
         assert again.iteration < 8192 // (16 * 8)
         kinds = [e.kind for e in repo.events(s, "amend")]
-        assert kinds.count("plan_amended") == 1 and "plateaued" in kinds[kinds.index("plan_amended"):]
+        assert kinds.count("plan_amended") == 2 and "plateaued" in kinds[kinds.index("plan_amended"):]
 
 
 def test_a_leg_queued_but_never_started_when_the_stop_came_may_still_be_amended(tmp_path):

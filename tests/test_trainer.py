@@ -195,6 +195,23 @@ def test_a_checkpoint_carries_its_control_law_to_evaluation(unclipped_checkpoint
     assert policy_overrides(plain) == {}
 
 
+def test_a_checkpoint_is_evaluated_on_the_route_it_was_trained_to_follow(unclipped_checkpoint, tmp_path):
+    """A stage's route (the stairs' right-hand flights) is the competitor's steering, not a training
+    aid: evaluation on the checkpoint's own env follows it (the default route's left flights are
+    another task), on another env it does not, and an evaluation's own route wins."""
+    from starter_kit_schedule.trainer.evaluate import eval_env_config
+
+    meta, _ = load_checkpoint(unclipped_checkpoint)
+    right = [{"name": "right_stairs", "x": 2.0, "y": 12.2}, {"name": "finish_bingwu", "x": 0.0, "y": 24.33}]
+    run = tiny(tmp_path, "route", env_id="vbot_navigation_stairs", env_overrides={"task": {"waypoints": right}})
+    stairs = meta.model_copy(update={"env_id": "vbot_navigation_stairs", "train_config_json": run.model_dump_json()})
+    assert [w.name for w in eval_env_config(stairs).task.waypoints] == ["right_stairs", "finish_bingwu"]
+    assert eval_env_config(stairs, "vbot_navigation_section02").task.waypoints[0].name == "waves"
+    own = [{"name": "deck", "x": -3.0, "y": 18.0}]
+    assert [w.name for w in eval_env_config(stairs, None, {"task": {"waypoints": own}}).task.waypoints] == ["deck"]
+    assert eval_env_config(meta).env_id == meta.env_id  # a run without a route: the env's own
+
+
 def test_a_warm_start_that_changes_the_control_law_says_so(unclipped_checkpoint, tmp_path):
     ws = WarmStart(checkpoint=unclipped_checkpoint, learning_rate=1e-4)
     clipped = Trainer(tiny(tmp_path, "clipped", warm_start=ws))

@@ -316,9 +316,20 @@ def summarize(ep: EpisodeRecords, dt: float) -> dict:
 
 def eval_env_config(meta: CheckpointMeta, env_id: str | None = None, env_overrides: dict | None = None) -> EnvConfig:
     """The env a checkpoint is evaluated in: env_id (default: the one it was trained on), the
-    overrides its policy needs, then the evaluation's own (e.g. shorter episodes). Raises
-    EnvConfigError on a bad override key or value, before anything is built."""
-    return env_config(env_id or meta.env_id, **merge_overrides(policy_overrides(meta), env_overrides or {}))
+    overrides its policy needs, on its own env the route it was trained to follow, then the
+    evaluation's own (e.g. shorter episodes). Raises EnvConfigError on a bad override key or value,
+    before anything is built."""
+    env_id = env_id or meta.env_id
+    own = merge_overrides(policy_overrides(meta), trained_route(meta) if env_id == meta.env_id else {})
+    return env_config(env_id, **merge_overrides(own, env_overrides or {}))
+
+
+def trained_route(meta: CheckpointMeta) -> dict:
+    """The waypoints a checkpoint was trained on, as an env override (none: the env's own). The route
+    is the competitor's, not the judges' (the velocity command steers at its next waypoint): a stage
+    that sets one (the stairs' right-hand flights) is evaluated on it, not on the env's default."""
+    waypoints = meta.train_config().get("env_overrides", {}).get("task", {}).get("waypoints")
+    return {"task": {"waypoints": waypoints}} if waypoints else {}
 
 
 def evaluate(checkpoint: Path, env_id: str | None = None, episodes: int = 1000, seed: int = 0,
