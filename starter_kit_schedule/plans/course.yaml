@@ -220,6 +220,11 @@ stages:
     eval_episodes: 60
     eval_every: 150
     plateau_patience: 8
+    # course-10's iteration 1500 in MuJoCo (30 episodes on its own route): 47 % finished, 80 % fell, 8 of the 24
+    # falls on the platform within a second of finishing (braking from a run into the stand, which 20 s
+    # episodes at the top levels leave no time to learn): the trial ends at 40 M steps and its first leg
+    # goes on on the levels with the judges' 40 s
+    trial_stop_steps: 40000000
     top_k: 1
     reeval_episodes: 200
     reeval_peak: true
