@@ -141,8 +141,9 @@ class TerrainLevels(Frozen):
     """Training curriculum inside a stage: each world walks its own copy of the course at one of
     `count` difficulties from `min_difficulty` up to the terrain's own `difficulty` (the top level). A
     world moves up a level when its episode covered `promote_progress` of the route and down when it
-    covered less than `demote_progress` (the legged_gym rule over route progress); a world that
-    finishes the top level goes to a random level, so the easy ones are not forgotten. MuJoCo only
+    covered less than `demote_progress` (the legged_gym rule over route progress), and never up after a
+    fall unless `promote_after_fall`; a world that finishes the top level goes to a random level, so the
+    easy ones are not forgotten. MuJoCo only
     (each world steps its own level's model); evaluations build the course without levels."""
 
     count: int = Field(10, ge=2, le=20)
@@ -150,6 +151,9 @@ class TerrainLevels(Frozen):
     start_max_level: int = Field(0, ge=0, description="new worlds start on a level drawn from 0..this")
     promote_progress: float = Field(0.8, gt=0.0, le=1.0)
     demote_progress: float = Field(0.4, ge=0.0, lt=1.0)
+    promote_after_fall: bool = Field(False, description="move up a world whose episode ended in a fall (or off "
+                                     "the course) once it got far enough; the judges void a fallen run, and "
+                                     "course-10's top-level worlds that fell on the far flight were sent away")
 
     @model_validator(mode="after")
     def _ordered(self) -> "TerrainLevels":

@@ -209,8 +209,9 @@ class VBotEnv:
         self.episode_step[:] = steps
         self.shortened[:] = np.asarray(steps) > 0
 
-    def reset_worlds(self, ids: np.ndarray) -> None:
-        """New episodes in worlds ids: spawn pose from each world's generator, zero memory."""
+    def reset_worlds(self, ids: np.ndarray, failed: np.ndarray | None = None) -> None:
+        """New episodes in worlds ids: spawn pose from each world's generator, zero memory. `failed`
+        (per id): the ending episode fell or left the course, which the terrain levels read."""
         ids = np.asarray(ids, dtype=np.int64)
         if ids.size == 0:
             return
@@ -218,7 +219,8 @@ class VBotEnv:
             ran = (self.episode_step[ids] > 0) & ~self._diverged_now[ids]  # a blown-up world's position means nothing
             ran &= ~self.task.practising[ids]  # an episode begun at the finish says nothing of the level
             ran &= ~self.shortened[ids]
-            self.levels.episodes_end(ids, self.task.progress(ids, self.qpos[ids, :2], self.spawn_pose[ids, :2]), ran)
+            self.levels.episodes_end(ids, self.task.progress(ids, self.qpos[ids, :2], self.spawn_pose[ids, :2]), ran,
+                                     None if failed is None else np.asarray(failed, bool))
         self.shortened[ids] = False
         self.physics.reset(ids)
         spawn = np.array([self.task.spawn(self.rngs[i], i) for i in ids])
@@ -280,7 +282,8 @@ class VBotEnv:
         episodes = self._capture_episodes(np.flatnonzero(done), state) if done.any() else None
         self._write_obs(slice(None), self._last_kin, state.stop_ready)
         if self.auto_reset and done.any():
-            self.reset_worlds(np.flatnonzero(done))
+            ended = np.flatnonzero(done)
+            self.reset_worlds(ended, failed=(state.fell | state.out_of_bounds)[ended])
         return StepResult(
             obs=self.obs, reward=reward, terminated=state.terminated, truncated=state.timed_out & ~state.terminated,
             state=state, reward_terms=terms, episodes=episodes,

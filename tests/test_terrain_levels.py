@@ -31,6 +31,30 @@ def test_next_levels_moves_up_far_runs_down_short_ones_and_sends_top_finishers_a
     assert level_difficulties(0.8, cfg).tolist() == [0.0, 0.4, 0.8]
 
 
+def test_a_run_that_fell_far_along_is_not_moved_up_unless_the_plan_says_so():
+    far, failed = np.array([0.9, 0.9, 0.9, 0.1]), np.array([True, False, True, True])
+    rng = np.random.default_rng(0)
+    assert next_levels(np.array([0, 0, 2, 1]), far, _levels(), rng, failed).tolist() == [0, 1, 2, 0]
+    assert next_levels(np.array([0, 0, 1, 1]), far, _levels(promote_after_fall=True), rng, failed).tolist() == [1, 1, 2, 0]
+
+
+def test_a_world_that_falls_at_the_finish_keeps_its_level_through_the_env_step():
+    """The env hands each ended episode's fall to the levels: a dog that finished the route and then fell
+    (course-10's finish platform) stays; with `promote_after_fall` it would have moved up."""
+    for promote_after_fall, expected in [(False, 1), (True, 2)]:
+        env = make_env("vbot_navigation_stairs", num_envs=2, seed=3,
+                       terrain={"levels": {**LEVELS, "promote_after_fall": promote_after_fall}})
+        env.reset()
+        env.arena.world_level[:] = 1
+        env.step(np.zeros((2, 12)))
+        env.task.flags.done["route_done"][:] = True  # progress 1.0 in both
+        env.qpos[0, 3:7] = [0.0, 1.0, 0.0, 0.0]  # world 0 upside down: a fall at the next step
+        env.physics.forward()
+        result = env.step(np.zeros((2, 12)))
+        assert result.terminated.tolist() == [True, False]
+        assert env.arena.world_level.tolist() == [expected, 1]
+
+
 def test_each_world_stands_on_its_own_levels_stairs(stairs):
     env = stairs
     env.arena.world_level[:] = [0, 1, 2, 0, 1, 2]

@@ -23,10 +23,14 @@ def level_difficulties(top: float, levels) -> np.ndarray:
     return np.linspace(levels.min_difficulty, top, levels.count)
 
 
-def next_levels(level: np.ndarray, progress: np.ndarray, levels, rng: np.random.Generator) -> np.ndarray:
+def next_levels(level: np.ndarray, progress: np.ndarray, levels, rng: np.random.Generator,
+                failed: np.ndarray | None = None) -> np.ndarray:
     """Each world's level after an episode that covered `progress` (0..1) of its route: up one at
-    `promote_progress` or more, down one below `demote_progress`; past the top, a random level."""
+    `promote_progress` or more unless it `failed` (fell or left the course: a run the judges void) and
+    `levels.promote_after_fall` is off, down one below `demote_progress`; past the top, a random level."""
     up = progress >= levels.promote_progress
+    if failed is not None and not levels.promote_after_fall:
+        up &= ~failed
     down = progress < levels.demote_progress
     new = level + up.astype(int) - down.astype(int)
     over = new >= levels.count
@@ -118,14 +122,15 @@ class LevelCurriculum:
         self.moves = np.zeros(3, np.int64)  # level changes so far: down, none, up (past the top: by where it lands)
         physics.use_models(np.arange(num_envs), [models[k] for k in arena.world_level])
 
-    def episodes_end(self, ids: np.ndarray, progress: np.ndarray, ran: np.ndarray) -> None:
+    def episodes_end(self, ids: np.ndarray, progress: np.ndarray, ran: np.ndarray,
+                     failed: np.ndarray | None = None) -> None:
         """Worlds ids start new episodes; those that ran one (`ran`: it took a step) move by the
-        progress it made (a reset before any step moves nothing)."""
+        progress it made and whether it `failed` (a reset before any step moves nothing)."""
         if not ran.any():
             return
         done = ids[ran]
         old = self.arena.world_level[done]
-        new = next_levels(old, progress[ran], self.cfg, self.rng)
+        new = next_levels(old, progress[ran], self.cfg, self.rng, None if failed is None else failed[ran])
         self.moves += np.bincount(np.sign(new - old) + 1, minlength=3)
         self.arena.world_level[done] = new
         self.physics.use_models(done, [self.models[k] for k in new])
