@@ -285,6 +285,9 @@ class TerminationConfig(Frozen):
     """When an episode ends. Fall and out-of-bounds are terminal; the time limit is a time-out."""
 
     episode_seconds: float = Field(40.0, gt=0)
+    finish_hold_seconds: float | None = Field(None, gt=0, description="a course episode times out this long "
+                                              "after its route is done (None: at episode_seconds); training the "
+                                              "stop and settle, not half an episode of noisy standing")
     body_contact_is_fall: bool = True
     tilt_limit_deg: float = Field(60.0, gt=0, le=180)  # *(ours)*
     min_base_height: float = Field(0.10, description="base below terrain + this = fall")  # *(ours)*
@@ -354,6 +357,9 @@ class EnvConfig(Frozen):
         if self.curriculum.finish_spawn_share > 0 and self.task.kind != "route":
             raise ValueError("curriculum.finish_spawn_share is for course routes (task.kind 'route'), "
                              f"not task.kind {self.task.kind!r}")
+        if self.termination.finish_hold_seconds is not None and self.task.kind != "route":
+            raise ValueError(f"termination.finish_hold_seconds ({self.termination.finish_hold_seconds}) ends an "
+                             f"episode after its route is done: it needs task.kind 'route', not {self.task.kind!r}")
         return self
 
     @model_validator(mode="after")

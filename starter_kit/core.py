@@ -108,6 +108,8 @@ class VBotEnv:
         self.arena.after_compile(self.model)
         self.events = EventManager(build_terms(cfg, self.arena))
         self.task = make_task(cfg.task, num_envs, self.arena, self.dt, cfg.curriculum)
+        hold = cfg.termination.finish_hold_seconds  # only on routes (EnvConfig checks), whose task fires route_done
+        self.finish_hold_steps = None if hold is None else max(1, round(hold / self.dt))
         self.physics = make_physics(cfg.sim.backend, spec, self.model, num_envs, cfg.sim.nthread or owned_cpus(),
                                     cfg.sim.motrix_share)
         self.levels = None if not isinstance(self.arena, LeveledCourse) else LevelCurriculum(
@@ -383,6 +385,9 @@ class VBotEnv:
         fell &= ~diverged
         oob = self.arena.out_of_bounds(qpos[:, :3], worlds=worlds) & ~diverged & ~fell
         timed_out = self.episode_step >= self.max_episode_steps
+        if self.finish_hold_steps is not None:  # the route done (by an earlier step) that long ago
+            done_at = self.event_steps["route_done"]
+            timed_out |= (done_at >= 0) & (self.episode_step - done_at >= self.finish_hold_steps)
         reached = kin["reached"]
         self.steps_since_reached = np.where(reached, self.steps_since_reached + 1, 0)
         self.arrived |= reached

@@ -2,7 +2,7 @@
 have taught, such as ending a stage's trial when its evaluations plateau), recorded as an event.
 
 A stage not yet started may change in any way; one that has started only in how its trials are
-judged, ended and continued (AMENDABLE, and legs it has not run); and no trial that goes on from its
+judged, ended and continued (AMENDABLE, legs it has not run, and when a leg that runs ends); and no trial that goes on from its
 checkpoint (queued, running, or lost with its folder to be taken over) may change its training: its
 config hash under the new plan must be its hash under the old one, so that no hours of work start over.
 """
@@ -52,8 +52,9 @@ def started_stage_problem(change: str, index: int, name: str, legs_run: set[int]
     if field not in AMENDABLE:
         return (f"{change} changes how stage {name!r} trains, and it has started; a started stage may change "
                 f"only {', '.join(sorted(AMENDABLE))} (the legs it has not run)")
-    if field == "legs" and (len(parts) < 4 or int(parts[3]) in legs_run):
-        return f"{change}: stage {name!r} has run that leg (leg {parts[3] if len(parts) > 3 else '?'})"
+    if field == "legs" and (len(parts) < 4 or int(parts[3]) in legs_run) and parts[4:] != ["stop_steps"]:
+        return (f"{change}: stage {name!r} has run that leg (leg {parts[3] if len(parts) > 3 else '?'}); of a leg "
+                f"that has run only stop_steps may change")
     return None
 
 

@@ -163,6 +163,9 @@ class Leg(FrozenFinite):
                                                           "retrains on from it (None: the stage's warm-start rule's)")
     noise_std: float | None = Field(None, gt=0, description="reset the champion's action std once, at this leg's "
                                     "start: a converged std explores little (course-6's leg 6: 0.12 -> 0.2)")
+    stop_steps: int | None = Field(None, gt=0, description="end this leg's run once it has trained this many env "
+                                   "steps, as if its steps were done: the one key of a leg that may be amended "
+                                   "while the leg runs (its training is unchanged)")
     keep_levels: bool = Field(False, description="start this leg's worlds on the terrain levels its champion's "
                               "run ended on, not on levels 0..start_max_level (course-9's legs each re-climbed "
                               "from their start levels)")

@@ -19,7 +19,7 @@ from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.models import utcnow
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.decisions import NETWORK_KEYS, metric_value, plateaued, trial_score
-from starter_kit_schedule.plan import GENERATION_KEY, plan_from_json
+from starter_kit_schedule.plan import GENERATION_KEY, LEG_KEY, plan_from_json
 from starter_kit_schedule.states import TERMINAL, TrialKind, TrialStatus
 
 INTERMEDIATE_EPISODE_SHARE = 0.5  # intermediate evaluations use half the final evaluation's episodes
@@ -51,6 +51,16 @@ def trial_train_config(s, t, plan=None):
                         warm_base_lr, retrain=continues_its_run(t.kind, t.params), warm_dims=warm_dims)
 
 
+def trial_stop(stage, kind, params: dict) -> tuple[int | None, str]:
+    """The env steps after which a trial's run ends early (completing), and the plan key that says so: a
+    search trial's stage's trial_stop_steps, a leg's first round its stop_steps."""
+    if kind == TrialKind.SEARCH:
+        return stage.trial_stop_steps, "trial_stop_steps"
+    if LEG_KEY in params and params[LEG_KEY] < len(stage.legs):
+        return stage.legs[params[LEG_KEY]].stop_steps, f"legs.{params[LEG_KEY]}.stop_steps"
+    return None, ""
+
+
 def resumable(cfg) -> bool:
     """Whether cfg's run folder holds a checkpoint of this very config to go on from (a lost trial's)."""
     from starter_kit_schedule.trainer.checkpoint import load_checkpoint
@@ -79,7 +89,7 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
         t.status, t.pid, t.started_at, t.heartbeat_at = TrialStatus.RUNNING, pid, utcnow(), utcnow()
         env_overrides = plan.eval_env_overrides(stage)  # held-out evaluations: in the promotion rule's engine
         t_params = dict(t.params)
-        stop_steps = stage.trial_stop_steps if t.kind == TrialKind.SEARCH else None
+        stop_steps, stop_key = trial_stop(stage, t.kind, t_params)
     metric = stage.promotion.metric
     with store.session() as s:  # a run gone on from a lost trial's checkpoint keeps its earlier evaluations
         scores: list[float] = [e.score for e in repo.trial_evaluations(s, trial_id, ("intermediate",))]
@@ -124,7 +134,7 @@ def run_trial(store: Store, trial_id: int) -> TrialStatus:
                 store.transact(lambda s: repo.add_event(
                     s, repo.trial(s, trial_id).stage.campaign_id, "trial_stop_steps",
                     f"trial {trial_id} ended at iteration {progress.iteration} ({progress.env_steps:,} env steps): "
-                    f"the stage's trial_stop_steps is {stop_steps:,}"))
+                    f"the stage's {stop_key} is {stop_steps:,}"))
                 return True
             return stop or (terminated is not None and terminated.is_set())
 

@@ -645,6 +645,18 @@ def test_trial_stop_steps_ends_a_search_trial_early_and_its_legs_run_their_own_s
                    if e.kind == "trial_stop_steps")
 
 
+def test_a_legs_stop_steps_ends_its_run_early_and_it_completes(tmp_path):
+    """Leg.stop_steps ends the leg's run (completed: final evaluation) once it has trained that many env
+    steps, short of its steps (course-10's leg 0, whose 40 s episodes made it worse)."""
+    store = _run_to_a_stop(tmp_path, _retraining_plan(1, (Leg(steps=4096, stop_steps=512),)), "legcap")
+    with store.session() as s:
+        (leg,) = [t for t in repo.campaign(s, "legcap").stages[1].trials if t.kind == "retrain"]
+        assert leg.status == TrialStatus.COMPLETED and 512 <= leg.env_steps < leg.steps == 4096
+        assert [e.kind for e in repo.trial_evaluations(s, leg.id, ("final",))] == ["final"]
+        assert any(e.message.startswith(f"trial {leg.id} ended at iteration") and "legs.0.stop_steps is 512" in e.message
+                   for e in repo.events(s, "legcap") if e.kind == "trial_stop_steps")
+
+
 def test_resume_with_an_amended_plan_goes_on_under_it_and_refuses_to_restart_a_trial(tmp_path, monkeypatch):
     """`automl resume --plan`: a campaign stopped in its leg goes on under the amended plan (here: the
     plateau rule, which ends the resumed leg), recorded as an event; an amendment that would change
@@ -669,6 +681,9 @@ def test_resume_with_an_amended_plan_goes_on_under_it_and_refuses_to_restart_a_t
             "stages.1.plateau_patience"]
         assert amend_plan(store, "amend", _retraining_plan(1, (leg,), plateau_patience=1, trial_stop_steps=10**6),
                           "newer.yaml") == ["stages.1.trial_stop_steps"]  # how long a trial runs, not how it trains
+        ends_later = leg.model_copy(update={"stop_steps": 10**6})  # when the leg that ran ends, not how it trains
+        assert amend_plan(store, "amend", _retraining_plan(1, (ends_later,), plateau_patience=1, trial_stop_steps=10**6),
+                          "newest.yaml") == ["stages.1.legs.0.stop_steps"]
 
     store = _stop_in_the_leg_then_resume(tmp_path, monkeypatch, "amend", 8192, lambda t: (t.iteration or 0) > 4, amend)
     with store.session() as s:
@@ -678,7 +693,7 @@ def test_resume_with_an_amended_plan_goes_on_under_it_and_refuses_to_restart_a_t
         assert again.run_dir == lost.run_dir and again.status == TrialStatus.COMPLETED  # went on, then plateaued
         assert again.iteration < 8192 // (16 * 8)
         kinds = [e.kind for e in repo.events(s, "amend")]
-        assert kinds.count("plan_amended") == 2 and "plateaued" in kinds[kinds.index("plan_amended"):]
+        assert kinds.count("plan_amended") == 3 and "plateaued" in kinds[kinds.index("plan_amended"):]
 
 
 def test_a_leg_queued_but_never_started_when_the_stop_came_may_still_be_amended(tmp_path):

@@ -286,3 +286,31 @@ def test_finish_spawns_start_on_the_last_platform_with_the_route_done_and_celebr
     assert not none.task.practising.any() and (official.qpos[:, 1] < -1.5).all()
     with pytest.raises(EnvConfigError, match="finish_spawn_share is for course routes"):
         make_env("vbot_navigation_section001", num_envs=1, curriculum={"finish_spawn_share": 0.5})
+
+
+def test_a_finish_hold_times_an_episode_out_that_long_after_its_route_is_done():
+    """termination.finish_hold_seconds: the dog on the last waypoint finishes the route, and its episode
+    ends (a time-out, not a terminal) 0.1 s later; the other world's runs on to episode_seconds."""
+    env = make_env("vbot_navigation_stairs", num_envs=2, seed=0, termination={"finish_hold_seconds": 0.1})
+    env.reset()
+    last = len(env.task.waypoints) - 1
+    env.task.index[0] = last
+    xy = env.task.waypoints[last]
+    env.qpos[0, 0:2] = xy
+    env.qpos[0, 2] = env.arena.surface_height(np.array([xy]), worlds=np.array([0]))[0] + env.cfg.task.spawn_height
+    env.physics.forward()
+    ends = []
+    for _ in range(20):
+        r = env.step(np.zeros((2, 12)))
+        ends.append(r.truncated.tolist())
+        if r.truncated[0]:
+            break
+    assert r.episodes is not None and r.episodes.timed_out.tolist() == [True] and not r.terminated.any()
+    finished_at = r.episodes.event_steps["route_done"][0]
+    assert finished_at >= 1 and r.episodes.length[0] == finished_at + 10  # 0.1 s of 10 ms control steps
+    assert not any(e[1] for e in ends)
+
+
+def test_a_finish_hold_is_refused_where_there_is_no_route():
+    with pytest.raises(EnvConfigError, match="finish_hold_seconds"):
+        make_env("vbot_navigation_section001", num_envs=1, termination={"finish_hold_seconds": 5.0})

@@ -201,6 +201,9 @@ stages:
     # course-10's evaluations at iteration 1050 and 1200 (15 MotrixSim episodes each, 40 s as the judges run
     # them) finished 5 and 7 of 15; 4 of the 12 falls at 1200 came on the platform at the finish, where a dog
     # trained on 20 s episodes had never stood for long: the legs train the judges' 40 s
+    # Leg 0's first 6 M steps sent the top level's worlds away as fast as they came (top-level share 0.19 -> 0.12):
+    # a world that fell past half the route (the far flight, the finish platform) counted as promoted, and past the
+    # top that means a random level. Since 8a0dc34 a fallen run moves no world up (`promote_after_fall`, off).
     legs:
       # on the levels from where the trial ended, then both engines at the official difficulty
       - train_overrides: {termination: {episode_seconds: 40.0}}
