@@ -209,8 +209,17 @@ stages:
       - train_overrides: {termination: {episode_seconds: 40.0}}
         steps: 40000000
         keep_levels: true
+        # its 30-episode MotrixSim evaluations at 150, 300, 450: finished 40 %, 23 %, 6.7 %, falls 77-93 %: the
+        # finish-platform falls went (8 -> 1) but the flights' came (up 15, down 10 at 450): 40 s episodes
+        # filled half the batch with noisy standing. Ended at 12 M steps (~iteration 490)
+        stop_steps: 12000000
+      # the judges' 40 s, but an episode ends 8 s after its route is done: the stop and settle on the finish
+      # platform train without the standing crowding out the flights
+      - train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 8.0}}
+        steps: 24000000
+        keep_levels: true
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
-                          termination: {episode_seconds: 40.0}}
+                          termination: {episode_seconds: 40.0, finish_hold_seconds: 8.0}}
         steps: 10000000
     promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 3, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
