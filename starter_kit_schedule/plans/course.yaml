@@ -214,11 +214,15 @@ stages:
         # filled half the batch with noisy standing. Ended at 12 M steps (~iteration 490)
         stop_steps: 12000000
       # the judges' 40 s, but an episode ends 8 s after its route is done: the stop and settle on the finish
-      # platform train without the standing crowding out the flights
-      - train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 8.0}}
+      # platform train without the standing crowding out the flights; and a fall costs 150, not 50 (the trial
+      # fell in 73.5 % of its MotrixSim episodes, half its training episodes: a fall cost under a fifth of
+      # what a finished route pays)
+      - reward: course_stairs_v5
+        train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 8.0}}
         steps: 24000000
         keep_levels: true
-      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
+      - reward: course_stairs_v5
+        train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
                           termination: {episode_seconds: 40.0, finish_hold_seconds: 8.0}}
         steps: 10000000
     promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 3, sim: motrixsim,
