@@ -35,6 +35,11 @@ BODY_POINTS = np.array([[sx * 0.133, sy * 0.101, 0.074] for sx in (-1, 1) for sy
                        + [[0.269, sy * 0.079, 0.166] for sy in (-1, 1)])
 
 
+# what makes a step a fall: a fall box (head or middle) touches the world (the rules), the base tilts past
+# termination.tilt_limit_deg, or it sinks below termination.min_base_height (both ours)
+FALL_CAUSES = ("body_contact", "tilt", "low_base")
+
+
 @dataclass
 class EpisodeRecords:
     """Finished episodes of one step, captured before their worlds were reset."""
@@ -61,6 +66,9 @@ class EpisodeRecords:
     # the stop has to brake (the fast walker ran in at 1.44 m/s and braked entirely inside 0.3 m)
     arrival_speed: np.ndarray
     final_pos: np.ndarray  # (K, 3) base position at the end: where on the course a fall happened
+    # (K,) int8 bit mask of what made the last step a fall (FALL_CAUSES: bit i is cause i), 0 if it did not fall:
+    # a fall box on a step edge while upright is not a dog that tipped over
+    fall_cause: np.ndarray
 
     def __len__(self) -> int:
         return len(self.env_ids)
@@ -149,6 +157,7 @@ class VBotEnv:
         self.prev_foot_pos = z(4, 3)
         self.feet_air_time = z(4)
         self.prev_contact = np.ones((n, 4), bool)
+        self.fall_cause = np.zeros(n, np.int8)  # FALL_CAUSES bits of the last step
         self.prev_distance = z()
         self.min_distance = z()
         self.steps_since_reached = np.zeros(n, np.int64)
@@ -379,10 +388,10 @@ class VBotEnv:
         base_height = qpos[:, 2] - ground
         term = cfg.termination
         upright = -kin["gravity"][:, 2]
-        fell = (upright < self.cos_tilt_limit) | (base_height < term.min_base_height)
-        if term.body_contact_is_fall:
-            fell |= body_contact
-        fell &= ~diverged
+        causes = (body_contact & term.body_contact_is_fall, upright < self.cos_tilt_limit,
+                  base_height < term.min_base_height)  # in FALL_CAUSES' order
+        fell = np.logical_or.reduce(causes) & ~diverged
+        self.fall_cause = np.where(fell, sum(c.astype(np.int8) << i for i, c in enumerate(causes)), 0).astype(np.int8)
         oob = self.arena.out_of_bounds(qpos[:, :3], worlds=worlds) & ~diverged & ~fell
         timed_out = self.episode_step >= self.max_episode_steps
         if self.finish_hold_steps is not None:  # the route done (by an earlier step) that long ago
@@ -464,7 +473,7 @@ class VBotEnv:
             final_distance=state.distance[ids], min_distance=self.min_distance[ids].copy(),
             spawn=self.spawn_pose[ids].copy(), spawn_heading_error=self.spawn_heading_error[ids].copy(),
             final_base_height=state.base_height[ids].copy(), arrival_speed=self.arrival_speed[ids].copy(),
-            final_pos=state.base_pos[ids].copy(),
+            final_pos=state.base_pos[ids].copy(), fall_cause=self.fall_cause[ids].copy(),
         )
 
     def _write_obs(self, ids, kin: dict[str, np.ndarray], stop_ready: np.ndarray) -> None:

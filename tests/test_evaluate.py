@@ -11,8 +11,8 @@ from starter_kit import make_env
 from starter_kit_schedule.cli import app
 from starter_kit_schedule.cli.training import _lying
 from starter_kit.core import EpisodeRecords
-from starter_kit_schedule.trainer.evaluate import (EVAL_SEED_BASE, collect_episodes, evaluate, failures, fall_phases,
-                                                   fall_turn_sides, missed_centre, summarize)
+from starter_kit_schedule.trainer.evaluate import (EVAL_SEED_BASE, collect_episodes, evaluate, failures, fall_causes,
+                                                   fall_phases, fall_turn_sides, missed_centre, summarize)
 from starter_kit_schedule.trainer.trainer import train
 
 from tiny_runs import tiny
@@ -42,10 +42,27 @@ def test_falls_are_told_apart_by_phase():
         out_of_bounds=b(0, 0, 0, 0, 0), timed_out=b(0, 0, 0, 1, 0), diverged=b(0, 0, 0, 0, 1),
         final_distance=np.zeros(n), min_distance=np.zeros(n), spawn=np.zeros((n, 3)),
         spawn_heading_error=np.array([2.9, -3.0, 3.1, 1.0, 2.0]), final_base_height=np.full(n, 0.27),
-        arrival_speed=np.full(n, np.nan), final_pos=np.zeros((n, 3)))
+        arrival_speed=np.full(n, np.nan), final_pos=np.zeros((n, 3)), fall_cause=np.zeros(n, np.int8))
     assert fall_phases(ep, dt=0.01) == {"start_up": 1, "en_route": 1, "after_centre": 1}
     # the diverged world 4 is not scored; the timed-out world 3 did not fall
     assert fall_turn_sides(ep) == {"left": 2, "right": 1}
+
+
+def test_a_fall_records_what_made_it_one():
+    """A dog tipped over in the air falls by tilt alone; one set down with its base in the ground by the low
+    base and its fall box's contact; the evaluation counts each cause and names it on the failure."""
+    env = make_env("vbot_navigation_section001", num_envs=3, seed=0)
+    env.reset()
+    env.qpos[0, 2], env.qpos[0, 3:7] = 1.0, [np.cos(np.pi / 4), np.sin(np.pi / 4), 0.0, 0.0]  # rolled 90 deg, 1 m up
+    env.qpos[1, 2] = 0.05  # upright, the base box in the ground
+    env.physics.forward()
+    r = env.step(np.zeros((3, 12)))
+    assert r.terminated.tolist() == [True, True, False]
+    got = {int(w): int(c) for w, c in zip(r.episodes.env_ids, r.episodes.fall_cause)}
+    assert got == {0: 0b010, 1: 0b101}  # FALL_CAUSES: body_contact, tilt, low_base
+    ep = r.episodes
+    assert fall_causes(ep) == {"body_contact": 1, "tilt": 1, "low_base": 1}
+    assert [f.cause for f in failures(ep, dt=env.dt)] == ["tilt", "body_contact+low_base"]
 
 
 def test_failures_list_each_scored_fall_and_exit_with_its_spawn():
@@ -58,7 +75,7 @@ def test_failures_list_each_scored_fall_and_exit_with_its_spawn():
         final_distance=np.array([9.0, 12.5, 0.1, 5.0]), min_distance=np.array([8.5, 4.0, 0.05, 5.0]),
         spawn=np.array([[10.0, 1.0, 3.0], [-2.0, 11.0, -1.5], [0.0, 0.0, 0.0], [1.0, 1.0, 1.0]]),
         spawn_heading_error=np.array([-2.5, 0.5, 0.0, 1.0]), final_base_height=np.array([0.05, 0.27, 0.27, 0.1]),
-        arrival_speed=np.full(n, np.nan), final_pos=np.zeros((n, 3)))
+        arrival_speed=np.full(n, np.nan), final_pos=np.zeros((n, 3)), fall_cause=np.zeros(n, np.int8))
     got = failures(ep, dt=0.01)
     assert [(f.episode, f.world, f.kind, f.phase) for f in got] == [(0, 3, "fell", "start_up"),
                                                                      (1, 3, "out_of_bounds", "en_route")]
@@ -77,7 +94,8 @@ def test_missed_centre_lists_the_dogs_that_timed_out_short_of_it():
         final_distance=np.array([0.1, 3.2, 9.0, 5.0]), min_distance=np.array([0.05, 3.0, 8.0, 5.0]),
         spawn=np.array([[10.0, 0.0, 0.0], [0.0, 10.5, 1.0], [-10.0, 0.0, 2.0], [1.0, 1.0, 1.0]]),
         spawn_heading_error=np.array([0.1, -2.9, 3.0, 1.0]), final_base_height=np.array([0.27, 0.15, 0.05, 0.27]),
-        arrival_speed=np.array([1.2, np.nan, np.nan, np.nan]), final_pos=np.zeros((n, 3)))
+        arrival_speed=np.array([1.2, np.nan, np.nan, np.nan]), final_pos=np.zeros((n, 3)),
+        fall_cause=np.array([0, 0, 4, 0], np.int8))
     got = missed_centre(ep, dt=0.01)
     # world 0 arrived, world 2 fell (a failure, not a miss), world 3 diverged (not scored)
     assert [(f.episode, f.kind, f.phase, f.at_s, f.final_distance) for f in got] == [(1, "timed_out", "en_route", 40.0, 3.2)]
@@ -86,7 +104,8 @@ def test_missed_centre_lists_the_dogs_that_timed_out_short_of_it():
     # only world 0 arrived and stood to the time limit: its end distance, not the stalled or diverged ones'
     assert summarize(ep, dt=0.01)["stand_end_distance_max"] == 0.1
     assert failures(ep, dt=0.01)[0].arrival_speed is None  # world 2 fell before arriving
-    assert [f.episode for f in failures(ep, dt=0.01)] == [2]
+    assert [(f.episode, f.cause) for f in failures(ep, dt=0.01)] == [(2, "low_base")]
+    assert [f.cause for f in missed_centre(ep, dt=0.01)] == [None]  # no fall, no cause
     assert missed_centre(dataclasses.replace(ep, event_steps={}), dt=0.01) == []  # a route task has no centre
     # the eval command says which stalled dogs are down; an older result without the height says nothing
     assert _lying(got[0]) == ", lying with its base 0.15 m up"

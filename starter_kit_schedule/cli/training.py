@@ -263,6 +263,9 @@ def _eval_table(r) -> Table:
              ("  dogs: target to their left / right at spawn",
               " / ".join(str(r.falls_by_turn_side.get(k, 0)) for k in ("left", "right"))),
              ("out of bounds", pct(r.out_of_bounds_rate))]
+    if r.falls_by_cause:  # empty in evaluations stored before it
+        rows.insert(-1, ("  falls by cause: " + " / ".join(k.replace("_", " ") for k in r.falls_by_cause),
+                         " / ".join(str(n) for n in r.falls_by_cause.values())))
     if centre:
         rows += [("time to centre: mean", sec(r.time_to_centre_mean)), ("  median", sec(r.time_to_centre_p50)),
                  ("  90th percentile", sec(r.time_to_centre_p90)), ("  max", sec(r.time_to_centre_max)),
@@ -312,10 +315,12 @@ def _failure_table(r) -> Table | None:
     more = len(r.failures) - SHOWN_FAILURES
     t = Table(title="falls and out-of-bounds episodes" + (f" (first {SHOWN_FAILURES}; {more} more in --json)"
                                                          if more > 0 else ""))
-    for col in ("episode", "world", "ended", "phase", "at", "spawn x, y, yaw", "target at", "closest", "final", "arrived at"):
+    for col in ("episode", "world", "ended", "cause", "phase", "at", "spawn x, y, yaw", "target at", "closest", "final",
+                "arrived at"):
         t.add_column(col, justify="right")
     for f in r.failures[:SHOWN_FAILURES]:
-        t.add_row(str(f.episode), str(f.world), f.kind, f.phase.replace("_", " "), f"{f.at_s:.2f} s",
+        t.add_row(str(f.episode), str(f.world), f.kind, (f.cause or "").replace("_", " "), f.phase.replace("_", " "),
+                  f"{f.at_s:.2f} s",
                   f"{f.spawn_x:.2f}, {f.spawn_y:.2f}, {f.spawn_yaw:.2f}",
                   _or_dash(f.spawn_heading_error, "{:+.2f} rad"),
                   f"{f.min_distance:.2f} m",

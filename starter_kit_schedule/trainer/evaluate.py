@@ -18,7 +18,7 @@ from starter_kit import make_env
 from starter_kit.config import EnvConfig
 from starter_kit.registry import env_config, merge_overrides
 from starter_kit.symmetry import mirrored_policy
-from starter_kit.core import EpisodeRecords
+from starter_kit.core import FALL_CAUSES, EpisodeRecords
 from starter_kit.scoring import runs_from_episodes, score_rounds
 from starter_kit.terrain.course_geometry import ELEMENTS, CourseGeometry, element_at
 from starter_kit_schedule.trainer.checkpoint import CheckpointMeta, check_compatible, policy_overrides
@@ -90,6 +90,7 @@ class Failure(BaseModel):
     final_distance: float
     final_base_height: float | None = None  # above the terrain; None before it was kept
     arrival_speed: float | None = None  # m/s on first reaching the target; None if it never did (or before it was kept)
+    cause: str | None = None  # a fall's FALL_CAUSES, joined by "+" ("body_contact+tilt"); None if it did not fall (or before it was kept)
 
 
 def lying_down(miss: Failure) -> bool:
@@ -132,6 +133,7 @@ class EvalResult(BaseModel):
     failures: list[Failure] = []  # failures(); empty in evaluations stored before it
     missed_centre: list[Failure] = []  # missed_centre(); empty in evaluations stored before it
     falls_by_turn_side: dict[str, int] = {}  # fall_turn_sides(); empty in evaluations stored before it
+    falls_by_cause: dict[str, int] = {}  # fall_causes(); empty in evaluations stored before it
     env_overrides: dict = {}  # what the evaluation changed in the env (e.g. shorter episodes); {} = as trained
     simulator: str = "mujoco"  # the engine and its timing (SimConfig.describe); evaluations stored before it: MuJoCo
     mirrored: bool = False  # the policy was played in the left-right mirror (symmetry.mirrored_policy)
@@ -244,6 +246,18 @@ def fall_turn_sides(ep: EpisodeRecords) -> dict[str, int]:
             "right": int((fell & (ep.spawn_heading_error <= 0)).sum())}
 
 
+def cause_names(bits: int) -> str:
+    """A fall's cause bit mask as its FALL_CAUSES names, joined by "+"."""
+    return "+".join(name for i, name in enumerate(FALL_CAUSES) if bits >> i & 1)
+
+
+def fall_causes(ep: EpisodeRecords) -> dict[str, int]:
+    """Scored falls by what made them falls (one fall may count under several): a dog whose fall box met a
+    step edge while it stood upright needs another fix than one that tipped over."""
+    fell = ep.fell & ~ep.diverged
+    return {name: int((fell & (ep.fall_cause >> i & 1).astype(bool)).sum()) for i, name in enumerate(FALL_CAUSES)}
+
+
 def failures(ep: EpisodeRecords, dt: float) -> list[Failure]:
     """Every scored fall or out-of-bounds episode, in episode order."""
     return _failure_rows(ep, dt, ep.fell | ep.out_of_bounds)
@@ -268,7 +282,8 @@ def _failure_rows(ep: EpisodeRecords, dt: float, ended: np.ndarray) -> list[Fail
                            spawn_heading_error=float(ep.spawn_heading_error[k]),
                            min_distance=float(ep.min_distance[k]), final_distance=float(ep.final_distance[k]),
                            final_base_height=float(ep.final_base_height[k]),
-                           arrival_speed=float(ep.arrival_speed[k]) if np.isfinite(ep.arrival_speed[k]) else None))
+                           arrival_speed=float(ep.arrival_speed[k]) if np.isfinite(ep.arrival_speed[k]) else None,
+                           cause=cause_names(int(ep.fall_cause[k])) if ep.fell[k] else None))
     return out
 
 
@@ -309,7 +324,7 @@ def summarize(ep: EpisodeRecords, dt: float) -> dict:
         mean_return=float(ep.returns[ok].mean()) if n else 0.0,
         term_sums={k: float(v[ok].mean()) if n else 0.0 for k, v in ep.term_sums.items()},
         official=official, falls_by_phase=fall_phases(ep, dt),
-        falls_by_turn_side=fall_turn_sides(ep), failures=failures(ep, dt),
+        falls_by_turn_side=fall_turn_sides(ep), falls_by_cause=fall_causes(ep), failures=failures(ep, dt),
         missed_centre=missed_centre(ep, dt), **stats,
     )
 
