@@ -10,6 +10,8 @@ from dataclasses import dataclass
 from datetime import datetime
 from typing import Literal, Sequence
 
+from starter_kit_schedule.states import TrialStatus
+
 EVAL_OVERHEAD = 0.15  # share of a trial's time kept for its evaluations *(ours)*
 
 
@@ -244,6 +246,14 @@ def round_start(champion: int | None, lost: Sequence[tuple[int, int | None, int]
     been running for 36 min started over from the new one."""
     ran = [r for r in lost if r[2] > 0 and r[1] is not None]
     return max(ran, key=lambda r: (r[2], r[0]))[1] if ran else champion
+
+
+def previous_leg_end(leg: int, ran: Sequence[tuple[int, int | None, TrialStatus, int | None]]) -> int | None:
+    """The checkpoint a from_previous_leg leg starts from: the final checkpoint of the latest completed
+    trial of leg − 1 (`ran`: trial id, its leg, its status, its final checkpoint); None when that leg
+    left none (skipped, failed), and the leg then continues the champion."""
+    ends = [r for r in ran if r[1] == leg - 1 and r[2] == TrialStatus.COMPLETED and r[3] is not None]
+    return max(ends)[3] if ends else None
 
 
 def lost_twin(params: dict, steps: int, warm_checkpoint_id: int | None, lost: Sequence[LostRun],

@@ -166,6 +166,10 @@ class Leg(FrozenFinite):
     stop_steps: int | None = Field(None, gt=0, description="end this leg's run once it has trained this many env "
                                    "steps, as if its steps were done: the one key of a leg that may be amended "
                                    "while the leg runs (its training is unchanged)")
+    from_previous_leg: bool = Field(False, description="start from the checkpoint the previous leg's run ended on, "
+                                    "not the stage's best: legs that go on one after another, as a curriculum does "
+                                    "(course-10's leg 1 climbed the levels faster than any run before it while its "
+                                    "held-out finishes had not yet passed the champion's)")
     keep_levels: bool = Field(False, description="start this leg's worlds on the terrain levels its champion's "
                               "run ended on, not on levels 0..start_max_level (course-9's legs each re-climbed "
                               "from their start levels)")
@@ -424,6 +428,9 @@ def check_train_configs(plan: Plan, source: str) -> None:
                                                                  leg.train_overrides))
             except EnvConfigError as err:
                 raise PlanError(f"{at}.legs.{j}.train_overrides': {err}") from None
+            if leg.from_previous_leg and j == 0:
+                raise PlanError(f"{at}.legs.0.from_previous_leg': leg 0 has no leg before it (it continues the "
+                                f"stage's best)")
             if leg.keep_levels and getattr(leg_env.terrain, "levels", None) is None:
                 raise PlanError(f"{at}.legs.{j}.keep_levels': the leg trains without terrain levels "
                                 f"(train_overrides.terrain.levels): there are none to keep")

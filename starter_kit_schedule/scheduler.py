@@ -22,7 +22,7 @@ from starter_kit_schedule.executors import Launch, LocalExecutor
 from starter_kit_schedule.warm_workers import kill_group
 from starter_kit_schedule.decisions import (NETWORK_KEYS, Candidate, LostRun, average_members, champion_index,
                                             continuation, decide_promotion, distillation_copies_teacher,
-                                            lost_twin, meets_threshold, metric_value,
+                                            lost_twin, meets_threshold, metric_value, previous_leg_end,
                                             reeval_candidates, round_start, stage_budget,
                                             trained_steps, trial_deadline, unclocked_s)
 from starter_kit_schedule.plan import LEG_KEY, ON_LEG_KEY, plan_from_json
@@ -331,6 +331,11 @@ class Scheduler(PopulationStage, PromotionScreens):
                 st = s.get(Stage, stage_id)
                 leg = continuation(cfg, rounds)
                 st.rounds = rounds + 1
+                if leg is not None and leg.from_previous_leg:
+                    ended = previous_leg_end(rounds, [
+                        (t.id, t.params.get(LEG_KEY), t.status, getattr(repo.final_checkpoint(s, t.id), "id", None))
+                        for t in repo.stage_trials(s, stage_id) if t.kind == TrialKind.RETRAIN])
+                    champion = champion if ended is None else ended
                 if leg is not None:  # a leg lost while it ran goes on from where it started, whatever the champion now
                     champion = round_start(champion, [
                         (t.id, t.warm_start_checkpoint_id, t.env_steps or 0) for t in repo.stage_trials(s, stage_id)

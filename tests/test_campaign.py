@@ -13,7 +13,7 @@ from typer.testing import CliRunner
 from starter_kit_schedule.cli import app
 from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
-from starter_kit_schedule.plan import Leg, Param, PlanError, Screen, load_plan, plan_from_json
+from starter_kit_schedule.plan import Leg, Param, PlanError, Screen, check_plan, load_plan, plan_from_json
 from starter_kit_schedule.campaign_setup import create_campaign
 from starter_kit_schedule.scheduler import Scheduler
 from starter_kit_schedule.states import TrialStatus
@@ -143,9 +143,9 @@ def test_bad_plans_name_the_key(tmp_path):
         load_plan(bad)
     # a check over the whole stage names it without burying the line in the stage's every value
     course = (ROOT / "starter_kit_schedule" / "plans" / "course.yaml").read_text()
-    stairs = "metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 3,"
+    stairs = "metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 5,"
     assert stairs in course
-    bad.write_text(course.replace(stairs, stairs.replace("patience: 3", "patience: 1")))
+    bad.write_text(course.replace(stairs, stairs.replace("patience: 5", "patience: 1")))
     with pytest.raises(PlanError, match=r"stages.2.*promotion.patience 1: a leg past the patience never runs") as err:
         load_plan(bad)
     assert len(str(err.value)) < 400
@@ -655,6 +655,32 @@ def test_a_legs_stop_steps_ends_its_run_early_and_it_completes(tmp_path):
         assert [e.kind for e in repo.trial_evaluations(s, leg.id, ("final",))] == ["final"]
         assert any(e.message.startswith(f"trial {leg.id} ended at iteration") and "legs.0.stop_steps is 512" in e.message
                    for e in repo.events(s, "legcap") if e.kind == "trial_stop_steps")
+
+
+def test_a_from_previous_leg_leg_goes_on_from_where_the_leg_before_it_ended(tmp_path, monkeypatch):
+    """Leg.from_previous_leg: leg 1 warm-starts from leg 0's final checkpoint even while the stage's best
+    is another (here held at the search trial's), as a curriculum goes on; leg 2, without it, the best."""
+    held, name_champion = {}, Scheduler._name_champion
+
+    def search_trials_best(self, stage_id, cfg):  # the retraining stage's best stays its search trial's checkpoint
+        champion = name_champion(self, stage_id, cfg)  # (and is recorded as such)
+        if cfg.name != "bumps":
+            return champion
+        with self.store.session() as s:
+            first = min(t.id for t in repo.stage_trials(s, stage_id) if t.kind == "search")
+            return held.setdefault(stage_id, repo.final_checkpoint(s, first).id)
+
+    monkeypatch.setattr(Scheduler, "_name_champion", search_trials_best)
+    legs = (Leg(steps=512), Leg(steps=512, from_previous_leg=True), Leg(steps=512))
+    store = _run_to_a_stop(tmp_path, _retraining_plan(3, legs), "chain")
+    with store.session() as s:
+        st = repo.campaign(s, "chain").stages[1]
+        leg0, leg1, leg2 = sorted((t for t in st.trials if t.kind == "retrain"), key=lambda t: t.id)
+        best = held[st.id]
+        assert leg0.warm_start_checkpoint_id == best and leg2.warm_start_checkpoint_id == best
+        assert leg1.warm_start_checkpoint_id == repo.final_checkpoint(s, leg0.id).id != best
+    with pytest.raises(PlanError, match="legs.0.from_previous_leg"):
+        check_plan(_retraining_plan(1, (Leg(from_previous_leg=True),)), "chain.yaml")
 
 
 def test_resume_with_an_amended_plan_goes_on_under_it_and_refuses_to_restart_a_trial(tmp_path, monkeypatch):

@@ -221,11 +221,18 @@ stages:
         train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 8.0}}
         steps: 24000000
         keep_levels: true
+      # leg 1 took the worlds from mean level 5.4 to 7.0 of 9 (top-level share 0.12 -> 0.26) in its first 14.5 M
+      # steps, the fastest climb of the stage: the next leg goes on from where it ended, on the levels it ended on
+      - reward: course_stairs_v5
+        train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 8.0}}
+        steps: 40000000
+        keep_levels: true
+        from_previous_leg: true
       - reward: course_stairs_v5
         train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
                           termination: {episode_seconds: 40.0, finish_hold_seconds: 8.0}}
         steps: 10000000
-    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 3, sim: motrixsim,
+    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 5, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.4
     # no plateau rule at the start: a policy learning from nothing finishes 0 % at difficulty 1.0 for tens of
