@@ -222,9 +222,11 @@ stages:
         steps: 24000000
         keep_levels: true
       # leg 1 took the worlds from mean level 5.4 to 7.0 of 9 (top-level share 0.12 -> 0.26) in its first 14.5 M
-      # steps, the fastest climb of the stage: the next leg goes on from where it ended, on the levels it ended on
+      # steps, the fastest climb of the stage: the next leg goes on from where it ended, on the levels it ended on.
+      # Its evaluations at 450-750 still fell on the finish platform in 8-9 of 30 episodes (leg 0's 40 s had
+      # taken those to 1 of 30): the stand past 8 s is not trained, so the hold is 15 s
       - reward: course_stairs_v5
-        train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 8.0}}
+        train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 15.0}}
         steps: 40000000
         keep_levels: true
         from_previous_leg: true
