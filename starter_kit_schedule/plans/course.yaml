@@ -232,7 +232,7 @@ stages:
         from_previous_leg: true
       - reward: course_stairs_v5
         train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
-                          termination: {episode_seconds: 40.0, finish_hold_seconds: 8.0}}
+                          termination: {episode_seconds: 40.0, finish_hold_seconds: 15.0}}
         steps: 10000000
     promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 5, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
