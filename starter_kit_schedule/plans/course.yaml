@@ -222,17 +222,18 @@ stages:
         steps: 24000000
         keep_levels: true
       # leg 1 took the worlds from mean level 5.4 to 7.0 of 9 (top-level share 0.12 -> 0.26) in its first 14.5 M
-      # steps, the fastest climb of the stage: the next leg goes on from where it ended, on the levels it ended on.
-      # Its evaluations at 450-750 still fell on the finish platform in 8-9 of 30 episodes (leg 0's 40 s had
-      # taken those to 1 of 30): the stand past 8 s is not trained, so the hold is 15 s
+      # steps, the fastest climb of the stage. Re-evaluated on 200 MotrixSim episodes its iteration 750 finished
+      # 64.5 % (the stage's best; its final, 977, 47.5 %), and 64 of its 66 % falls came on the finish platform
+      # after the route was done (leg 0's 40 s had taken those to 1 of 30): the stand past 8 s is not trained.
+      # The next leg goes on from the stage's best (not from_previous_leg: leg 1's end is worse) on its levels,
+      # holding 20 s after the finish (a dog that finishes at ~15 s stands ~25 s in the judges' 40 s)
       - reward: course_stairs_v5
-        train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 15.0}}
+        train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0}}
         steps: 40000000
         keep_levels: true
-        from_previous_leg: true
       - reward: course_stairs_v5
         train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
-                          termination: {episode_seconds: 40.0, finish_hold_seconds: 15.0}}
+                          termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0}}
         steps: 10000000
     promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 5, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
