@@ -231,6 +231,10 @@ stages:
         train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0}}
         steps: 40000000
         keep_levels: true
+        # its 30-episode MotrixSim evaluations at 150, 300, 450: finished 63 %, 47 %, 43 %; the finish platform's
+        # falls went (6 -> 2 of 30) and the near flight's came (5 -> 13, 10), the mean level fell 6.9 -> 6.4: as in
+        # leg 0, long stands in the batch cost the climb. Ended at 12 M steps
+        stop_steps: 12000000
       - reward: course_stairs_v5
         train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
                           termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0}}
