@@ -157,7 +157,7 @@ class VBotEnv:
         self.prev_foot_pos = z(4, 3)
         self.feet_air_time = z(4)
         self.prev_contact = np.ones((n, 4), bool)
-        self.fall_cause = np.zeros(n, np.int8)  # FALL_CAUSES bits of the last step
+        self.fall_causes = (np.zeros(n, bool),) * 3  # the last step's FALL_CAUSES masks, packed only for ended episodes
         self.prev_distance = z()
         self.min_distance = z()
         self.steps_since_reached = np.zeros(n, np.int64)
@@ -390,8 +390,8 @@ class VBotEnv:
         upright = -kin["gravity"][:, 2]
         causes = (body_contact & term.body_contact_is_fall, upright < self.cos_tilt_limit,
                   base_height < term.min_base_height)  # in FALL_CAUSES' order
+        self.fall_causes = causes
         fell = np.logical_or.reduce(causes) & ~diverged
-        self.fall_cause = np.where(fell, sum(c.astype(np.int8) << i for i, c in enumerate(causes)), 0).astype(np.int8)
         oob = self.arena.out_of_bounds(qpos[:, :3], worlds=worlds) & ~diverged & ~fell
         timed_out = self.episode_step >= self.max_episode_steps
         if self.finish_hold_steps is not None:  # the route done (by an earlier step) that long ago
@@ -473,7 +473,9 @@ class VBotEnv:
             final_distance=state.distance[ids], min_distance=self.min_distance[ids].copy(),
             spawn=self.spawn_pose[ids].copy(), spawn_heading_error=self.spawn_heading_error[ids].copy(),
             final_base_height=state.base_height[ids].copy(), arrival_speed=self.arrival_speed[ids].copy(),
-            final_pos=state.base_pos[ids].copy(), fall_cause=self.fall_cause[ids].copy(),
+            final_pos=state.base_pos[ids].copy(),
+            fall_cause=np.where(state.fell[ids], sum(c[ids].astype(np.int8) << i for i, c in enumerate(self.fall_causes)),
+                                0).astype(np.int8),
         )
 
     def _write_obs(self, ids, kin: dict[str, np.ndarray], stop_ready: np.ndarray) -> None:
