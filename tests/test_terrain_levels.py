@@ -141,6 +141,7 @@ def test_a_full_reset_moves_no_world_and_a_saved_curriculum_restores(stairs):
     import json
 
     env = stairs
+    env.reset()  # the shared env fresh, so that no episode an earlier test left running ends in the five steps
     env.arena.world_level[:] = [2, 2, 1, 1, 0, 0]
     env.physics.use_models(np.arange(6), [env.levels.models[k] for k in env.arena.world_level])
     for _ in range(5):
