@@ -314,3 +314,25 @@ def test_a_finish_hold_times_an_episode_out_that_long_after_its_route_is_done():
 def test_a_finish_hold_is_refused_where_there_is_no_route():
     with pytest.raises(EnvConfigError, match="finish_hold_seconds"):
         make_env("vbot_navigation_section001", num_envs=1, termination={"finish_hold_seconds": 5.0})
+
+
+def test_the_route_is_done_on_its_last_waypoint_not_on_reaching_the_one_before():
+    """Reaching the penultimate waypoint moves the target on; the route is done only once the dog is
+    within the last waypoint's radius of the last waypoint (the stairs' bottom is 2.1 m from the finish)."""
+    from starter_kit.tasks import TaskInputs
+
+    env = make_env("vbot_navigation_stairs", num_envs=1, seed=0)
+    env.reset()
+    task, last = env.task, len(env.task.waypoints) - 1
+
+    def at(xy):
+        base = np.array([[xy[0], xy[1], 2.0]])
+        return task.update(TaskInputs(base_pos=base, body_xy=base[:, None, :2], yaw=np.zeros(1),
+                                      upright=np.ones(1, bool), ball_touch=np.zeros(1, bool)))[0]
+
+    task.index[0] = last - 1
+    events = at(task.waypoints[last - 1])
+    assert task.index[0] == last and events["waypoint"][0]
+    assert not events["route_done"][0] and not events["route_done_now"][0]
+    assert not at(task.waypoints[last - 1])["route_done"][0]  # standing where it was: still short of the finish
+    assert at(task.waypoints[last])["route_done"][0]
