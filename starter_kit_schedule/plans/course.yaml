@@ -239,6 +239,17 @@ stages:
         train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
                           termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0}}
         steps: 10000000
+      # A MotrixSim probe of leg 2's iteration 150 (40 worlds, eval seed 0): its dogs stand on the finish platform by
+      # trotting in place, crouched (base 0.19-0.21 m, 1-3 feet down, roll rate +-3-4 rad/s), and MotrixSim tips that
+      # over 5-15 s after arrival; and until the route fix (the route was done on reaching the bottom of the down flight)
+      # the finish bonus and the hold's clock started 2.1 m early. course_stairs_v6 charges the trot-stand (the
+      # walker's stand terms); a quarter of the worlds start on the finish platform with the route done, so the stand
+      # trains in both engines beside the climb
+      - reward: course_stairs_v6
+        train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
+                          termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
+                          curriculum: {finish_spawn_share: 0.25}}
+        steps: 15000000
     promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 5, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.4
