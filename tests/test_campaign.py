@@ -839,3 +839,45 @@ def test_a_full_campaign_can_start_the_curriculum_at_a_later_stage(tmp_path):
     with store.session() as s:
         assert [(st.name, st.status) for st in repo.campaign(s, "later").stages] == [("flat", "skipped"),
                                                                                       ("bumps", "pending")]
+
+
+def test_resume_rejudge_reevaluates_a_running_stages_candidates_and_keeps_the_old_results(tmp_path, monkeypatch):
+    """`automl resume --rejudge STAGE` (after a fix to an env or a scorer): the stage's re-evaluations
+    are kept as old_reeval, and its next champion choice re-evaluates every candidate again."""
+    from starter_kit_schedule.cli.campaign import _rejudged_stages
+
+    def rejudge(store):
+        with store.session() as s:
+            before = {e.id: (e.checkpoint_id, e.score) for t in repo.campaign(s, "rejudge").stages[1].trials
+                      for c in t.checkpoints for e in c.evaluations if e.kind == "reeval"}
+        assert before  # the stage chose its champion once before the leg began
+        ((stage_id, name),) = _rejudged_stages(store, "rejudge", ["bumps"])
+        with store.session() as s:
+            assert repo.supersede_judgements(s, stage_id) == len(before)
+        rejudge.before = before
+
+    store = _stop_in_the_leg_then_resume(tmp_path, monkeypatch, "rejudge", 2048, lambda t: (t.iteration or 0) > 0,
+                                         rejudge)
+    with store.session() as s:
+        evals = [e for t in repo.campaign(s, "rejudge").stages[1].trials for c in t.checkpoints for e in c.evaluations]
+        old = {e.id: (e.checkpoint_id, e.score) for e in evals if e.kind == "old_reeval"}
+        assert old == rejudge.before  # kept as they were
+        again = {e.checkpoint_id for e in evals if e.kind == "reeval" and e.id > max(old)}
+        assert {ck for ck, _ in old.values()} <= again  # every candidate judged once more
+
+
+def test_resume_rejudge_of_an_unknown_or_ended_stage_exits_2_and_writes_nothing(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    db = f"sqlite:///{tmp_path / 'automl.db'}"
+    store = Store(db)
+    create_campaign(store, load_plan("smoke"), "full", 0.2, "judged", tmp_path / "runs")
+    with store.session() as s:
+        repo.campaign(s, "judged").stages[0].status = "promoted"
+        events = len(repo.events(s, "judged"))
+    for name, expect in (("stairs", "not a stage of campaign judged; its stages: flat, bumps"),
+                         ("flat", "the stage has ended (promoted)")):
+        res = CliRunner().invoke(app, ["resume", "judged", "--db", db, "--rejudge", name])
+        assert res.exit_code == 2 and expect in res.stderr, res.output
+        assert len(res.stderr.strip().splitlines()) == 1
+    with store.session() as s:
+        assert repo.campaign(s, "judged").status == "running" and len(repo.events(s, "judged")) == events

@@ -157,7 +157,11 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
            plan: Optional[str] = typer.Option(None, help="go on under this amended plan (name or YAML file; the same "
                                               "stages, and no change to the training a trial goes on with)"),
            archive_to: Optional[Path] = typer.Option(None, help="from now on keep the campaign's archive in this "
-                                                                "folder (see `automl archive`)")) -> None:
+                                                                "folder (see `automl archive`)"),
+           rejudge: Optional[list[str]] = typer.Option(None, help="a running stage whose candidates are judged again "
+                                                       "(re-evaluations and screens re-run with today's evaluator, "
+                                                       "after a fix to an env or a scorer; the old ones are kept as "
+                                                       "old_reeval / old_screen)")) -> None:
     """Continue a campaign from the database alone: its stored plan (or an amended one), budget clock and trials."""
     from starter_kit_schedule.db import repo
     from starter_kit_schedule.amend import amend_plan
@@ -175,6 +179,7 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
         if _stored_plan(store, camp).execution.executor == "ray":
             _check_ray()
     amended = load_plan(plan) if plan is not None else None  # every input checked before anything is written
+    rejudged = _rejudged_stages(store, campaign, rejudge or [])
     if budget_hours is not None:
         check_new_budget(budget_hours, spent_s, campaign)
     if archive_to is not None:
@@ -185,9 +190,34 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
         set_budget(store, campaign, budget_hours)
     if archive_to is not None:
         set_archive(store, campaign, archive_to)
+    for stage_id, name in rejudged:
+        with store.session() as s:
+            console.print(f"stage {name}: {repo.supersede_judgements(s, stage_id)} judged evaluation(s) superseded; "
+                          "its candidates are judged again")
     n = Scheduler(store, campaign, _reporter()).recover()
     console.print(f"resuming {campaign}" + (f"; {n} interrupted trial(s) re-queued" if n else ""))
     _run_campaign(store, campaign, ray_address)
+
+
+def _rejudged_stages(store, campaign: str, names: list[str]) -> list[tuple[int, str]]:
+    """--rejudge: each name a stage of the campaign that has not ended (an ended stage's champion is never
+    chosen again), as (stage id, name)."""
+    from starter_kit_schedule.db import repo
+    from starter_kit_schedule.states import StageStatus
+
+    with store.session() as s:
+        stages = {st.name: st for st in repo.campaign(s, campaign).stages}
+        out = []
+        for name in names:
+            st = stages.get(name)
+            if st is None:
+                raise UserError(f"--rejudge {name!r}: not a stage of campaign {campaign}; its stages: "
+                                f"{', '.join(stages) or '(none)'}")
+            if st.status not in (StageStatus.PENDING, StageStatus.RUNNING):
+                raise UserError(f"--rejudge {name!r}: the stage has ended ({st.status.value}); its champion is not "
+                                "chosen again")
+            out.append((st.id, name))
+        return out
 
 
 def _check_archive_to(dest: Path, campaign: str) -> None:

@@ -133,3 +133,18 @@ def charge(s: Session, campaign_id: str, stage_id: int, seconds: float, until: d
 def results_for_reward(s: Session, reward_name: str) -> list[Trial]:
     """Trials that trained with a reward variant (the library links to results, never copies them)."""
     return list(s.scalars(select(Trial).where(Trial.reward_variant == reward_name).order_by(Trial.id)))
+
+
+SUPERSEDED = {"reeval": "old_reeval", "screen": "old_screen"}  # a judged evaluation's kind once superseded
+
+
+def supersede_judgements(s: Session, stage_id: int) -> int:
+    """Mark the stage's re-evaluations and screens superseded (kept, no longer read), so that its next
+    champion choice judges every candidate again with today's evaluator (after a fix to an env or a
+    scorer); returns how many were marked."""
+    ids = select(Checkpoint.id).join(Trial, Checkpoint.trial_id == Trial.id).where(Trial.stage_id == stage_id)
+    marked = 0
+    for kind, old in SUPERSEDED.items():
+        marked += s.execute(update(Evaluation).where(Evaluation.kind == kind, Evaluation.checkpoint_id.in_(ids))
+                            .values(kind=old)).rowcount
+    return marked
