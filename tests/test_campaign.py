@@ -759,11 +759,17 @@ def test_a_leg_queued_but_never_started_when_the_stop_came_may_still_be_amended(
     assert legs == [(0, "retrain", stage_reward), (1, "lost", stage_reward), (1, "retrain", "course_nav_v1")]
 
 
-def test_resume_with_a_plan_of_other_stages_exits_2_and_keeps_the_stored_plan(tmp_path, monkeypatch):
+def _smoke_campaign_in(tmp_path, monkeypatch, name: str) -> tuple[str, Store]:
+    """A smoke-plan campaign created (not run) in tmp_path: its database URL and store."""
     monkeypatch.chdir(tmp_path)
     db = f"sqlite:///{tmp_path / 'automl.db'}"
     store = Store(db)
-    create_campaign(store, load_plan("smoke"), "full", 0.2, "keep", tmp_path / "runs")
+    create_campaign(store, load_plan("smoke"), "full", 0.2, name, tmp_path / "runs")
+    return db, store
+
+
+def test_resume_with_a_plan_of_other_stages_exits_2_and_keeps_the_stored_plan(tmp_path, monkeypatch):
+    db, store = _smoke_campaign_in(tmp_path, monkeypatch, "keep")
     with store.session() as s:
         before = repo.campaign(s, "keep").plan
     res = CliRunner().invoke(app, ["resume", "keep", "--db", db, "--plan", "quick"])
@@ -867,10 +873,7 @@ def test_resume_rejudge_reevaluates_a_running_stages_candidates_and_keeps_the_ol
 
 
 def test_resume_rejudge_of_an_unknown_or_ended_stage_exits_2_and_writes_nothing(tmp_path, monkeypatch):
-    monkeypatch.chdir(tmp_path)
-    db = f"sqlite:///{tmp_path / 'automl.db'}"
-    store = Store(db)
-    create_campaign(store, load_plan("smoke"), "full", 0.2, "judged", tmp_path / "runs")
+    db, store = _smoke_campaign_in(tmp_path, monkeypatch, "judged")
     with store.session() as s:
         repo.campaign(s, "judged").stages[0].status = "promoted"
         events = len(repo.events(s, "judged"))
