@@ -395,7 +395,8 @@ class VBotEnv:
         oob = self.arena.out_of_bounds(qpos[:, :3], worlds=worlds) & ~diverged & ~fell
         timed_out = self.episode_step >= self.max_episode_steps
         if self.finish_hold_steps is not None:  # the route done (by an earlier step) that long ago
-            done_at = self.event_steps["route_done"]
+            # a finish spawn begins with its route done: it holds as long as a dog that finished, not the episode
+            done_at = np.where(self.task.practising, 0, self.event_steps["route_done"])
             timed_out |= (done_at >= 0) & (self.episode_step - done_at >= self.finish_hold_steps)
         reached = kin["reached"]
         self.steps_since_reached = np.where(reached, self.steps_since_reached + 1, 0)

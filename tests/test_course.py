@@ -311,6 +311,20 @@ def test_a_finish_hold_times_an_episode_out_that_long_after_its_route_is_done():
     assert not any(e[1] for e in ends)
 
 
+def test_a_finish_spawn_holds_as_long_as_a_dog_that_finished():
+    """A finish spawn starts with its route done: with finish_hold_seconds its episode times out that long
+    after its start (its stand is as long as a finisher's), not at episode_seconds."""
+    env = make_env("vbot_navigation_stairs", num_envs=2, seed=0, auto_reset=False,
+                   curriculum={"finish_spawn_share": 1.0}, termination={"finish_hold_seconds": 0.1})
+    env.reset()
+    assert env.task.practising.all()
+    for step in range(1, 21):
+        r = env.step(np.zeros((2, 12)))
+        if r.truncated.any():
+            break
+    assert step == 10 and r.truncated.all() and not r.terminated.any()
+
+
 def test_a_finish_hold_is_refused_where_there_is_no_route():
     with pytest.raises(EnvConfigError, match="finish_hold_seconds"):
         make_env("vbot_navigation_section001", num_envs=1, termination={"finish_hold_seconds": 5.0})
