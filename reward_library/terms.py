@@ -298,6 +298,17 @@ def alive(s: StepState) -> np.ndarray:
     return (~s.terminated).astype(float)
 
 
+HIPS = np.array([0, 3, 6, 9])  # the hip (abduction) joints in actuator order FR, FL, RR, RL × (hip, thigh, calf)
+
+
+@term("stability")
+def hip_splay(s: StepState) -> np.ndarray:
+    """Σ over the four hips of (q − default)². Why: course-10's stairs dogs that roll over at the first riser
+    splay their hips to the action clip (±0.5 rad off the default) and end on one foot; a stance keeps
+    the feet under the body."""
+    return _sq(s.joint_pos[:, HIPS] - s.default_joint_pos[HIPS])
+
+
 @term("safety")
 def leg_collision(s: StepState) -> np.ndarray:
     """Number of thigh/calf boxes touching the terrain (knees and shins are not feet)."""

@@ -115,6 +115,13 @@ def test_effort_terms():
     np.testing.assert_allclose(term("action_excess", state(action=raw), limit=2.0), [1.0, 0.0])
 
 
+def test_hip_splay_charges_the_hips_off_their_default_only():
+    q = np.zeros((2, 12))
+    q[0, [0, 3, 6, 9]] = [0.5, -0.5, 0.1, 0.0]
+    q[1, [1, 2, 4, 5, 7, 8, 10, 11]] = 1.0  # thighs and calves anywhere: no charge
+    np.testing.assert_allclose(term("hip_splay", state(joint_pos=q, default_joint_pos=np.zeros(12))), [0.51, 0.0])
+
+
 def test_feet_air_time_pays_swings_while_walking_only():
     first = np.array([[True, False, False, True]] * 2)
     air = np.array([[0.4, 0.0, 0.0, 0.1]] * 2)
@@ -181,7 +188,7 @@ def test_penalty_terms_are_never_negative():
     for name in ("orientation", "lin_vel_z", "ang_vel_xy", "base_height", "torques", "joint_vel", "joint_acc",
                  "action_rate", "action_excess", "foot_slip", "foot_clearance", "termination", "leg_collision", "joint_limits",
                  "pose_at_target", "stagnation", "yaw_rate_excess", "tilt_excess", "arrival_speed_excess",
-                 "drift_after_arrival", "feet_off_ground_after_arrival", "body_rates_after_arrival"):
+                 "drift_after_arrival", "feet_off_ground_after_arrival", "body_rates_after_arrival", "hip_splay"):
         assert (term(name, s) >= 0).all(), name
 
 
