@@ -250,7 +250,20 @@ stages:
                           termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
                           curriculum: {finish_spawn_share: 0.25}}
         steps: 15000000
-    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 5, sim: motrixsim,
+        # its 30-episode MotrixSim evaluations at 150 and 300: finished 53 % and 50 %, falls 43 % and 57 % (the finish
+        # platform 3 and 7 of 30, the down flight 7 and 7): no better than the mixed leg 3 (final 39 % / 58 % on 200).
+        # Ended at its iteration 450 (11.1 M steps)
+        stop_steps: 11100000
+      # MotrixSim traces of the stage's best (eval seed 0): the commonest fall, up the near flight, is a stall on the
+      # first riser with the hips at the action clip, on one hind foot, rolling over; the down flight's are nose-dives
+      # at 1.6-2.1 m/s. course_stairs_v7 asks 1.0 m/s of the approach and charges the hips' splay; back on the levels
+      # (leg 1, the fastest climb of the stage, trained there), with leg 4's finish spawns and finish hold
+      - reward: course_stairs_v7
+        train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
+                          curriculum: {finish_spawn_share: 0.25}}
+        steps: 24000000
+        keep_levels: true
+    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 6, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.4
     # no plateau rule at the start: a policy learning from nothing finishes 0 % at difficulty 1.0 for tens of
