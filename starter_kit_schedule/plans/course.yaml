@@ -263,7 +263,16 @@ stages:
                           curriculum: {finish_spawn_share: 0.25}}
         steps: 24000000
         keep_levels: true
-    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 6, sim: motrixsim,
+        # its 30-episode MotrixSim evaluations at 150 and 300: finished 40 % and 37 %, falls 60 % and 67 %, and the worlds'
+        # mean level fell 6.86 -> 6.58: the slower approach and the hips' charge cost the climb. Ended at 7.4 M steps
+        stop_steps: 7400000
+      # leg 4's recipe (course_stairs_v6, finish spawns, the 20 s hold), which halved the platform's falls, on the levels
+      - reward: course_stairs_v6
+        train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
+                          curriculum: {finish_spawn_share: 0.25}}
+        steps: 24000000
+        keep_levels: true
+    promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 7, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}]}
     budget_share: 0.4
     # no plateau rule at the start: a policy learning from nothing finishes 0 % at difficulty 1.0 for tens of
