@@ -2,6 +2,7 @@
 
 import json
 import os
+import re
 import signal
 import subprocess
 import time
@@ -143,9 +144,9 @@ def test_bad_plans_name_the_key(tmp_path):
         load_plan(bad)
     # a check over the whole stage names it without burying the line in the stage's every value
     course = (ROOT / "starter_kit_schedule" / "plans" / "course.yaml").read_text()
-    stairs = "metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 5,"
-    assert stairs in course
-    bad.write_text(course.replace(stairs, stairs.replace("patience: 5", "patience: 1")))
+    stairs = r"(metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: )\d+,"
+    assert re.search(stairs, course)
+    bad.write_text(re.sub(stairs, r"\g<1>1,", course, count=1))
     with pytest.raises(PlanError, match=r"stages.2.*promotion.patience 1: a leg past the patience never runs") as err:
         load_plan(bad)
     assert len(str(err.value)) < 400
