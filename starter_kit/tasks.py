@@ -256,7 +256,7 @@ class RouteTask:
         advanced = (dist < self.radii[self.index]) & (self.index < last)
         self.index[advanced] += 1
         # a world that just advanced is measured to its new target, not to the one it reached
-        dist = np.where(advanced, np.hypot(*(base[:, :2] - self.target()).T), dist)
+        dist[advanced] = np.hypot(*(base[advanced, :2] - self.waypoints[self.index[advanced]]).T)
         at_end = (self.index == last) & (dist < self.radii[last])
         events["route_done"] = self.flags.fire("route_done", at_end)
         events["route_done_now"] = at_end  # not once-only: "is on the final waypoint now"

@@ -312,9 +312,8 @@ class Scheduler(PopulationStage, PromotionScreens):
                 score = fall = steps = None
                 if champion is not None:
                     ck = repo.checkpoint(s, champion)
-                    reeval = ([e for e in ck.evaluations if e.kind == "reeval"]
-                              or [e for e in ck.evaluations if e.kind not in ("screen", *repo.SUPERSEDED.values())])
-                    score, fall, steps = reeval[-1].score, reeval[-1].metrics["fall_rate"], ck.env_steps
+                    judged = repo.judgement(ck.evaluations)
+                    score, fall, steps = judged.score, judged.metrics["fall_rate"], ck.env_steps
                 left = self._stage_left(s, stage_id)
             p = cfg.promotion
             screened = None

@@ -22,9 +22,8 @@ def report(store: Store, campaign_id: str | None = None) -> dict:
         for st in camp.stages:
             champion = repo.checkpoint(s, st.champion_checkpoint_id) if st.champion_checkpoint_id else None
             champ_eval = None
-            if champion is not None and champion.evaluations:
-                ev = ([e for e in champion.evaluations if e.kind == "reeval"]
-                      or [e for e in champion.evaluations if e.kind not in ("screen", *repo.SUPERSEDED.values())])[-1]
+            ev = repo.judgement(champion.evaluations) if champion is not None else None
+            if ev is not None:
                 champ_eval = {"metric": ev.metric, "score": ev.score, "episodes": ev.episodes, "kind": ev.kind,
                               "fall_rate": ev.metrics.get("fall_rate"), "reach_rate": ev.metrics.get("reach_centre_rate"),
                               "official": ev.metrics.get("official"), "course": ev.metrics.get("course")}

@@ -138,6 +138,14 @@ def results_for_reward(s: Session, reward_name: str) -> list[Trial]:
 SUPERSEDED = {"reeval": "old_reeval", "screen": "old_screen"}  # a judged evaluation's kind once superseded
 
 
+def judgement(evaluations: list[Evaluation]) -> Evaluation | None:
+    """What a checkpoint is judged by: its latest re-evaluation, else its latest evaluation that is neither a
+    screen nor superseded."""
+    judged = ([e for e in evaluations if e.kind == "reeval"]
+              or [e for e in evaluations if e.kind not in ("screen", *SUPERSEDED.values())])
+    return judged[-1] if judged else None
+
+
 def supersede_judgements(s: Session, stage_id: int) -> int:
     """Mark the stage's re-evaluations and screens superseded (kept, no longer read), so that its next
     champion choice judges every candidate again with today's evaluator (after a fix to an env or a
