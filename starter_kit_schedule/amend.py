@@ -15,7 +15,7 @@ from starter_kit_schedule.db import repo
 from starter_kit_schedule.db.store import Store
 from starter_kit_schedule.plan import LEG_KEY, Plan, plan_from_json
 from starter_kit_schedule.campaign_setup import CampaignError
-from starter_kit_schedule.states import TERMINAL, StageStatus, TrialKind
+from starter_kit_schedule.states import STAGE_ENDED, TERMINAL, StageStatus, TrialKind
 
 
 # what a stage that has started may change: how its trials are judged, ended and continued, never how
@@ -76,7 +76,7 @@ def amend_plan(store: Store, campaign_id: str, plan: Plan, source: str) -> list[
         if not changes:
             return []
         for st in camp.stages:
-            if st.status in (StageStatus.PROMOTED, StageStatus.STOPPED, StageStatus.SKIPPED):
+            if st.status in STAGE_ENDED or st.status == StageStatus.SKIPPED:
                 continue
             if st.trials:
                 legs_run = {t.params[LEG_KEY] for t in st.trials if LEG_KEY in t.params and has_started(t)}

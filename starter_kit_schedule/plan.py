@@ -109,6 +109,9 @@ class Promotion(FrozenFinite):
         None, description="the engine every held-out evaluation of the stage runs in (motrixsim: the judges' engine "
                           "and timing); None: the stage's own env")
     screens: tuple[Screen, ...] = Field((), description="checks a champion that meets the threshold must also pass")
+    on_miss: Literal["stop", "advance"] = Field(
+        "stop", description="when patience or budget ends below the bar: stop the campaign at this stage, or hand its "
+                            "best (the champion by its rule) to the next stage, the stage recorded as advanced")
 
 
 LEG_KEY = "leg"  # in a retrain's recorded params: which of the stage's legs it runs (not a PPO setting)

@@ -63,8 +63,8 @@ def _fmt(v, spec=".3g") -> str:
 
 def timeline_png(stages: list[dict]) -> bytes:
     fig, ax = plt.subplots(figsize=(8, 0.5 + 0.45 * len(stages)))
-    colours = {StageStatus.PROMOTED: "#3a7", StageStatus.STOPPED: "#c55", StageStatus.RUNNING: "#58c",
-               StageStatus.PENDING: "#bbb", StageStatus.SKIPPED: "#eee"}
+    colours = {StageStatus.PROMOTED: "#3a7", StageStatus.STOPPED: "#c55", StageStatus.ADVANCED: "#d93",
+               StageStatus.RUNNING: "#58c", StageStatus.PENDING: "#bbb", StageStatus.SKIPPED: "#eee"}
     left = 0.0
     for i, s in enumerate(stages):
         width = s["spent_s"] / 60

@@ -32,7 +32,7 @@ from starter_kit_schedule.screens import PromotionScreens
 from starter_kit_schedule.trials import lr_at
 from starter_kit_schedule.trainer.config import PPOConfig
 from starter_kit_schedule.plan import Stage as StagePlan  # a stage as planned; db.models.Stage: as run
-from starter_kit_schedule.states import TERMINAL, CampaignStatus, StageStatus, TrialKind, TrialStatus
+from starter_kit_schedule.states import HANDS_ON, STAGE_ENDED, TERMINAL, CampaignStatus, StageStatus, TrialKind, TrialStatus
 
 MIN_TRIAL_S = 20.0  # do not start a trial with less budget than this
 POLL_S = 1.0  # between looks at a running trial's heartbeat and evaluations
@@ -173,11 +173,11 @@ class Scheduler(PopulationStage, PromotionScreens):
                     self._check_stop()
                     with self.store.session() as s:
                         st = repo.stage(s, self.campaign_id, name)
-                        done = st.status in (StageStatus.PROMOTED, StageStatus.STOPPED)
+                        done = st.status in STAGE_ENDED
                         outcome = st.status
                     if not done:
                         outcome = self.run_stage(name)
-                    if outcome != StageStatus.PROMOTED:
+                    if outcome not in HANDS_ON:
                         status = CampaignStatus.STOPPED
                         self._event("campaign_stopped", f"stage {name} ended {outcome}; later stages need its champion")
                         break
@@ -194,6 +194,9 @@ class Scheduler(PopulationStage, PromotionScreens):
             camp.status = status
             if self._budget_left(s) <= 0 and status == CampaignStatus.STOPPED:
                 camp.message = "budget used up"
+            below = [st.name for st in camp.stages if st.status == StageStatus.ADVANCED]
+            if below and status == CampaignStatus.COMPLETED:
+                camp.message = f"advanced below their bars: {', '.join(below)}"
         self._archive(force=True)
         self.report.line(f"campaign {self.campaign_id}: {status}")
         return status
@@ -320,12 +323,14 @@ class Scheduler(PopulationStage, PromotionScreens):
             if p.screens and meets_threshold(score, fall, p.threshold, p.max_fall_rate):
                 screened = self._screen(champion, cfg)
             decision = decide_promotion(score, fall, steps or 0, p.threshold, p.max_fall_rate, p.min_steps,
-                                        rounds_run, p.patience, left - MIN_TRIAL_S, self._mode() != "hp-search", screened)
+                                        rounds_run, p.patience, left - MIN_TRIAL_S, self._mode() != "hp-search", screened,
+                                        p.on_miss)
             self._event("decision", f"stage {cfg.name}: {decision.action} ({decision.reason})")
             if decision.action == "promote":
                 return self._end_stage(stage_id, StageStatus.PROMOTED, decision.reason)
-            if decision.action == "stop":
-                return self._end_stage(stage_id, StageStatus.STOPPED, decision.reason)
+            if decision.action in ("stop", "advance"):
+                ended = StageStatus.ADVANCED if decision.action == "advance" else StageStatus.STOPPED
+                return self._end_stage(stage_id, ended, decision.reason)
             with self.store.session() as s:
                 st = s.get(Stage, stage_id)
                 leg = continuation(cfg, rounds)

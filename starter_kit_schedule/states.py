@@ -16,7 +16,7 @@ class StateError(ValueError):
 
 class CampaignStatus(StrEnum):
     RUNNING = "running"
-    COMPLETED = "completed"  # every stage it ran was promoted
+    COMPLETED = "completed"  # every stage it ran handed on a champion (promoted, or advanced below its bar)
     STOPPED = "stopped"  # a stage ended without a champion (the stages after it need one)
     INTERRUPTED = "interrupted"  # Ctrl-C / SIGTERM: its running trial was ended and re-queued; resume goes on
 
@@ -26,6 +26,9 @@ class StageStatus(StrEnum):
     RUNNING = "running"
     PROMOTED = "promoted"
     STOPPED = "stopped"
+    # ended below its bar with patience or budget used up, its best handed to the next stage
+    # (promotion.on_miss: advance): the curriculum goes on, the miss stays on the record
+    ADVANCED = "advanced"
     SKIPPED = "skipped"  # not one of the campaign's stages (--mode stage runs one)
 
 
@@ -46,6 +49,8 @@ class TrialKind(StrEnum):
 
 
 TERMINAL = frozenset({TrialStatus.COMPLETED, TrialStatus.PRUNED, TrialStatus.FAILED})
+STAGE_ENDED = frozenset({StageStatus.PROMOTED, StageStatus.STOPPED, StageStatus.ADVANCED})
+HANDS_ON = frozenset({StageStatus.PROMOTED, StageStatus.ADVANCED})  # the next stage goes on from its champion
 
 _C, _S, _T, _K = CampaignStatus, StageStatus, TrialStatus, TrialKind
 # state → the states it may move to; a new row may start in any state
@@ -59,9 +64,10 @@ MOVES: dict[type[StrEnum], dict[StrEnum, frozenset[StrEnum]]] = {
     StageStatus: {
         # `automl promote` pins a champion in any state
         _S.PENDING: frozenset({_S.RUNNING, _S.PROMOTED}),
-        _S.RUNNING: frozenset({_S.RUNNING, _S.PROMOTED, _S.STOPPED}),  # a resumed stage starts again
+        _S.RUNNING: frozenset({_S.RUNNING, _S.PROMOTED, _S.STOPPED, _S.ADVANCED}),  # a resumed stage starts again
         _S.PROMOTED: frozenset({_S.PROMOTED}),
         _S.STOPPED: frozenset({_S.PROMOTED}),
+        _S.ADVANCED: frozenset({_S.PROMOTED}),
         _S.SKIPPED: frozenset({_S.PROMOTED}),
     },
     TrialStatus: {

@@ -169,6 +169,24 @@ def test_a_failing_stage_stops_with_a_clear_message(tmp_path):
         assert [e.kind for e in repo.events(s, "broken", level="error")].count("trial_failed") == 2
 
 
+def test_a_stage_below_its_bar_that_may_advance_hands_its_champion_to_the_next(tmp_path):
+    plan = load_plan("smoke")
+    flat, bumps = plan.stages
+    unreachable = flat.promotion.model_copy(update={"max_fall_rate": 0.0, "threshold": 1.0, "on_miss": "advance"})
+    plan = plan.model_copy(update={"stages": (flat.model_copy(update={"trials": 1, "top_k": 1, "promotion": unreachable}),
+                                              bumps.model_copy(update={"trials": 1}))})
+    store = Store(f"sqlite:///{tmp_path / 'db.sqlite'}")
+    create_campaign(store, plan, "full", 0.25, "adv", tmp_path / "runs")
+    assert Scheduler(store, "adv").run() == "completed"
+    with store.session() as s:
+        camp = repo.campaign(s, "adv")
+        first, second = camp.stages
+        assert first.status == "advanced" and "next stage" in first.decision and first.champion_checkpoint_id
+        assert camp.message == "advanced below their bars: flat"
+        assert second.status == "promoted"
+        assert [t.warm_start_checkpoint_id for t in second.trials] == [first.champion_checkpoint_id]
+
+
 WALKER = "starter_kit_schedule/pretrained/flat_walker.pt"
 
 

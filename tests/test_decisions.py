@@ -41,6 +41,16 @@ def test_promotion_needs_score_fall_rate_and_steps():
     assert decide_promotion(None, None, 0, **args).action == "stop"
 
 
+def test_a_stage_that_may_advance_hands_its_best_on_below_the_bar_only_once_patience_is_used_up():
+    args = dict(threshold=0.5, max_fall_rate=0.1, min_steps=0, patience=2, budget_left_s=60.0, retrain_allowed=True,
+                on_miss="advance")
+    assert decide_promotion(0.525, 0.5, 5000, rounds_used=1, **args).action == "continue"
+    ended = decide_promotion(0.525, 0.5, 5000, rounds_used=2, **args)
+    assert ended.action == "advance" and "fall rate 0.50 > 0.1" in ended.reason and "next stage" in ended.reason
+    assert decide_promotion(0.525, 0.05, 5000, rounds_used=2, **args).action == "promote"
+    assert decide_promotion(None, None, 0, rounds_used=2, **args).action == "stop"  # nothing to hand on
+
+
 def test_a_failed_screen_keeps_a_champion_that_meets_the_bar_from_promotion():
     args = dict(threshold=19.0, max_fall_rate=0.01, min_steps=1000, rounds_used=0, patience=2,
                 budget_left_s=60.0, retrain_allowed=True)

@@ -20,7 +20,7 @@ C, S, T, K = CampaignStatus, StageStatus, TrialStatus, TrialKind
 # (machine, from, to, where the code makes the move)
 MADE = [
     (C, C.RUNNING, C.RUNNING, "Scheduler.run: a new campaign starts"),
-    (C, C.RUNNING, C.COMPLETED, "Scheduler.run: every stage promoted"),
+    (C, C.RUNNING, C.COMPLETED, "Scheduler.run: every stage promoted or advanced"),
     (C, C.RUNNING, C.STOPPED, "Scheduler.run: a stage ended otherwise"),
     (C, C.STOPPED, C.RUNNING, "Scheduler.run: `automl resume` of a stopped campaign"),
     (C, C.COMPLETED, C.RUNNING, "Scheduler.run: `automl resume` of a completed campaign"),
@@ -30,6 +30,7 @@ MADE = [
     (S, S.RUNNING, S.RUNNING, "Scheduler.run_stage: a resumed stage"),
     (S, S.RUNNING, S.PROMOTED, "Scheduler._end_stage"),
     (S, S.RUNNING, S.STOPPED, "Scheduler._end_stage: failures, a decision to stop"),
+    (S, S.RUNNING, S.ADVANCED, "Scheduler._end_stage: below the bar, promotion.on_miss advance"),
     *((S, s, S.PROMOTED, "manual.pin_champion") for s in StageStatus),
     (T, T.QUEUED, T.RUNNING, "Scheduler._run_trial, worker.run_trial"),
     (T, T.RUNNING, T.RUNNING, "worker.run_trial after Scheduler._run_trial (or the other way round)"),
@@ -46,7 +47,7 @@ def test_the_values_are_what_the_database_stores():
     """Changing one needs a migration (0003 renamed 'complete'); a new one fits the VARCHAR(16) columns,
     which have no CHECK constraint, without one (`member`, population-based training)."""
     assert [s.value for s in C] == ["running", "completed", "stopped", "interrupted"]
-    assert [s.value for s in S] == ["pending", "running", "promoted", "stopped", "skipped"]
+    assert [s.value for s in S] == ["pending", "running", "promoted", "stopped", "advanced", "skipped"]
     assert [s.value for s in T] == ["queued", "running", "completed", "pruned", "failed"]
     assert [s.value for s in K] == ["search", "retrain", "external", "lost", "member"]
     assert max(len(s.value) for machine in (C, S, T, K) for s in machine) <= 16
@@ -66,6 +67,7 @@ def test_every_move_the_code_makes_is_allowed(machine, old, new, where):
 
 @pytest.mark.parametrize("machine,old,new", [
     (C, C.COMPLETED, C.STOPPED), (C, C.INTERRUPTED, C.COMPLETED), (S, S.PENDING, S.STOPPED), (S, S.PROMOTED, S.RUNNING), (S, S.SKIPPED, S.RUNNING),
+    (S, S.ADVANCED, S.RUNNING), (S, S.PENDING, S.ADVANCED),
     (T, T.COMPLETED, T.RUNNING), (T, T.FAILED, T.QUEUED), (T, T.QUEUED, T.COMPLETED), (K, K.EXTERNAL, K.LOST),
     (K, K.LOST, K.SEARCH)])
 def test_a_move_no_code_makes_raises(machine, old, new):

@@ -272,8 +272,13 @@ stages:
                           curriculum: {finish_spawn_share: 0.25}}
         steps: 24000000
         keep_levels: true
+        # its 30-episode MotrixSim evaluation at 150: finished 43 %, falls 53 %. Every leg since leg 1 ended at 47-51 %
+        # finished and 47-50 % falls on 200 episodes (the changes moved the falls along the course): ended at 4.3 M
+        # steps, and the stage hands its best on below its falls bar (on_miss: advance), so that section 2, 3 and
+        # the long course (85 of the 125 points) train from it instead of waiting on the stairs' falls
+        stop_steps: 4300000
     promotion: {metric: finish_rate, threshold: 0.5, max_fall_rate: 0.1, patience: 7, sim: motrixsim,
-                screens: [{kind: engine, sim: mujoco, episodes: 200}]}
+                screens: [{kind: engine, sim: mujoco, episodes: 200}], on_miss: advance}
     budget_share: 0.4
     # no plateau rule at the start: a policy learning from nothing finishes 0 % at difficulty 1.0 for tens of
     # millions of steps (course-6's section 1 scored 0-0.8 / 20 in MotrixSim over its first 30 M), and "not
@@ -297,7 +302,9 @@ stages:
     # the stairs champion's route: the right-hand flights, then across the riverbed between its stones
     # (the gaps at y 15.84 and 19.72 lie at x 0.86-3.0; stone 3 at (2.0, 17.83) is passed on its right):
     # waves and stairs 10, right stairs then riverbed 5, riverbed crossed 5, descent 5, celebration 5
-    reward: course_s2_river_v1
+    # course_stairs_v6's terms (a fall -150, the stand on the finish platform charged) with this route's zones:
+    # the stairs' best trained under v5-v7, and v1's -50 would pay the trot-stand MotrixSim tips over
+    reward: course_s2_river_v2
     env_overrides:
       control: {action_clip: 2.0}  # the stairs champion's control law
       task:
@@ -306,8 +313,12 @@ stages:
                     {name: riverbed_bottom, x: 3.3, y: 17.83}, {name: far_stone_gap, x: 1.93, y: 19.72},
                     {name: far_right_landing, x: 2.0, y: 21.2}, {name: stairs_bottom, x: 2.0, y: 23.7},
                     {name: finish_bingwu, x: 0.0, y: 24.33}]
+    # the stairs' recipe from its legs 4-6: an episode ends 20 s after the route is done, and a quarter of the
+    # worlds start on the finish platform with the route done (the stand trains beside the course)
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
+      termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0}
+      curriculum: {finish_spawn_share: 0.25}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
     search:
       learning_rate: {kind: fixed, value: 1.0e-4}
@@ -315,12 +326,16 @@ stages:
     num_envs: 1024
     trials: 1
     legs:
-      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
+                          termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
+                          curriculum: {finish_spawn_share: 0.25}}
         steps: 10000000
-      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
+                          termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
+                          curriculum: {finish_spawn_share: 0.25}}
         steps: 10000000
     promotion: {metric: course_mean, threshold: 20.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim,
-                screens: [{kind: engine, sim: mujoco, episodes: 200}]}
+                screens: [{kind: engine, sim: mujoco, episodes: 200}], on_miss: advance}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 150
@@ -346,7 +361,7 @@ stages:
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
         steps: 10000000
     promotion: {metric: course_mean, threshold: 10.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim,
-                screens: [{kind: engine, sim: mujoco, episodes: 200}]}
+                screens: [{kind: engine, sim: mujoco, episodes: 200}], on_miss: advance}
     budget_share: 0.2
     eval_episodes: 30
     eval_every: 150
