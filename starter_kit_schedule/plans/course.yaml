@@ -165,8 +165,8 @@ stages:
 # stairs (p95 4.2), so the warm start keeps its pattern at twice the stride and relearns it. Their
 # legs train half the worlds in each engine (section 1's legs 3-4 improved in both; its MotrixSim-only
 # legs lowered the MuJoCo score), on 1024 worlds (~12k steps/s here, 4x the 256-world throughput).
-# Their rewards keep section 1's scale (course_stairs_v1 and v2, course_s2_river_v1, course_s3_v3, course_long_v3: progress 10, approach 8,
-# a fall -50, the celebration paid): the course_*_v1 variants paid a quarter of it, so a warm-started critic
+# Their rewards keep section 1's scale (course_stairs_v1..v7, course_s2_river_v1..v2, course_s3_v3..v4, course_long_v3..v4: progress 10, approach 8,
+# a fall -50 until course_stairs_v5 and from section 2 on -150, the celebration paid): the course_*_v1 variants paid a quarter of it, so a warm-started critic
 # would start 4x off and a fall would cost little. Each champion must also hold in MuJoCo (the engine screen).
   - name: stairs
     env_id: vbot_navigation_stairs
@@ -345,7 +345,7 @@ stages:
   - name: section3
     env_id: vbot_navigation_section03
     difficulty: 1.0
-    reward: course_s3_v3
+    reward: course_s3_v4  # v3 with section 2's fall cost (-150) and the clip's excess charged: its critic's scale
     env_overrides: {control: {action_clip: 2.0}}  # the stairs champion's control law
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
@@ -371,7 +371,7 @@ stages:
   - name: long
     env_id: vbot_navigation_long_course
     difficulty: 1.0
-    reward: course_long_v3
+    reward: course_long_v4  # v3 with section 2's fall cost (-150) and the clip's excess charged
     env_overrides:
       control: {action_clip: 2.0}  # the stairs champion's control law
       task:  # section 1's route, section 2's stage's (right-hand stairs, riverbed), section 3's
