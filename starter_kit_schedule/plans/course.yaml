@@ -166,7 +166,7 @@ stages:
 # legs train half the worlds in each engine (section 1's legs 3-4 improved in both; its MotrixSim-only
 # legs lowered the MuJoCo score), on 1024 worlds (~12k steps/s here, 4x the 256-world throughput).
 # Their rewards keep section 1's scale (course_stairs_v1..v7, course_s2_river_v1..v2, course_s3_v3..v4, course_long_v3..v4: progress 10, approach 8,
-# a fall -50 until course_stairs_v5 and from section 2 on -150, the celebration paid): the course_*_v1 variants paid a quarter of it, so a warm-started critic
+# a fall -50, -150 from course_stairs_v5 on, the celebration paid): the course_*_v1 variants paid a quarter of it, so a warm-started critic
 # would start 4x off and a fall would cost little. Each champion must also hold in MuJoCo (the engine screen).
   - name: stairs
     env_id: vbot_navigation_stairs
