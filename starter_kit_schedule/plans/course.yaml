@@ -164,7 +164,7 @@ stages:
 # same in the kit. The section-1 champion's raw actions already pass ±1 in 74 % of its outputs on the
 # stairs (p95 4.2), so the warm start keeps its pattern at twice the stride and relearns it. Their
 # legs train half the worlds in each engine (section 1's legs 3-4 improved in both; its MotrixSim-only
-# legs lowered the MuJoCo score), on 1024 worlds (~12k steps/s here, 4x the 256-world throughput).
+# legs lowered the MuJoCo score), on 1024 worlds (course-10 measured a median 5.7-8.3k training steps/s per stairs leg here, Perf/total_fps; section 2 ~4.3k).
 # Their rewards keep section 1's scale (course_stairs_v1..v7, course_s2_river_v1..v2, course_s3_v3..v4, course_long_v3..v4: progress 10, approach 8,
 # a fall -50, -150 from course_stairs_v5 on, the celebration paid): the course_*_v1 variants paid a quarter of it, so a warm-started critic
 # would start 4x off and a fall would cost little. Each champion must also hold in MuJoCo (the engine screen).
