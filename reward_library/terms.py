@@ -273,6 +273,19 @@ def foot_slip(s: StepState) -> np.ndarray:
     return (_sq(s.foot_vel[:, :, :2]) * s.foot_contact).sum(axis=1)
 
 
+class StumbleParams(Params):
+    ratio: float = Field(2.0, gt=0, description="a foot stumbles when its horizontal contact force exceeds this × its vertical")
+
+
+@term("gait", params=StumbleParams)
+def feet_stumble(s: StepState, ratio: float) -> np.ndarray:
+    """Number of feet in contact pushed more sideways than up (|F_xy| > ratio · |F_z|): a toe driven into a
+    riser or a bump's face rather than set on its tread. Why: course-10's stairs dogs stall on the first
+    riser with their front feet against it, then roll over."""
+    f = s.foot_force
+    return ((_norm_xy(f) > ratio * np.abs(f[..., 2])) & s.foot_contact).sum(axis=1).astype(float)
+
+
 class ClearanceParams(Params):
     target: float = Field(0.06, gt=0, description="swing-foot height above the terrain, m")
 

@@ -122,6 +122,17 @@ def test_hip_splay_charges_the_hips_off_their_default_only():
     np.testing.assert_allclose(term("hip_splay", state(joint_pos=q, default_joint_pos=np.zeros(12))), [0.51, 0.0])
 
 
+def test_feet_stumble_counts_the_feet_pushed_more_sideways_than_up():
+    force = np.zeros((2, 4, 3))
+    force[0] = [[30.0, 0, 10], [0, 5, 40], [3, 4, 2], [0, 0, 60]]  # against a riser, on a tread, 5 N sideways on 2 N up
+    force[1, :, 2] = 40.0  # standing: every foot pushed up
+    contact = np.array([[True, True, True, True], [True, True, True, True]])
+    np.testing.assert_allclose(term("feet_stumble", state(foot_force=force, foot_contact=contact), ratio=2.0), [2.0, 0.0])
+    lifted = contact.copy()
+    lifted[0, 0] = False  # a foot off the ground does not stumble whatever its (stale) force
+    assert term("feet_stumble", state(foot_force=force, foot_contact=lifted), ratio=2.0)[0] == 1.0
+
+
 def test_feet_air_time_pays_swings_while_walking_only():
     first = np.array([[True, False, False, True]] * 2)
     air = np.array([[0.4, 0.0, 0.0, 0.1]] * 2)
@@ -188,7 +199,8 @@ def test_penalty_terms_are_never_negative():
     for name in ("orientation", "lin_vel_z", "ang_vel_xy", "base_height", "torques", "joint_vel", "joint_acc",
                  "action_rate", "action_excess", "foot_slip", "foot_clearance", "termination", "leg_collision", "joint_limits",
                  "pose_at_target", "stagnation", "yaw_rate_excess", "tilt_excess", "arrival_speed_excess",
-                 "drift_after_arrival", "feet_off_ground_after_arrival", "body_rates_after_arrival", "hip_splay"):
+                 "drift_after_arrival", "feet_off_ground_after_arrival", "body_rates_after_arrival", "hip_splay",
+                 "feet_stumble"):
         assert (term(name, s) >= 0).all(), name
 
 
