@@ -325,7 +325,17 @@ stages:
     steps_per_trial: 20000000
     num_envs: 1024
     trials: 1
+    # course-10's trial: a world moves one level an episode, and its episodes ran ~29 s (the route, then the 20 s
+    # hold; the finish spawns' 20 s), so by 4.4 M steps its worlds' mean level had moved 2.04 -> 2.27 (of 9) and 20 M
+    # steps give each world ~7 moves. The trial ends at 5 M steps and leg 0 goes on on the levels with the stairs'
+    # fastest climb's setting (its leg 1: an episode ends 8 s after the route is done, no finish spawns); then both
+    # engines at the official difficulty
+    trial_stop_steps: 5000000
     legs:
+      - train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 8.0},
+                          curriculum: {finish_spawn_share: 0.0}}
+        steps: 20000000
+        keep_levels: true
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
                           termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
                           curriculum: {finish_spawn_share: 0.25}}
@@ -334,7 +344,7 @@ stages:
                           termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
                           curriculum: {finish_spawn_share: 0.25}}
         steps: 10000000
-    promotion: {metric: course_mean, threshold: 20.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim,
+    promotion: {metric: course_mean, threshold: 20.0, max_fall_rate: 0.1, patience: 3, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}], on_miss: advance}
     budget_share: 0.2
     eval_episodes: 30
