@@ -382,14 +382,16 @@ class Scheduler(PopulationStage, PromotionScreens):
     def _name_champion(self, stage_id: int, cfg: StagePlan) -> int | None:
         """Re-evaluate the top-k completed trials' final checkpoints on fresh seeds; the best wins.
 
-        The stage's initial checkpoint (an external trial of this stage) is a candidate too, so a
-        fine-tune that made it worse never replaces it; so is every retrain round, which exists to
+        The checkpoint the stage began from (its initial checkpoint, or the previous stage's champion,
+        each an external trial of this stage) is a candidate too, so a fine-tune that made it worse
+        never replaces it; so is every retrain round, which exists to
         challenge the champion: its training score (a 100-episode window that saturates at the top,
         20 / 20 for both) never keeps it out of the re-evaluation (walker-1's leg 0 was left out by a
         tie with the champion at top_k 1, and its next leg distilled the wrong teacher)."""
         from starter_kit_schedule.trainer.evaluate import evaluate
 
         with self.store.session() as s:
+            self._record_warm_source(s, stage_id, cfg)
             trials = repo.stage_trials(s, stage_id)
             done = [t for t in trials if t.status == TrialStatus.COMPLETED and t.score is not None]  # externals: none
             ranked = [t for t in done if t.kind != TrialKind.RETRAIN]
@@ -678,6 +680,18 @@ class Scheduler(PopulationStage, PromotionScreens):
         if prev.champion_checkpoint_id is None:
             raise CampaignError(f"stage {st.name!r} warm-starts from stage {prev.name!r}, which has no champion")
         return prev.champion_checkpoint_id
+
+    def _record_warm_source(self, s: Session, stage_id: int, cfg: StagePlan) -> None:
+        """The previous stage's champion, which a warm-started stage's trials began from, recorded once as
+        an external trial of this stage (its own checkpoint row, so that its evaluations on this stage's env
+        never mix with those it was judged by in its own stage). course-10's section 2 trial scored 1.99 / 60
+        after 5 M steps; the stairs champion it began from, 2.13 on the same 200 episodes."""
+        st = s.get(Stage, stage_id)
+        if cfg.warm_start is None or any(t.kind == TrialKind.EXTERNAL for t in st.trials):
+            return
+        prev = self._previous_champion(s, st)
+        if prev is not None:
+            record_external(s, stage_id, Path(repo.checkpoint(s, prev).path))
 
     def _has_previous_champion(self, s: Session, st: Stage) -> bool:
         prev = [x for x in repo.campaign(s, self.campaign_id).stages if x.index == st.index - 1]

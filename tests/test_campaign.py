@@ -169,7 +169,7 @@ def test_a_failing_stage_stops_with_a_clear_message(tmp_path):
         assert [e.kind for e in repo.events(s, "broken", level="error")].count("trial_failed") == 2
 
 
-def test_a_stage_below_its_bar_that_may_advance_hands_its_champion_to_the_next(tmp_path):
+def test_a_stage_below_its_bar_that_may_advance_hands_its_champion_to_the_next_which_judges_it_too(tmp_path):
     plan = load_plan("smoke")
     flat, bumps = plan.stages
     unreachable = flat.promotion.model_copy(update={"max_fall_rate": 0.0, "threshold": 1.0, "on_miss": "advance"})
@@ -184,7 +184,13 @@ def test_a_stage_below_its_bar_that_may_advance_hands_its_champion_to_the_next(t
         assert first.status == "advanced" and "next stage" in first.decision and first.champion_checkpoint_id
         assert camp.message == "advanced below their bars: flat"
         assert second.status == "promoted"
-        assert [t.warm_start_checkpoint_id for t in second.trials] == [first.champion_checkpoint_id]
+        assert [t.warm_start_checkpoint_id for t in second.trials if t.kind == "search"] == [first.champion_checkpoint_id]
+        # what the second stage began from is one of its candidates, judged on its own env in a row of its own
+        began = [t for t in second.trials if t.kind == "external"]
+        assert len(began) == 1 and began[0].checkpoints[0].path == repo.checkpoint(s, first.champion_checkpoint_id).path
+        assert [e.env_id for e in began[0].checkpoints[0].evaluations if e.kind == "reeval"] == [second.env_id]
+        assert [e.env_id for e in repo.checkpoint(s, first.champion_checkpoint_id).evaluations if e.kind == "reeval"] \
+            == [first.env_id]
 
 
 WALKER = "starter_kit_schedule/pretrained/flat_walker.pt"
@@ -640,13 +646,13 @@ def test_a_trial_whose_evaluations_plateau_ends_early_and_completes(tmp_path):
     with store.session() as s:
         st = repo.campaign(s, "flatline").stages[1]
         ended = [e.message for e in repo.events(s, "flatline") if e.kind == "plateaued"]
-        for t in st.trials:
+        for t in (t for t in st.trials if t.kind != "external"):  # the external: the flat champion bumps began from
             intermediate = repo.trial_evaluations(s, t.id, ("intermediate",))
             assert t.status == TrialStatus.COMPLETED and [e.score for e in intermediate] == [0.0, 0.0, 0.0]
             assert t.iteration < t.steps // (16 * 8)  # fewer iterations than its steps would take
             assert [e.kind for e in repo.trial_evaluations(s, t.id, ("final",))] == ["final"]
             assert any(m.startswith(f"trial {t.id} ended at iteration {t.iteration}") for m in ended)
-        assert [t.kind for t in st.trials] == ["search", "retrain"]
+        assert [t.kind for t in st.trials] == ["search", "external", "retrain"]
 
 
 def test_trial_stop_steps_ends_a_search_trial_early_and_its_legs_run_their_own_steps(tmp_path):
