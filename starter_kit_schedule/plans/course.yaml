@@ -336,6 +336,12 @@ stages:
                           curriculum: {finish_spawn_share: 0.0}}
         steps: 20000000
         keep_levels: true
+        # leg 0 took the worlds' mean level 2.33 -> 7.37 of 9 by 16.8 M steps (top-level share 0.14, still rising;
+        # the trial's setting had moved it 2.04 -> 2.27 in 4.4 M): leg 1 goes on on the levels as leg 0 did
+      - train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 8.0},
+                          curriculum: {finish_spawn_share: 0.0}}
+        steps: 20000000
+        keep_levels: true
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
                           termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
                           curriculum: {finish_spawn_share: 0.25}}
@@ -344,7 +350,7 @@ stages:
                           termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
                           curriculum: {finish_spawn_share: 0.25}}
         steps: 10000000
-    promotion: {metric: course_mean, threshold: 20.0, max_fall_rate: 0.1, patience: 3, sim: motrixsim,
+    promotion: {metric: course_mean, threshold: 20.0, max_fall_rate: 0.1, patience: 4, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}], on_miss: advance}
     budget_share: 0.2
     eval_episodes: 30
