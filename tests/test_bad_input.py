@@ -447,7 +447,7 @@ def _rows():
         row(f"reward-new-weight-{value.strip('.-')}{'-yaml' if '.' in value else ''}",
             [*new, "--set", f"progress.weight={value}"], "progress", "finite")
     row("reward-new-param-nan", [*new, "--set", "heading.params.sigma=nan"], "heading", "sigma")
-    row("reward-new-unknown-term", [*new, "--set", "feet_stumble.weight=1"], "feet_stumble")
+    row("reward-new-unknown-term", [*new, "--set", "feet_stomp.weight=1"], "feet_stomp")
     row("reward-new-unknown-parent", ["reward", "new", "flat_nav_x1", "--from", "nope_v9"], "nope_v9")
     row("reward-new-exists", ["reward", "new", "flat_nav_v3", "--from", "flat_nav_v3"], "flat_nav_v3", "exists")
     row("reward-new-unknown-env", [*new, "--env", "vbot_moon"], "vbot_moon")

@@ -40,8 +40,8 @@ def test_every_shipped_variant_loads_with_its_recorded_hash():
 
 
 def test_bad_configs_name_the_culprit():
-    with pytest.raises(RewardConfigError, match=r"nav_v3: unknown term 'feet_stumble'; known: .*action_rate"):
-        parse_reward_config({"name": "nav_v3", "terms": {"feet_stumble": {"weight": -1}}})
+    with pytest.raises(RewardConfigError, match=r"nav_v3: unknown term 'feet_stomp'; known: .*action_rate"):
+        parse_reward_config({"name": "nav_v3", "terms": {"feet_stomp": {"weight": -1}}})
     with pytest.raises(RewardConfigError, match=r"term 'heading' parameter 'sigma'.*\(got 'wide'\)"):
         parse_reward_config({"name": "x", "terms": {"heading": {"weight": 1, "params": {"sigma": "wide"}}}})
     with pytest.raises(RewardConfigError, match=r"parameter 'sigmaa'"):
@@ -117,8 +117,8 @@ def test_new_variant_bad_input_writes_nothing(library):
         new_variant("flat_nav_v1", "flat_nav_v1")
     with pytest.raises(RewardConfigError, match="unknown reward variant 'nope'"):
         new_variant("x2", "nope")
-    with pytest.raises(RewardConfigError, match="unknown term 'feet_stumble'"):
-        new_variant("x3", "flat_nav_v1", sets=["feet_stumble.weight=1"])
+    with pytest.raises(RewardConfigError, match="unknown term 'feet_stomp'"):
+        new_variant("x3", "flat_nav_v1", sets=["feet_stomp.weight=1"])
     with pytest.raises(RewardConfigError, match="expected KEY=VALUE"):
         new_variant("x4", "flat_nav_v1", sets=["progress.weight"])
     assert sorted(p.name for p in library.rglob("*.yaml")) == before
