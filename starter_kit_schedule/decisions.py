@@ -165,7 +165,7 @@ def engine_screen_failure(sim: str, metric: str, score: float, fall_rate: float,
 def decide_promotion(champion_score: float | None, champion_fall_rate: float | None, champion_steps: int,
                      threshold: float, max_fall_rate: float, min_steps: int, rounds_used: int, patience: int,
                      budget_left_s: float, retrain_allowed: bool, screened: str | None = None,
-                     on_miss: str = "stop") -> Decision:
+                     on_miss: Literal["stop", "advance"] = "stop") -> Decision:
     """Promote when the re-evaluated champion meets the stage's thresholds and passed its screens
     (`screened`: why it failed one, else None); otherwise retrain the best with more steps while
     patience and budget last; otherwise stop, or (`on_miss` "advance") hand the best on below the bar."""
@@ -179,7 +179,7 @@ def decide_promotion(champion_score: float | None, champion_fall_rate: float | N
            f"{champion_steps:,} steps < {min_steps:,}" if champion_steps < min_steps else screened)
     if retrain_allowed and rounds_used < patience and budget_left_s > 0:
         return Decision("continue", f"{why}: retrain the best with more steps (round {rounds_used + 1}/{patience})")
-    ended = f"{why}; hp-search mode does not retrain" if not retrain_allowed else f"{why}; patience ({patience}) or budget used up"
+    ended = f"{why}; " + ("hp-search mode does not retrain" if not retrain_allowed else f"patience ({patience}) or budget used up")
     if on_miss == "advance":
         return Decision("advance", f"{ended}: below its bar, its best goes on to the next stage")
     return Decision("stop", ended)
