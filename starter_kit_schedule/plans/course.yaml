@@ -342,14 +342,26 @@ stages:
                           curriculum: {finish_spawn_share: 0.0}}
         steps: 20000000
         keep_levels: true
+        # over its first 8 M steps the mean level sat at 7.6-7.9 (top-level share 0.31 -> 0.49), the action std at
+        # 0.11 and the KL-bounded LR at 1-5e-5 (its floor 1e-5 half the time): the 15-episode MotrixSim evaluations
+        # at 150 and 300 scored 3.67 and 4.0 / 60. Ended at its iteration 450 (11.1 M steps)
+        stop_steps: 11100000
+      # section 1's levers (its legs 6-11: MotrixSim 10.76 -> 13.2 / 20, falls 28 -> 18 %): the std reset to 0.2 and the
+      # LR restarted at 1e-4 on the KL-bounded schedule, so that the updates are not held at the floor by a 0.11 std
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
                           termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
                           curriculum: {finish_spawn_share: 0.25}}
         steps: 10000000
+        learning_rate: 1.0e-4
+        schedule: adaptive
+        noise_std: 0.2
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
                           termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
                           curriculum: {finish_spawn_share: 0.25}}
         steps: 10000000
+        learning_rate: 1.0e-4
+        schedule: adaptive
+        noise_std: 0.2
     promotion: {metric: course_mean, threshold: 20.0, max_fall_rate: 0.1, patience: 4, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}], on_miss: advance}
     budget_share: 0.2
@@ -363,8 +375,14 @@ stages:
     difficulty: 1.0
     reward: course_s3_v4  # v3 with section 2's fall cost (-150) and the clip's excess charged: its critic's scale
     env_overrides: {control: {action_clip: 2.0}}  # the stairs champion's control law
+    # section 2's fastest climb (its leg 0: mean level 2.33 -> 7.37 of 9 in 16.8 M steps, where its trial's 20 s hold
+    # and finish spawns moved it 2.04 -> 2.27 in 4.4 M): an episode ends 8 s after the route is done (time for the
+    # 6 s celebration turn), no finish spawns, on the levels; then the levels again; then both engines at the official
+    # difficulty with the judges' stand (20 s hold, a quarter of the worlds on the finish platform) and section 1's
+    # levers (std 0.2, LR 1e-4 KL-bounded)
     train_overrides:
       terrain: {levels: {count: 10, min_difficulty: 0.0, start_max_level: 4, promote_progress: 0.5, demote_progress: 0.2}}
+      termination: {episode_seconds: 40.0, finish_hold_seconds: 8.0}
     warm_start: {lr_multiplier: 1.0, schedule: adaptive, noise_std: 0.15, critic_warmup_iterations: 30}
     search:
       learning_rate: {kind: fixed, value: 1.0e-4}
@@ -372,11 +390,24 @@ stages:
     num_envs: 1024
     trials: 1
     legs:
-      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+      - train_overrides: {termination: {episode_seconds: 40.0, finish_hold_seconds: 8.0}}
+        steps: 15000000
+        keep_levels: true
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
+                          termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
+                          curriculum: {finish_spawn_share: 0.25}}
         steps: 10000000
-      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null}}
+        learning_rate: 1.0e-4
+        schedule: adaptive
+        noise_std: 0.2
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
+                          termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
+                          curriculum: {finish_spawn_share: 0.25}}
         steps: 10000000
-    promotion: {metric: course_mean, threshold: 10.0, max_fall_rate: 0.1, patience: 2, sim: motrixsim,
+        learning_rate: 1.0e-4
+        schedule: adaptive
+        noise_std: 0.2
+    promotion: {metric: course_mean, threshold: 10.0, max_fall_rate: 0.1, patience: 3, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}], on_miss: advance}
     budget_share: 0.2
     eval_episodes: 30
