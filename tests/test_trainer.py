@@ -33,6 +33,21 @@ def test_run_folder_checkpoints_and_tags(tmp_path):
         assert [step for step, _ in tags[tag]] == [1, 2]
 
 
+def test_the_kl_that_moves_the_adaptive_lr_is_logged_with_its_share_past_the_bound(tmp_path):
+    # desired_kl this small puts every mini-batch past its bound but each update's first (the policy has not
+    # moved yet: KL 0): one cut of 1.5 per iteration of 2 mini-batches, and the log says so
+    ppo = TINY_PPO.model_copy(update={"schedule": "adaptive", "desired_kl": 1e-12, "learning_rate": 1e-3})
+    cfg = tiny(tmp_path, ppo=ppo)
+    result = train(cfg)
+    tags = metrics.read_scalars(cfg.run_dir)
+    assert [step for step, _ in tags["Loss/kl_mean"]] == [1, 2] and all(v > 0 for _, v in tags["Loss/kl_mean"])
+    assert [v for _, v in tags["Loss/kl_over_bound"]] == [0.5, 0.5]
+    assert result.learning_rate == pytest.approx(1e-3 / 1.5 ** 2)
+    fixed = tiny(tmp_path, "fixed", ppo=TINY_PPO.model_copy(update={"schedule": "fixed"}))
+    train(fixed)
+    assert "Loss/kl_mean" not in metrics.read_scalars(fixed.run_dir)  # a fixed schedule computes no KL
+
+
 def test_episode_tags_reach_tensorboard(tmp_path):
     cfg = tiny(tmp_path, env_overrides={"termination": {"episode_seconds": 0.05}})
     train(cfg)

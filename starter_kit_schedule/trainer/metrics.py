@@ -8,7 +8,7 @@ from pathlib import Path
 from starter_kit.vecenv import EPISODE_PREFIX, FALL_RATE, SUCCESS_RATE, TERM_PREFIX  # noqa: F401  (the env's own)
 
 # rsl-rl's own scalar names, so its users find what they expect
-LOSS_PREFIX = "Loss/"  # + value, surrogate, entropy
+LOSS_PREFIX = "Loss/"  # + value, surrogate, entropy; ours: kl_mean, kl_over_bound (adaptive schedule, trainer/kl.py)
 LEARNING_RATE = "Loss/learning_rate"  # the optimizer's effective LR, read back from it
 ACTION_STD = "Policy/mean_std"
 FPS = "Perf/total_fps"

@@ -39,6 +39,7 @@ from starter_kit_schedule.trainer.lineage import file_sha256, lineage
 from starter_kit_schedule.trainer.config import PPOConfig, TrainConfig
 from starter_kit_schedule.trainer.distill import dagger_rollout, distill_update
 from starter_kit_schedule.trainer.mirror import mirror_augmentation
+from starter_kit_schedule.trainer.kl import KlRecorder
 
 def obs_groups_for(dims: dict[str, int]) -> dict[str, list[str]]:
     """The actor sees the official 54 numbers plus any extra groups (height scan, balls); the
@@ -173,6 +174,7 @@ class Trainer:
                                                    rsl_train_cfg(cfg.ppo, self.obs_groups, augment), "cpu")
         if self.alg.symmetry is not None and not rsl_mirror_log:
             self.alg.symmetry = MirrorLossFromTheUpdate.replacing(self.alg.symmetry)
+        self.kl = KlRecorder(self.alg.actor, cfg.ppo.desired_kl)
         self.iteration = 0
         self.env_steps = 0
         self.checkpoints: list[Path] = []
@@ -518,7 +520,7 @@ class Trainer:
 
     def _log(self, writer: SummaryWriter, stats: "_EpisodeStats", losses: dict, collect: float, learn: float) -> None:
         it = self.iteration
-        for key, value in losses.items():
+        for key, value in {**losses, **self.kl.flush()}.items():
             writer.add_scalar(metrics.LOSS_PREFIX + key, value, it)
         writer.add_scalar(metrics.LEARNING_RATE, self.learning_rate, it)
         policy = self.alg.get_policy()  # a distillation never samples, so its noise is the parameter
