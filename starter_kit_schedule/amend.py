@@ -58,8 +58,9 @@ def started_stage_problem(change: str, index: int, name: str, legs_run: set[int]
     return None
 
 
-def amend_plan(store: Store, campaign_id: str, plan: Plan, source: str) -> list[str]:
-    """Check, then store `plan` as the campaign's; returns the changed keys (none: nothing written)."""
+def amend_plan(store: Store, campaign_id: str, plan: Plan, source: str, *, write: bool = True) -> list[str]:
+    """Check, then store `plan` as the campaign's; returns the changed keys (none: nothing written).
+    write=False: the checks alone (`automl resume --check`), safe beside the running campaign."""
     from starter_kit_schedule.worker import trial_train_config
 
     with store.session() as s:
@@ -90,6 +91,8 @@ def amend_plan(store: Store, campaign_id: str, plan: Plan, source: str) -> list[
                     raise CampaignError(f"--plan {source}: it changes the training of trial {t.id} (stage {st.name}, "
                                         f"iteration {t.iteration or 0}), which would start over instead of going on "
                                         f"from its checkpoint; keep that stage's training keys as they are")
+        if not write:
+            return changes
         camp.plan = plan.model_dump(mode="json")
         repo.add_event(s, campaign_id, "plan_amended", f"plan amended from {source}: {', '.join(changes)}",
                        changes=changes)

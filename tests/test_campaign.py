@@ -804,6 +804,26 @@ def test_resume_with_a_plan_of_other_stages_exits_2_and_keeps_the_stored_plan(tm
         assert repo.campaign(s, "keep").plan == before and "plan_amended" not in [e.kind for e in repo.events(s, "keep")]
 
 
+def test_resume_check_prints_what_an_amendment_changes_and_writes_and_runs_nothing(tmp_path, monkeypatch):
+    from starter_kit_schedule.plan import PLANS_DIR
+
+    db, store = _smoke_campaign_in(tmp_path, monkeypatch, "check")
+    amended = tmp_path / "smoke_amended.yaml"
+    amended.write_text((PLANS_DIR / "smoke.yaml").read_text().replace("eval_episodes: 8", "eval_episodes: 9", 1))
+    with store.session() as s:
+        before, events = repo.campaign(s, "check").plan, len(repo.events(s, "check"))
+    res = CliRunner().invoke(app, ["resume", "check", "--db", db, "--plan", str(amended), "--check"])
+    assert res.exit_code == 0, res.output
+    assert f"--plan {amended} would amend campaign check: stages.0.eval_episodes" in " ".join(res.stdout.split())
+    with store.session() as s:
+        camp = repo.campaign(s, "check")
+        assert camp.plan == before and len(repo.events(s, "check")) == events and all(not st.trials for st in camp.stages)
+    res = CliRunner().invoke(app, ["resume", "check", "--db", db, "--plan", "quick", "--check"])  # refused
+    assert res.exit_code == 2 and "--plan quick: its stages are" in res.stderr
+    res = CliRunner().invoke(app, ["resume", "check", "--db", db, "--check"])
+    assert res.exit_code == 2 and res.stderr.strip() == "error: --check checks an amended plan: give it with --plan"
+
+
 def test_an_amendment_names_only_what_it_changes_in_a_plan_stored_before_a_key_existed(tmp_path):
     """A plan stored by an older version lacks keys added since (their defaults): amending it with
     the same plan plus one change names that change alone."""

@@ -161,7 +161,10 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
            rejudge: Optional[list[str]] = typer.Option(None, help="a running stage whose candidates are judged again "
                                                        "(re-evaluations and screens re-run with today's evaluator, "
                                                        "after a fix to an env or a scorer; the old ones are kept as "
-                                                       "old_reeval / old_screen)")) -> None:
+                                                       "old_reeval / old_screen)"),
+           check: bool = typer.Option(False, help="with --plan: check the amendment against the campaign and print "
+                                                  "what it changes; nothing is written and nothing runs (safe beside "
+                                                  "the running campaign; exit 2 if it would be refused)")) -> None:
     """Continue a campaign from the database alone: its stored plan (or an amended one), budget clock and trials."""
     from starter_kit_schedule.db import repo
     from starter_kit_schedule.amend import amend_plan
@@ -178,12 +181,19 @@ def resume(campaign: Optional[str] = typer.Argument(None, help="default: the new
         campaign, spent_s = camp.id, camp.spent_s
         if _stored_plan(store, camp).execution.executor == "ray":
             _check_ray()
+    if check and plan is None:
+        raise UserError("--check checks an amended plan: give it with --plan")
     amended = load_plan(plan) if plan is not None else None  # every input checked before anything is written
     rejudged = _rejudged_stages(store, campaign, rejudge or [])
     if budget_hours is not None:
         check_new_budget(budget_hours, spent_s, campaign)
     if archive_to is not None:
         _check_archive_to(archive_to, campaign)
+    if check:
+        changes = amend_plan(store, campaign, amended, plan, write=False)
+        console.print(f"--plan {plan} would amend campaign {campaign}: {', '.join(changes)}" if changes
+                      else f"--plan {plan} changes nothing in campaign {campaign}")
+        return
     if amended is not None and (changes := amend_plan(store, campaign, amended, plan)):
         console.print(f"plan amended from {plan}: {', '.join(changes)}")
     if budget_hours is not None:
