@@ -356,7 +356,9 @@ stages:
         schedule: adaptive
         noise_std: 0.2
         # its 15-episode MotrixSim evaluations at 150 and 300: 3.67 and 10.33 / 60 (falls 73 %, 47 %), the stage's
-        # best intermediate score (leg 1's 6.2 / 60 on 200 episodes had been the best): a second such leg follows
+        # best intermediate score (leg 1's 6.2 / 60 on 200 episodes had been the best): a second such leg follows.
+        # Re-evaluated (200 MotrixSim episodes): its final (407) 9.73 / 60, 51.5 % falls, its 300 7.35 / 58 %, against
+        # leg 1's 6.2 / 62 %; the start-platform falls 12 -> 1. The lever works: legs 3-5 go on with it
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
                           termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
                           curriculum: {finish_spawn_share: 0.25}}
@@ -364,7 +366,21 @@ stages:
         learning_rate: 1.0e-4
         schedule: adaptive
         noise_std: 0.2
-    promotion: {metric: course_mean, threshold: 20.0, max_fall_rate: 0.1, patience: 4, sim: motrixsim,
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
+                          termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
+                          curriculum: {finish_spawn_share: 0.25}}
+        steps: 10000000
+        learning_rate: 1.0e-4
+        schedule: adaptive
+        noise_std: 0.2
+      - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
+                          termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
+                          curriculum: {finish_spawn_share: 0.25}}
+        steps: 10000000
+        learning_rate: 1.0e-4
+        schedule: adaptive
+        noise_std: 0.2
+    promotion: {metric: course_mean, threshold: 20.0, max_fall_rate: 0.1, patience: 6, sim: motrixsim,
                 screens: [{kind: engine, sim: mujoco, episodes: 200}], on_miss: advance}
     budget_share: 0.2
     eval_episodes: 30
