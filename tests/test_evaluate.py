@@ -407,3 +407,41 @@ def test_a_course_evaluation_shows_the_course_score_not_the_centre():
     assert res.exit_code == 0, res.output
     assert "points: mean / worst / best" in res.output and "earned smiley 1" in res.output
     assert "reached centre" not in res.output and "time to centre" not in res.output
+
+
+def test_cli_eval_stage_judges_a_checkpoint_as_the_stage_does_on_its_own_episodes(tmp_path):
+    """`automl eval --stage CAMPAIGN/STAGE`: the stage's env, overrides, judged engine and re-evaluation
+    episodes, the very call its re-evaluation makes; another engine as its engine screen sets it."""
+    from starter_kit_schedule.campaign_setup import create_campaign
+    from starter_kit_schedule.db import repo
+    from starter_kit_schedule.db.store import Store
+    from starter_kit_schedule.plan import load_plan
+    from starter_kit_schedule.scheduler import reeval_seed
+
+    plan, db = load_plan("smoke"), f"sqlite:///{tmp_path / 'automl.db'}"
+    store = Store(db)
+    create_campaign(store, plan, "full", 0.2, "judge", tmp_path / "runs")
+    with store.session() as s:
+        stage_id = repo.stage(s, "judge", "flat").id
+    ck = train(tiny(tmp_path, "scan", env_overrides={"observation": {"height_scan": True}})).checkpoint  # the stage's obs
+    stage = plan.stage("flat")
+    expected = evaluate(ck, stage.env_id, episodes=stage.reeval_episodes, seed=reeval_seed(stage_id),
+                        env_overrides=plan.eval_env_overrides(stage))
+    runner = CliRunner()
+    res = runner.invoke(app, ["eval", "--checkpoint", str(ck), "--stage", "judge/flat", "--db", db, "--json"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    assert data["episodes"] == stage.reeval_episodes == 8 and data["seed"] == expected.seed
+    assert data["env_overrides"] == expected.env_overrides and data["mean_return"] == expected.mean_return
+    res = runner.invoke(app, ["eval", "--checkpoint", str(ck), "--stage", "judge/flat", "--db", db, "--json",
+                              "--sim", "motrixsim", "--episodes", "2"])
+    assert res.exit_code == 0, res.output
+    data = json.loads(res.stdout)
+    assert data["env_overrides"]["sim"] == {"backend": "motrixsim"} and data["episodes"] == 2
+    assert data["env_overrides"]["termination"] == {"episode_seconds": 1.0}  # still the stage's env
+    for argv, culprit in ((["--stage", "judge"], "CAMPAIGN/STAGE"), (["--stage", "nope/flat"], "known: judge"),
+                          (["--stage", "judge/stairs"], "its stages: flat, bumps"),
+                          (["--stage", "judge/flat", "--env", "vbot_navigation_section01"], "--env"),
+                          (["--stage", "judge/flat", "--sim", "bullet"], "bullet"), (["--db", db], "--db")):
+        res = runner.invoke(app, ["eval", "--checkpoint", str(ck), "--db", db, *argv])
+        assert res.exit_code == 2 and culprit in res.stderr and len(res.stderr.strip().splitlines()) == 1, argv

@@ -333,16 +333,41 @@ def _failure_table(r) -> Table | None:
 def eval_cmd(
     checkpoint: Path = typer.Option(..., help="checkpoint file (.pt)"),
     env: Optional[str] = typer.Option(None, help="env id (default: the one it was trained on)"),
-    episodes: int = typer.Option(1000, min=1),
-    seed: int = typer.Option(0, min=0, help="held-out evaluation seed"),
+    episodes: Optional[int] = typer.Option(None, min=1, help="default: 1000, or the --stage's re-evaluation "
+                                           "episodes"),
+    seed: Optional[int] = typer.Option(None, min=0, help="held-out evaluation seed (default: 0, or the --stage's "
+                                       "re-evaluation seed)"),
     as_json: bool = typer.Option(False, "--json", help="print the evaluation as one JSON object"),
     set_: Optional[list[str]] = typer.Option(None, "--set", help=ENV_SET_HELP),
     mirror: bool = typer.Option(False, "--mirror", help="play the policy in the left-right mirror: a lopsided "
                                 "policy's falls change side with it, an asymmetry of the physics' do not"),
-    sim: str = typer.Option("mujoco", help=SIM_HELP),
+    sim: Optional[str] = typer.Option(None, help=SIM_HELP + " (default: mujoco, or the --stage's judged engine; "
+                                      "another engine with --stage: as its engine screen runs it)"),
+    stage: Optional[str] = typer.Option(None, help="CAMPAIGN/STAGE: judge the checkpoint as that stage judges its "
+                                        "candidates (its env and overrides, its judged engine, the same "
+                                        "re-evaluation episodes), beside them pair by pair"),
+    db: Optional[str] = typer.Option(None, help="with --stage: the campaign database (default: "
+                                     "sqlite:///runs/automl.db, or $MOTRIX_DB)"),
 ) -> None:
     """Evaluate a checkpoint on held-out seeds with deterministic actions."""
-    run_eval(checkpoint, env, episodes, seed, as_json, set_ or [], mirror, sim)
+    if stage is None:
+        if db is not None:
+            raise UserError("--db names the database of a --stage: give --stage CAMPAIGN/STAGE too")
+        run_eval(checkpoint, env, 1000 if episodes is None else episodes, 0 if seed is None else seed, as_json,
+                 set_ or [], mirror, sim or "mujoco")
+        return
+    from starter_kit.registry import merge_overrides
+    from starter_kit_schedule.cli.common import open_store
+    from starter_kit_schedule.stage_judging import stage_judging
+
+    if env is not None:
+        raise UserError(f"--env {env}: a --stage names its own env; leave --env out")
+    if sim is not None:
+        sim_overrides(sim, {})  # an unknown engine is refused before the database is opened
+    judging = stage_judging(open_store(db, readonly=True), stage, sim)
+    overrides = merge_overrides(judging.env_overrides, parse_sets(list(set_ or [])))
+    run_eval(checkpoint, judging.env_id, judging.episodes if episodes is None else episodes,
+             judging.seed if seed is None else seed, as_json, [], mirror, judging.sim, base_overrides=overrides)
 
 
 
@@ -357,16 +382,16 @@ def sim_overrides(sim: str, overrides: dict) -> dict:
 
 
 def run_eval(checkpoint: Path, env: str | None, episodes: int = 1000, seed: int = 0, as_json: bool = False,
-             sets: list[str] = (), mirror: bool = False, sim: str = "mujoco") -> None:
+             sets: list[str] = (), mirror: bool = False, sim: str = "mujoco", base_overrides: dict | None = None) -> None:
     """The body of `automl eval`, shared with `automl --mode eval` (a command is never called as a function:
-    typer's option defaults are not values)."""
+    typer's option defaults are not values). base_overrides: env overrides under --set (a --stage's)."""
     from starter_kit_schedule.trainer.evaluate import evaluate
 
     if episodes < 1:
         raise UserError(f"--episodes must be at least 1, got {episodes}")
     if seed < 0:
         raise UserError(f"--seed must be at least 0, got {seed}")
-    overrides = sim_overrides(sim, parse_sets(list(sets)))
+    overrides = sim_overrides(sim, base_overrides if base_overrides is not None else parse_sets(list(sets)))
     checked_checkpoint(checkpoint, env, overrides)
     if as_json:
         result = evaluate(checkpoint, env, episodes=episodes, seed=seed, env_overrides=overrides, mirror=mirror)
