@@ -439,6 +439,14 @@ def test_cli_eval_stage_judges_a_checkpoint_as_the_stage_does_on_its_own_episode
     data = json.loads(res.stdout)
     assert data["env_overrides"]["sim"] == {"backend": "motrixsim"} and data["episodes"] == 2
     assert data["env_overrides"]["termination"] == {"episode_seconds": 1.0}  # still the stage's env
+    video = tmp_path / "stage.mp4"
+    res = runner.invoke(app, ["play", "--checkpoint", str(ck), "--stage", "judge/flat", "--db", db, "--seconds", "0.2",
+                              "--video", str(video)])
+    assert res.exit_code == 0, res.output
+    assert video.stat().st_size > 0 and "wrote" in res.stdout
+    res = runner.invoke(app, ["play", "--checkpoint", str(ck), "--stage", "judge/nope", "--db", db,
+                              "--video", str(tmp_path / "no.mp4")])
+    assert res.exit_code == 2 and "its stages: flat, bumps" in res.stderr and not (tmp_path / "no.mp4").exists()
     for argv, culprit in ((["--stage", "judge"], "CAMPAIGN/STAGE"), (["--stage", "nope/flat"], "known: judge"),
                           (["--stage", "judge/stairs"], "its stages: flat, bumps"),
                           (["--stage", "judge/flat", "--env", "vbot_navigation_section01"], "--env"),

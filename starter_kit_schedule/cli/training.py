@@ -328,6 +328,11 @@ def _failure_table(r) -> Table | None:
     return t
 
 
+STAGE_HELP = ("CAMPAIGN/STAGE: as that stage judges its candidates (its env and overrides, its judged engine, its "
+              "re-evaluation episodes)")
+STAGE_DB_HELP = "with --stage: the campaign database (default: sqlite:///runs/automl.db, or $MOTRIX_DB)"
+
+
 @app.command("eval")
 @user_errors
 def eval_cmd(
@@ -343,19 +348,27 @@ def eval_cmd(
                                 "policy's falls change side with it, an asymmetry of the physics' do not"),
     sim: Optional[str] = typer.Option(None, help=SIM_HELP + " (default: mujoco, or the --stage's judged engine; "
                                       "another engine with --stage: as its engine screen runs it)"),
-    stage: Optional[str] = typer.Option(None, help="CAMPAIGN/STAGE: judge the checkpoint as that stage judges its "
-                                        "candidates (its env and overrides, its judged engine, the same "
-                                        "re-evaluation episodes), beside them pair by pair"),
-    db: Optional[str] = typer.Option(None, help="with --stage: the campaign database (default: "
-                                     "sqlite:///runs/automl.db, or $MOTRIX_DB)"),
+    stage: Optional[str] = typer.Option(None, help=STAGE_HELP + ": a paired comparison with its candidates"),
+    db: Optional[str] = typer.Option(None, help=STAGE_DB_HELP),
 ) -> None:
     """Evaluate a checkpoint on held-out seeds with deterministic actions."""
     if stage is None:
-        if db is not None:
-            raise UserError("--db names the database of a --stage: give --stage CAMPAIGN/STAGE too")
+        _no_db_without_stage(db)
         run_eval(checkpoint, env, 1000 if episodes is None else episodes, 0 if seed is None else seed, as_json,
                  set_ or [], mirror, sim or "mujoco")
         return
+    judging, overrides = _judged_as_stage(stage, db, env, sim, set_ or [])
+    run_eval(checkpoint, judging.env_id, judging.episodes if episodes is None else episodes,
+             judging.seed if seed is None else seed, as_json, [], mirror, judging.sim, base_overrides=overrides)
+
+
+def _no_db_without_stage(db: str | None) -> None:
+    if db is not None:
+        raise UserError("--db names the database of a --stage: give --stage CAMPAIGN/STAGE too")
+
+
+def _judged_as_stage(stage: str, db: str | None, env: str | None, sim: str | None, sets: list[str]):
+    """--stage: how the campaign's stage judges (stage_judging), and its env overrides with --set on top."""
     from starter_kit.registry import merge_overrides
     from starter_kit_schedule.cli.common import open_store
     from starter_kit_schedule.stage_judging import stage_judging
@@ -364,10 +377,9 @@ def eval_cmd(
         raise UserError(f"--env {env}: a --stage names its own env; leave --env out")
     if sim is not None:
         sim_overrides(sim, {})  # an unknown engine is refused before the database is opened
+    extra = parse_sets(list(sets))
     judging = stage_judging(open_store(db, readonly=True), stage, sim)
-    overrides = merge_overrides(judging.env_overrides, parse_sets(list(set_ or [])))
-    run_eval(checkpoint, judging.env_id, judging.episodes if episodes is None else episodes,
-             judging.seed if seed is None else seed, as_json, [], mirror, judging.sim, base_overrides=overrides)
+    return judging, merge_overrides(judging.env_overrides, extra)
 
 
 
@@ -485,8 +497,12 @@ def play(
     video: Path = typer.Option(Path("runs/videos/play.mp4"), help="MP4 to write"),
     env: Optional[str] = typer.Option(None, help="env id (default: the one it was trained on)"),
     seconds: float = typer.Option(10.0, min=0.1),
-    seed: int = typer.Option(0, min=0, help="held-out evaluation seed of the episode"),
-    sim: str = typer.Option("mujoco", help=SIM_HELP),
+    seed: Optional[int] = typer.Option(None, min=0, help="held-out evaluation seed of the episode (default: 0, or "
+                                       "the --stage's re-evaluation seed: its first episode)"),
+    sim: Optional[str] = typer.Option(None, help=SIM_HELP + " (default: mujoco, or the --stage's judged engine)"),
+    set_: Optional[list[str]] = typer.Option(None, "--set", help=ENV_SET_HELP),
+    stage: Optional[str] = typer.Option(None, help=STAGE_HELP),
+    db: Optional[str] = typer.Option(None, help=STAGE_DB_HELP),
 ) -> None:
     """Render a checkpoint's policy to an MP4 (deterministic actions, robot-following camera)."""
     from starter_kit import make_env
@@ -495,7 +511,12 @@ def play(
     from starter_kit_schedule.trainer.evaluate import eval_env_config, eval_env_seed
     from starter_kit_schedule.trainer.trainer import load_policy
 
-    overrides = sim_overrides(sim, {})
+    if stage is None:
+        _no_db_without_stage(db)
+        overrides, seed = sim_overrides(sim or "mujoco", parse_sets(list(set_ or []))), seed or 0
+    else:
+        judging, overrides = _judged_as_stage(stage, db, env, sim, set_ or [])
+        env, overrides, seed = judging.env_id, sim_overrides(judging.sim, overrides), judging.seed if seed is None else seed
     checked_checkpoint(checkpoint, env, overrides, reward=False)  # a video needs no reward
     meta, policy = load_policy(checkpoint)
     cfg = eval_env_config(meta, env, overrides)
