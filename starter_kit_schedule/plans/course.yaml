@@ -165,7 +165,7 @@ stages:
 # stairs (p95 4.2), so the warm start keeps its pattern at twice the stride and relearns it. Their
 # legs train half the worlds in each engine (section 1's legs 3-4 improved in both; its MotrixSim-only
 # legs lowered the MuJoCo score), on 1024 worlds (course-10 measured a median 5.7-8.3k training steps/s per stairs leg here, Perf/total_fps; section 2 ~4.3k).
-# Their rewards keep section 1's scale (course_stairs_v1..v7, course_s2_river_v1..v2, course_s3_v3..v4, course_long_v3..v4: progress 10, approach 8,
+# Their rewards keep section 1's scale (course_stairs_v1..v7, course_s2_river_v1..v2, course_s3_v3..v5, course_long_v3..v4: progress 10, approach 8,
 # a fall -50, -150 from course_stairs_v5 on, the celebration paid): the course_*_v1 variants paid a quarter of it, so a warm-started critic
 # would start 4x off and a fall would cost little. Each champion must also hold in MuJoCo (the engine screen).
   - name: stairs
@@ -391,7 +391,10 @@ stages:
   - name: section3
     env_id: vbot_navigation_section03
     difficulty: 1.0
-    reward: course_s3_v4  # v3 with section 2's fall cost (-150) and the clip's excess charged: its critic's scale
+    # course_s2_river_v2's terms (what its starting checkpoint trained under) with section 3's zones, and no celebration
+    # terms (course_s3_v4 paid the turn): under the ±2 clip a turn in place on the finish platform tipped 24 of 35
+    # finishers (course-9's stairs), and the 10 / 25 minimum needs the ball zone and the terrain without a fall
+    reward: course_s3_v5
     env_overrides: {control: {action_clip: 2.0}}  # the stairs champion's control law
     # section 2's fastest climb (its leg 0: mean level 2.33 -> 7.37 of 9 in 16.8 M steps, where its trial's 20 s hold
     # and finish spawns moved it 2.04 -> 2.27 in 4.4 M): an episode ends 8 s after the route is done (time for the
