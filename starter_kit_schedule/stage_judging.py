@@ -46,5 +46,4 @@ def stage_judging(store, ref: str, sim: str | None = None) -> StageJudging:
         overrides, sim = plan.eval_env_overrides(stage), judged
     else:
         overrides = plan.engine_env_overrides(stage, sim)
-    episodes = stage.reeval_episodes or stage.eval_episodes
-    return StageJudging(stage.env_id, overrides, episodes, reeval_seed(stages[name]), sim)
+    return StageJudging(stage.env_id, overrides, stage.reeval_episodes, reeval_seed(stages[name]), sim)
