@@ -359,7 +359,7 @@ stages:
         # best intermediate score (leg 1's 6.2 / 60 on 200 episodes had been the best): a second such leg follows.
         # Re-evaluated (200 MotrixSim episodes): its final (407) 9.73 / 60, 51.5 % falls, its 300 7.35 / 58 %, against
         # leg 1's 6.2 / 62 %; the start-platform falls 12 -> 1. The lever works: legs 3-5 go on with it. Leg 3 (from leg 2's
-        # final): its 15-episode evaluations 7.67 and 11.67 / 60, but re-evaluated 7.25 (300) and 6.9 (final, 59 % falls)
+        # final): its 15-episode MotrixSim evaluations 7.67 and 11.67 / 60, but re-evaluated 7.25 (300) and 6.9 (final, 59 % falls)
       - train_overrides: {sim: {backend: mujoco, substeps: 1, motrix_share: 0.5}, terrain: {levels: null},
                           termination: {episode_seconds: 40.0, finish_hold_seconds: 20.0},
                           curriculum: {finish_spawn_share: 0.25}}
@@ -389,9 +389,9 @@ stages:
     top_k: 1
     reeval_episodes: 200
     reeval_peak: true
-    # the 15-episode intermediate scores pick the peak poorly (leg 3: 11.67 at 300, 7.25 on 200 episodes) and one
+    # the 15-episode intermediate scores pick the peak poorly (leg 3: 11.67 at 300, 7.25 on 200, all MotrixSim) and one
     # recipe's checkpoints land 6.9-9.7 apart: each leg's average of its last three checkpoints is a candidate too
-    # (judge-flat-12's average of five scored 19.02 / 20 against its final's 17.16)
+    # (judge-flat-12's average of five scored 19.02 / 20 against its final's 17.16, MotrixSim, 500 episodes)
     reeval_average: 3
   - name: section3
     env_id: vbot_navigation_section03
